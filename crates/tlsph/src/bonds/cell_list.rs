@@ -1,0 +1,92 @@
+//! Uniform-grid (cell list) neighbour search, used once at set-up.
+//!
+//! Cells have the search radius as edge, so the neighbours of a particle lie in its own cell
+//! and the `3^D - 1` cells around it. A hand-written cell list beat kd-tree crates for this
+//! one-time search (architecture.md).
+
+use crate::dim::Vector;
+use rayon::prelude::*;
+
+/// For every particle, the sorted indices of the other particles within `radius` that
+/// `connected` allows.
+pub fn neighbour_lists<const D: usize>(
+    x0: &[Vector<D>],
+    radius: f64,
+    connected: &(impl Fn(usize, usize) -> bool + Sync),
+) -> Vec<Vec<usize>> {
+    let n = x0.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let mut lo = x0[0];
+    let mut hi = x0[0];
+    for p in x0 {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let dims: [usize; D] =
+        std::array::from_fn(|a| (((hi[a] - lo[a]) / radius).floor() as usize) + 1);
+    let cell_of = |p: &Vector<D>| -> [usize; D] {
+        std::array::from_fn(|a| (((p[a] - lo[a]) / radius).floor() as usize).min(dims[a] - 1))
+    };
+    let linear = |c: &[usize; D]| -> usize {
+        let mut idx = 0;
+        for a in 0..D {
+            idx = idx * dims[a] + c[a];
+        }
+        idx
+    };
+    let total: usize = dims.iter().product();
+    // Counting sort of particles into cells.
+    let mut start = vec![0usize; total + 1];
+    let cells: Vec<usize> = x0.iter().map(|p| linear(&cell_of(p))).collect();
+    for &c in &cells {
+        start[c + 1] += 1;
+    }
+    for c in 0..total {
+        start[c + 1] += start[c];
+    }
+    let mut fill = start.clone();
+    let mut sorted = vec![0usize; n];
+    for (i, &c) in cells.iter().enumerate() {
+        sorted[fill[c]] = i;
+        fill[c] += 1;
+    }
+    let r2 = radius * radius * (1.0 - 1e-12);
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let c = cell_of(&x0[i]);
+            let mut out = Vec::new();
+            let mut offset = [0usize; D];
+            for _ in 0..3usize.pow(D as u32) {
+                let mut cell = [0usize; D];
+                let mut inside = true;
+                for a in 0..D {
+                    let v = c[a] as isize + offset[a] as isize - 1;
+                    if v < 0 || v >= dims[a] as isize {
+                        inside = false;
+                    }
+                    cell[a] = v.max(0) as usize;
+                }
+                if inside {
+                    let l = linear(&cell);
+                    for &j in &sorted[start[l]..start[l + 1]] {
+                        if j != i && (x0[i] - x0[j]).norm_squared() < r2 && connected(i, j) {
+                            out.push(j);
+                        }
+                    }
+                }
+                for a in 0..D {
+                    offset[a] += 1;
+                    if offset[a] < 3 {
+                        break;
+                    }
+                    offset[a] = 0;
+                }
+            }
+            out.sort_unstable();
+            out
+        })
+        .collect()
+}

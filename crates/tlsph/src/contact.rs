@@ -1,0 +1,174 @@
+//! The return map of the openable lattice planes: contact between bodies.
+//!
+//! A plane of kind `Contact` carries no tension. After the trial stress update, each such
+//! plane with traction `T > 0` or opening `delta > 0` gets a Newton correction
+//! `delta <- max(0, delta + T / K)`, with `K = -dT/d delta` from the tangents of the particles
+//! whose bonds cross the plane, and those particles are updated again from the start of the
+//! step with the new opening. This repeats until no opening changes (at most
+//! `Numerics::opening_iterations` sweeps). The result: compression passes through the ordinary
+//! bonds with a full kernel on both sides (no one-sided face particles, no penalty spring, so
+//! no stress halving and no contact ringing), tension opens the plane, an open plane closes
+//! first under compression.
+//!
+//! The traction across plane `k` is the sum of the pair stress forces of the bonds that cross
+//! it, per unit area of the plane:
+//! `T_k = e_x . sum_{i left, j right} (P_i K_i^T + P_j K_j^T) A0_ij / A_k`.
+//!
+//! Energy: an opening `d delta` under the traction does work `1/2 (T_n + T_{n+1}) d delta A_k`
+//! that the solid strain does not see; it goes to heat in the particles of the plane's stencil,
+//! in proportion to their weight in `T_k`, so total energy is conserved.
+
+use crate::bonds::grad_w0;
+use crate::dim::{Tensor, Vector};
+use crate::simulation::Simulation;
+
+impl<const D: usize> Simulation<D> {
+    /// Particles whose bonds can cross plane `k`.
+    pub(crate) fn plane_stencil(&self, k: usize) -> std::ops::Range<usize> {
+        let reach = self.layer_reach.max(1);
+        let lo = (k + 1).saturating_sub(reach);
+        let hi = (k + reach).min(self.lattice.layers - 1);
+        self.layer_start[lo]..self.layer_start[hi + 1]
+    }
+
+    /// Visits every bond `i -> j` that crosses plane `k` from left (`layer_i <= k`) to right,
+    /// optionally only bonds with an end in `body`.
+    fn for_crossing_bonds(&self, k: usize, body: Option<u16>, mut visit: impl FnMut(usize, usize)) {
+        let r = &self.particles.reference;
+        let stencil = self.plane_stencil(k);
+        for i in stencil {
+            if r.layer[i] as usize > k {
+                break;
+            }
+            for b in self.bonds.row(i) {
+                let j = self.bonds.neighbour[b] as usize;
+                if (r.layer[j] as usize) > k
+                    && body.is_none_or(|bd| r.body[i] == bd || r.body[j] == bd)
+                {
+                    visit(i, j);
+                }
+            }
+        }
+    }
+
+    /// Normal traction across plane `k` from the `P K^T` values `pk`, per unit area
+    /// `area` [Pa, tension positive].
+    pub(crate) fn traction_from(
+        &self,
+        k: usize,
+        pk: &[Tensor<D>],
+        body: Option<u16>,
+        area: f64,
+    ) -> f64 {
+        let r = &self.particles.reference;
+        let mut sum = 0.0;
+        self.for_crossing_bonds(k, body, |i, j| {
+            let g = grad_w0(self.numerics.kernel, self.h, &r.x0[i], &r.x0[j]);
+            let f: Vector<D> = (pk[i] + pk[j]) * g * (r.volume0[i] * r.volume0[j]);
+            sum += f[0];
+        });
+        sum / area
+    }
+
+    /// Weight `V0_i b_i` of every stencil particle in the traction of plane `k`, with
+    /// `b_i = sum_{j across} V0_j |(K_i^T grad_w0_ij)_x|`, and the stencil range.
+    fn plane_weights(&self, k: usize) -> (std::ops::Range<usize>, Vec<f64>) {
+        let r = &self.particles.reference;
+        let stencil = self.plane_stencil(k);
+        let mut w = vec![0.0; stencil.len()];
+        for i in stencil.clone() {
+            let li = r.layer[i] as usize;
+            let mut b = 0.0;
+            for bond in self.bonds.row(i) {
+                let j = self.bonds.neighbour[bond] as usize;
+                let lj = r.layer[j] as usize;
+                if (li <= k) != (lj <= k) {
+                    let g = grad_w0(self.numerics.kernel, self.h, &r.x0[i], &r.x0[j]);
+                    let gc = r.correction[i].transpose() * g;
+                    b += r.volume0[j] * gc[0].abs();
+                }
+            }
+            w[i - stencil.start] = r.volume0[i] * b;
+        }
+        (stencil, w)
+    }
+
+    /// Stiffness `-dT_k/d delta_k` from the trial tangents [Pa/m].
+    fn plane_stiffness(&self, k: usize) -> f64 {
+        let r = &self.particles.reference;
+        let (stencil, w) = self.plane_weights(k);
+        let area = self.planes.area[k];
+        stencil
+            .zip(w)
+            .map(|(i, wi)| wi * wi / r.volume0[i] * self.scratch.trial[i].tangent / area)
+            .sum()
+    }
+
+    /// Return map of the contact planes (see the module docs). The first correction of a
+    /// plane uses the tangent stiffness; later ones the secant through the last two
+    /// iterates, which converges in a few sweeps even where the tangent is off (plastic
+    /// stencils, nearly free faces).
+    pub(crate) fn resolve_openings(&mut self, dt: f64) {
+        if self.planes.active.is_empty() {
+            return;
+        }
+        let tol = 1e-10 * self.lattice.spacing;
+        let n_active = self.planes.active.len();
+        let mut previous: Vec<Option<(f64, f64)>> = vec![None; n_active];
+        for _ in 0..self.numerics.opening_iterations {
+            let mut changed = Vec::new();
+            for (idx, prev) in previous.iter_mut().enumerate() {
+                let k = self.planes.active[idx];
+                let area = self.planes.area[k];
+                let t = self.traction_from(k, &self.scratch.pk_new, None, area);
+                let d = self.planes.opening[k];
+                if !(d > 0.0 || t > 0.0) {
+                    continue;
+                }
+                let secant = prev.and_then(|(d0, t0)| {
+                    let s = -(t - t0) / (d - d0);
+                    (d != d0 && s.is_finite() && s > 0.0).then_some(s)
+                });
+                let stiffness = secant.unwrap_or_else(|| self.plane_stiffness(k));
+                if !(stiffness > 0.0) {
+                    continue;
+                }
+                let nd = (d + t / stiffness).max(0.0);
+                if (nd - d).abs() > tol {
+                    *prev = Some((d, t));
+                    self.planes.opening[k] = nd;
+                    changed.push(k);
+                }
+            }
+            if changed.is_empty() {
+                break;
+            }
+            for k in changed {
+                let stencil = self.plane_stencil(k);
+                self.compute_stress(dt, Some(stencil));
+            }
+        }
+    }
+
+    /// Heat of the opening work of the last step; stores the new tractions.
+    pub(crate) fn add_opening_work(&mut self, _dt: f64) {
+        for idx in 0..self.planes.active.len() {
+            let k = self.planes.active[idx];
+            let area = self.planes.area[k];
+            let t_new = self.traction_from(k, &self.particles.deformation.pk, None, area);
+            let dd = self.planes.opening[k] - self.planes.opening_old[k];
+            let work = 0.5 * (self.planes.traction[k] + t_new) * dd * area;
+            self.planes.traction[k] = t_new;
+            if work != 0.0 {
+                let (stencil, w) = self.plane_weights(k);
+                let total: f64 = w.iter().sum();
+                if total > 0.0 {
+                    for (i, wi) in stencil.zip(w) {
+                        let m = self.particles.reference.mass[i];
+                        self.particles.thermo.state[i].energy += work * wi / total / m;
+                    }
+                }
+            }
+        }
+    }
+}

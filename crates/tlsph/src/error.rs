@@ -1,0 +1,96 @@
+//! The one error type of the library. User input never panics: every failure is an [`Error`].
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while reading a case, building a simulation, running it or
+/// writing its outputs.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The case file is not valid TOML; `line` and `column` are 1-based.
+    #[error("{path}: TOML syntax error at line {line}, column {column}: {message}")]
+    Syntax {
+        /// File that failed to parse.
+        path: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What the parser said.
+        message: String,
+    },
+    /// A key of the case is missing, unknown, of the wrong type or has a non-physical value.
+    #[error("invalid case: `{key}`: {reason}")]
+    Invalid {
+        /// Dotted path of the offending key, e.g. `material.copper.eos.c0`.
+        key: String,
+        /// Why it was rejected.
+        reason: String,
+    },
+    /// A `--set KEY=VALUE` override could not be applied.
+    #[error("--set {key}: {reason}")]
+    Override {
+        /// The dotted key given on the command line.
+        key: String,
+        /// Why it could not be applied.
+        reason: String,
+    },
+    /// The run went unstable: the state of a particle is no longer physical.
+    #[error("run became unstable at step {step} (t = {time:.6e} s): particle {particle} of body `{body}`: {reason}")]
+    Unstable {
+        /// Step at which the check failed.
+        step: u64,
+        /// Simulated time at that step [s].
+        time: f64,
+        /// Index of the particle (as in `final.csv`).
+        particle: usize,
+        /// Name of the particle's body.
+        body: String,
+        /// What was found (NaN, J <= 0, ...).
+        reason: String,
+    },
+    /// The run was interrupted (SIGINT) and stopped cleanly.
+    #[error("run interrupted at step {step} (t = {time:.6e} s); outputs written so far are kept")]
+    Interrupted {
+        /// Step at which the run stopped.
+        step: u64,
+        /// Simulated time at that step [s].
+        time: f64,
+    },
+    /// Reading or writing a file failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file concerned.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// Drawing a figure failed.
+    #[error("figure {path}: {reason}")]
+    Plot {
+        /// The figure concerned.
+        path: PathBuf,
+        /// What went wrong.
+        reason: String,
+    },
+}
+
+impl Error {
+    /// Shorthand for [`Error::Invalid`].
+    pub fn invalid(key: impl Into<String>, reason: impl Into<String>) -> Self {
+        Error::Invalid {
+            key: key.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// Shorthand for [`Error::Io`].
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// Result with the library's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,124 @@
+//! Forces: the TLSPH momentum equation in interaction-area form, plus hourglass control.
+//!
+//! ```text
+//! m_i a_i = sum_j (P_i K_i^T + P_j K_j^T) A0_ij (1 - D_ij) + f_i^HG,    A0_ij = V0_i V0_j grad_w0_ij
+//! ```
+//! This is the seed's `F_i = sum_j [sigma_i rho_j/rho_i + sigma_j rho_i/rho_j] A_ij (1 - D_ij)`
+//! written in the reference configuration with the nominal stress (transposed into PK1) and the
+//! corrected gradient (physics.md 1.5; LAMMPS `pair_smd_tlsph` writes the same). The pair term
+//! is antisymmetric, so linear momentum is conserved to round-off, and its power is exactly
+//! `-sum_i V0_i P_i : F_dot_i`, the rate of the stress work in the energy equation. The factor
+//! `(1 - D_ij)` multiplies the whole pair term, both halves. Each row writes only its own
+//! particle.
+
+use crate::bonds::{grad_w0, Bonds};
+use crate::dim::{Tensor, Vector};
+use crate::hourglass;
+use crate::kernel::Kernel;
+use crate::planes::Planes;
+use rayon::prelude::*;
+
+/// Read-only inputs of the force stage.
+pub struct ForceInputs<'a, const D: usize> {
+    /// Reference positions.
+    pub x0: &'a [Vector<D>],
+    /// Reference volumes.
+    pub volume0: &'a [f64],
+    /// Masses.
+    pub mass: &'a [f64],
+    /// Lattice layer of each particle.
+    pub layer: &'a [u32],
+    /// Body of each particle.
+    pub body: &'a [u16],
+    /// `P K^T` of each particle.
+    pub pk: &'a [Tensor<D>],
+    /// `F_dot` of each particle.
+    pub f_dot: &'a [Tensor<D>],
+    /// Actual velocities.
+    pub v: &'a [Vector<D>],
+    /// Solid velocities (crack-opening rates removed).
+    pub xi_dot: &'a [Vector<D>],
+    /// Hourglass impedance `Z` of each particle [kg/(m^2 s)].
+    pub impedance: &'a [f64],
+    /// Bond damage of each pair, 0 = intact.
+    pub damage: &'a [f64],
+    /// Bonds.
+    pub bonds: &'a Bonds,
+    /// Openable planes.
+    pub planes: &'a Planes,
+    /// Kernel.
+    pub kernel: Kernel,
+    /// Smoothing length [m].
+    pub h: f64,
+    /// Hourglass coefficient `alpha` [-].
+    pub hourglass: f64,
+}
+
+/// Computes accelerations and the hourglass heating rate (per unit mass) of every particle.
+pub fn compute_forces<const D: usize>(
+    inp: &ForceInputs<D>,
+    acc: &mut [Vector<D>],
+    heating: &mut [f64],
+) {
+    acc.par_iter_mut()
+        .zip(heating.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (a, q))| {
+            let (f, heat) = row_force(inp, i);
+            *a = f / inp.mass[i];
+            *q = heat / inp.mass[i];
+        });
+}
+
+/// Total force on particle `i` and its hourglass heating rate [W].
+#[inline]
+fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64) {
+    let mut f = Vector::<D>::zeros();
+    let mut heat = 0.0;
+    let hg_scale = 1.0 / inp.h;
+    for k in inp.bonds.row(i) {
+        let j = inp.bonds.neighbour[k] as usize;
+        let intact = 1.0 - inp.damage[inp.bonds.pair[k] as usize];
+        let g = grad_w0(inp.kernel, inp.h, &inp.x0[i], &inp.x0[j]);
+        let area = g * (inp.volume0[i] * inp.volume0[j]);
+        f += (inp.pk[i] + inp.pk[j]) * area * intact;
+        if inp.hourglass > 0.0
+            && inp.body[i] == inp.body[j]
+            && !inp.planes.crosses_cut(inp.layer[i], inp.layer[j])
+        {
+            let x0_ij = inp.x0[j] - inp.x0[i];
+            let r = x0_ij.norm();
+            let weight =
+                inp.volume0[i] * inp.volume0[j] * inp.kernel.w::<D>(r, inp.h) * hg_scale * intact;
+            let z = 0.5 * (inp.impedance[i] + inp.impedance[j]);
+            let xi_dot_ij = inp.xi_dot[j] - inp.xi_dot[i];
+            let fh = hourglass::pair_force(
+                inp.hourglass,
+                z,
+                weight,
+                &inp.f_dot[i],
+                &inp.f_dot[j],
+                &x0_ij,
+                &xi_dot_ij,
+            );
+            f += fh;
+            heat += 0.5 * fh.dot(&(inp.v[j] - inp.v[i]));
+        }
+    }
+    (f, heat)
+}
+
+/// The stress part of the force that particle `j` exerts on particle `i` (no hourglass).
+#[inline]
+pub fn pair_stress_force<const D: usize>(
+    i: usize,
+    j: usize,
+    x0: &[Vector<D>],
+    volume0: &[f64],
+    pk: &[Tensor<D>],
+    kernel: Kernel,
+    h: f64,
+) -> Vector<D> {
+    let g = grad_w0(kernel, h, &x0[i], &x0[j]);
+    (pk[i] + pk[j]) * g * (volume0[i] * volume0[j])
+}

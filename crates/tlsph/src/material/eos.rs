@@ -1,0 +1,132 @@
+//! Equations of state: pressure from density and specific internal energy.
+//!
+//! Mie-Gruneisen with a linear `Us = C0 + s up` Hugoniot reference (physics.md 2.1; S9, S10):
+//!
+//! ```text
+//! mu = rho/rho0 - 1,  E = rho0 e  (internal energy per reference volume)
+//! compression (mu > 0):  p = rho0 C0^2 mu [1 + (1 - Gamma0/2) mu] / [1 - (s - 1) mu]^2 + Gamma0 E
+//! tension     (mu < 0):  p = rho0 C0^2 mu + Gamma0 E
+//! ```
+//! The energy term has the physical sign: heating at fixed density raises the pressure. The
+//! compression branch equals `p_H + Gamma0 rho0 (e - e_H)` with `p_H = rho0 C0^2 eta/(1 - s eta)^2`,
+//! `eta = 1 - rho0/rho`, `e_H = p_H eta / (2 rho0)`.
+
+use serde::{Deserialize, Serialize};
+
+/// An equation of state, selected in the case by `eos = { model = "...", ... }`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Eos {
+    /// Mie-Gruneisen with a linear shock-velocity/particle-velocity Hugoniot.
+    MieGruneisen {
+        /// Bulk sound speed `C0` [m/s] (intercept of the Us-up line).
+        c0: f64,
+        /// Slope `s` of the Us-up line [-].
+        s: f64,
+        /// Gruneisen coefficient `Gamma0` [-].
+        gamma0: f64,
+    },
+}
+
+impl Eos {
+    /// Grüneisen coefficient `Gamma0` [-] (the factor of `rho0 e` in the pressure).
+    pub fn gamma0(&self) -> f64 {
+        match *self {
+            Eos::MieGruneisen { gamma0, .. } => gamma0,
+        }
+    }
+
+    /// Ambient bulk sound speed [m/s].
+    pub fn c0(&self) -> f64 {
+        match *self {
+            Eos::MieGruneisen { c0, .. } => c0,
+        }
+    }
+
+    /// The energy-independent part of the pressure, `p(mu, e = 0)` [Pa], with `mu = rho/rho0 - 1`.
+    pub fn cold_pressure(&self, rho0: f64, mu: f64) -> f64 {
+        match *self {
+            Eos::MieGruneisen { c0, s, gamma0 } => {
+                let k0 = rho0 * c0 * c0;
+                if mu > 0.0 {
+                    let den = 1.0 - (s - 1.0) * mu;
+                    k0 * mu * (1.0 + (1.0 - 0.5 * gamma0) * mu) / (den * den)
+                } else {
+                    k0 * mu
+                }
+            }
+        }
+    }
+
+    /// Pressure [Pa] at `mu = rho/rho0 - 1` and specific internal energy `e` [J/kg].
+    pub fn pressure(&self, rho0: f64, mu: f64, e: f64) -> f64 {
+        self.cold_pressure(rho0, mu) + self.gamma0() * rho0 * e
+    }
+
+    /// Isentropic bulk sound speed squared [m^2/s^2] at `mu` and pressure `p`:
+    /// `c^2 = dp/drho|_e + p/rho^2 dp/de|_rho`. Never below a tenth of `C0^2`, so the time step
+    /// stays finite in strong tension.
+    pub fn bulk_sound_speed_sq(&self, rho0: f64, mu: f64, p: f64) -> f64 {
+        let step = 1e-7;
+        let dp_dmu = (self.cold_pressure(rho0, mu + step) - self.cold_pressure(rho0, mu - step))
+            / (2.0 * step);
+        let rho = rho0 * (1.0 + mu);
+        let c2 = dp_dmu / rho0 + p * self.gamma0() * rho0 / (rho * rho);
+        c2.max(0.1 * self.c0() * self.c0())
+    }
+
+    /// Checks the parameters; returns the name and reason of the first bad one.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        match *self {
+            Eos::MieGruneisen { c0, s, gamma0 } => {
+                if !(c0 > 0.0 && c0.is_finite()) {
+                    return Err(("c0", format!("must be a positive sound speed in m/s, got {c0}")));
+                }
+                if !(s >= 0.0 && s < 10.0) {
+                    return Err(("s", format!("must be in [0, 10), got {s}")));
+                }
+                if !(gamma0 >= 0.0 && gamma0 < 10.0) {
+                    return Err(("gamma0", format!("must be in [0, 10), got {gamma0}")));
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CU: Eos = Eos::MieGruneisen {
+        c0: 3940.0,
+        s: 1.49,
+        gamma0: 2.0,
+    };
+
+    #[test]
+    fn compression_branch_equals_hugoniot_form() {
+        let rho0 = 8930.0;
+        for mu in [0.01, 0.04, 0.1] {
+            let eta = mu / (1.0 + mu);
+            let p_h = rho0 * 3940.0f64.powi(2) * eta / (1.0 - 1.49 * eta).powi(2);
+            let e_h = 0.5 * p_h * eta / rho0;
+            let p = CU.pressure(rho0, mu, e_h);
+            assert!((p - p_h).abs() < 1e-9 * p_h, "mu={mu}: {p} vs {p_h}");
+        }
+    }
+
+    #[test]
+    fn energy_term_raises_pressure() {
+        let p0 = CU.pressure(8930.0, 0.02, 0.0);
+        let p1 = CU.pressure(8930.0, 0.02, 1.0e4);
+        assert!((p1 - p0 - 2.0 * 8930.0 * 1.0e4).abs() < 1e-6);
+        assert_eq!(CU.pressure(8930.0, -0.01, 0.0), -8930.0 * 3940.0f64.powi(2) * 0.01);
+    }
+
+    #[test]
+    fn ambient_sound_speed_is_c0() {
+        let c2 = CU.bulk_sound_speed_sq(8930.0, 0.0, 0.0);
+        assert!((c2.sqrt() - 3940.0).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,76 @@
+//! All numerical knobs in one place, each with its default.
+
+use crate::kernel::Kernel;
+use serde::{Deserialize, Serialize};
+
+/// Numerical parameters of a simulation. `Default` gives the values the validation cases use.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Courant number `C` of the time step `dt = C min_i h / (Q_i + sqrt(Q_i^2 + c_i^2))`,
+    /// `Q_i = C_Q l |tr d_i| + C_L c_i` (the viscous signal speed); default 0.3.
+    pub cfl: f64,
+    /// `h / dx`; default 1.2 (56 neighbours on a 3D cubic lattice, 4 in 1D).
+    pub smoothing_ratio: f64,
+    /// Kernel; default cubic spline.
+    pub kernel: Kernel,
+    /// Quadratic bulk-viscosity coefficient `C_Q`; default 1.5 (LS-DYNA, physics.md 1.7).
+    pub viscosity_quadratic: f64,
+    /// Linear bulk-viscosity coefficient `C_L`; default 0.3. LS-DYNA uses 0.06 on a staggered
+    /// grid, whose shock front is two to three cells wide; a TLSPH front is spread over the
+    /// kernel (about 2h), so the rates in it are smaller and 0.06 leaves a post-shock ringing of
+    /// 0.5 % in J (wavelength about 8 dx) that cycles copper through reverse yield and relaxes
+    /// its deviator from 2Y/3 to about Y/10. With 0.3 the front is monotone and the shocked
+    /// state is the elastic-plastic Hugoniot state (5.698 GPa for the canonical case).
+    pub viscosity_linear: f64,
+    /// Hourglass coefficient `alpha` of the viscous pair control (see `hourglass`); default
+    /// 1.0. Zero switches the control off.
+    pub hourglass: f64,
+    /// Most Newton/secant sweeps of the contact/opening return map per step; default 30.
+    pub opening_iterations: usize,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            cfl: 0.3,
+            smoothing_ratio: 1.2,
+            kernel: Kernel::CubicSpline,
+            viscosity_quadratic: 1.5,
+            viscosity_linear: 0.3,
+            hourglass: 1.0,
+            opening_iterations: 30,
+        }
+    }
+}
+
+impl Numerics {
+    /// Checks the values; returns the key and reason of the first bad one.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if !(self.cfl > 0.0 && self.cfl <= 1.0) {
+            return Err(("cfl", format!("must be in (0, 1], got {}", self.cfl)));
+        }
+        if !(self.smoothing_ratio >= 0.6 && self.smoothing_ratio <= 3.0) {
+            return Err((
+                "smoothing_ratio",
+                format!("must be in [0.6, 3], got {}", self.smoothing_ratio),
+            ));
+        }
+        for (k, v) in [
+            ("viscosity_quadratic", self.viscosity_quadratic),
+            ("viscosity_linear", self.viscosity_linear),
+            ("hourglass", self.hourglass),
+        ] {
+            if !(v >= 0.0 && v.is_finite() && v < 100.0) {
+                return Err((k, format!("must be in [0, 100), got {v}")));
+            }
+        }
+        if self.opening_iterations == 0 || self.opening_iterations > 1000 {
+            return Err((
+                "opening_iterations",
+                format!("must be in [1, 1000], got {}", self.opening_iterations),
+            ));
+        }
+        Ok(())
+    }
+}

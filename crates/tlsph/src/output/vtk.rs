@@ -1,0 +1,610 @@
+//! ParaView output for particle snapshots.
+//!
+//! Each snapshot is a VTK XML `UnstructuredGrid` file (`.vtu`) with one
+//! `VTK_VERTEX` cell per particle. All arrays (points, cells and point data)
+//! are stored as appended raw binary in a single
+//! `<AppendedData encoding="raw">` block: little-endian, `header_type="UInt64"`
+//! (each array is preceded by its byte count as a `u64`), `Float64` points and
+//! fields, `Int64` connectivity and offsets, `UInt8` cell types.
+//!
+//! A [`PvdSeries`] collects snapshots into a ParaView `.pvd` collection that
+//! is rewritten atomically after every snapshot, so it can be opened at any
+//! moment of a run, including after a crash.
+//!
+//! Every file is written to `<name>.tmp` and renamed into place, so readers
+//! never see a partially written file.
+
+use std::fs::{self, File};
+use std::io::{self, BufWriter, Write};
+use std::path::{Component, Path, PathBuf};
+
+/// VTK cell type of a single-point cell.
+const VTK_VERTEX: u8 = 1;
+
+/// One per-point array of a snapshot, written as a `Float64` `DataArray`.
+#[derive(Debug, Clone, Copy)]
+pub struct PointField<'a> {
+    /// Array name as shown in ParaView (e.g. `velocity`).
+    pub name: &'a str,
+    /// Values per point: 1 for a scalar, 3 for a vector, 9 for a tensor
+    /// (row-major). Any non-zero count is accepted.
+    pub components: usize,
+    /// Point-major values, `n_points * components` long.
+    pub data: &'a [f64],
+}
+
+/// Contents of one block of the appended data.
+enum Payload<'a> {
+    /// `Float64` values.
+    F64(&'a [f64]),
+    /// `Int64` values `start, start + 1, ..., start + count - 1`.
+    Range { start: i64, count: usize },
+    /// `count` copies of one `UInt8` value.
+    Fill { value: u8, count: usize },
+}
+
+impl Payload<'_> {
+    fn byte_len(&self) -> usize {
+        match self {
+            Payload::F64(d) => d.len() * 8,
+            Payload::Range { count, .. } => count * 8,
+            Payload::Fill { count, .. } => *count,
+        }
+    }
+
+    /// Writes the UInt64 byte count followed by the little-endian values.
+    fn write_to<W: Write>(&self, w: &mut W) -> io::Result<()> {
+        w.write_all(&(self.byte_len() as u64).to_le_bytes())?;
+        match *self {
+            Payload::F64(d) => d.iter().try_for_each(|v| w.write_all(&v.to_le_bytes())),
+            Payload::Range { start, count } => {
+                (start..start + count as i64).try_for_each(|v| w.write_all(&v.to_le_bytes()))
+            }
+            Payload::Fill { value, count } => {
+                let chunk = [value; 4096];
+                (0..count)
+                    .step_by(chunk.len())
+                    .try_for_each(|done| w.write_all(&chunk[..(count - done).min(chunk.len())]))
+            }
+        }
+    }
+}
+
+/// One `DataArray`: its opening attributes (without offset) and contents.
+struct Array<'a> {
+    attrs: String,
+    payload: Payload<'a>,
+}
+
+impl<'a> Array<'a> {
+    fn new(ty: &str, name: &str, components: Option<usize>, payload: Payload<'a>) -> Self {
+        let comps = components.map_or(String::new(), |c| format!(" NumberOfComponents=\"{c}\""));
+        let name = xml_escape(name);
+        let attrs = format!("type=\"{ty}\" Name=\"{name}\"{comps} format=\"appended\"");
+        Self { attrs, payload }
+    }
+}
+
+fn invalid(msg: String) -> io::Error {
+    io::Error::new(io::ErrorKind::InvalidInput, msg)
+}
+
+/// Escapes a string for use inside a double-quoted XML attribute.
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Writes a file through `<path>.tmp` and renames it to `path`; the temporary
+/// file is removed if anything fails.
+fn write_atomically(
+    path: &Path,
+    body: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>,
+) -> io::Result<()> {
+    let Some(name) = path.file_name() else {
+        return Err(invalid(format!("'{}' has no file name", path.display())));
+    };
+    let mut tmp_name = name.to_os_string();
+    tmp_name.push(".tmp");
+    let tmp = path.with_file_name(tmp_name);
+    let result = File::create(&tmp).and_then(|file| {
+        let mut w = BufWriter::with_capacity(1 << 20, file);
+        body(&mut w)?;
+        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        fs::rename(&tmp, path)
+    });
+    if result.is_err() {
+        // Best-effort cleanup; the original error is what matters.
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Checks field shapes against the point count; the error names the field.
+fn validate(n_points: usize, fields: &[PointField]) -> io::Result<()> {
+    for (i, f) in fields.iter().enumerate() {
+        let name = f.name;
+        if name.is_empty() {
+            return Err(invalid(format!("VTU point field #{i} has an empty name")));
+        }
+        if f.components == 0 {
+            return Err(invalid(format!(
+                "VTU point field '{name}' has 0 components"
+            )));
+        }
+        if fields[..i].iter().any(|g| g.name == name) {
+            return Err(invalid(format!("VTU point field '{name}' appears twice")));
+        }
+        if n_points.checked_mul(f.components) != Some(f.data.len()) {
+            return Err(invalid(format!(
+                "VTU point field '{name}' has {} values, expected {n_points} points x {} components",
+                f.data.len(),
+                f.components
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Writes one particle snapshot as a VTK XML `UnstructuredGrid` (`.vtu`).
+///
+/// Every point becomes a `VTK_VERTEX` cell (type 1). Points and fields are
+/// stored as `Float64`, connectivity and offsets as `Int64`, cell types as
+/// `UInt8`, all in one appended raw binary block (`header_type="UInt64"`,
+/// little-endian). The file is written to `<path>.tmp` and renamed to `path`,
+/// so `path` is either absent, the previous version or complete.
+///
+/// # Errors
+///
+/// Returns [`io::ErrorKind::InvalidInput`] naming the field if a field's
+/// length is not `points.len() * components`, its component count is 0, its
+/// name is empty or repeated; otherwise any I/O error from writing.
+pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: &[PointField]) -> io::Result<()> {
+    let n = points.len();
+    validate(n, fields)?;
+
+    // Arrays in document order: point data, points, cells.
+    let mut arrays: Vec<Array> = fields
+        .iter()
+        .map(|f| Array::new("Float64", f.name, Some(f.components), Payload::F64(f.data)))
+        .collect();
+    let cells = [
+        Array::new(
+            "Float64",
+            "Points",
+            Some(3),
+            Payload::F64(points.as_flattened()),
+        ),
+        Array::new(
+            "Int64",
+            "connectivity",
+            None,
+            Payload::Range { start: 0, count: n },
+        ),
+        Array::new(
+            "Int64",
+            "offsets",
+            None,
+            Payload::Range { start: 1, count: n },
+        ),
+        Array::new(
+            "UInt8",
+            "types",
+            None,
+            Payload::Fill {
+                value: VTK_VERTEX,
+                count: n,
+            },
+        ),
+    ];
+    arrays.extend(cells);
+
+    // The binary blocks are stored in the reverse of the tags' document
+    // order. meshio converts raw offsets to base64 offsets one block at a
+    // time, looking each raw offset up as the first tag (in document order)
+    // carrying it; in forward order an already converted tag can carry the
+    // raw offset of a later block and steal its data. Reversed, every
+    // converted tag comes after the one being looked up.
+    let mut tags = vec![String::new(); arrays.len()];
+    let mut offset = 0usize;
+    for (tag, array) in tags.iter_mut().zip(&arrays).rev() {
+        *tag = format!("        <DataArray {} offset=\"{offset}\"/>\n", array.attrs);
+        offset += 8 + array.payload.byte_len();
+    }
+    let nf = fields.len();
+    let xml = format!(
+        "<?xml version=\"1.0\"?>
+<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">
+  <UnstructuredGrid>
+    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">
+      <PointData>\n{}      </PointData>
+      <Points>\n{}      </Points>
+      <Cells>\n{}      </Cells>
+    </Piece>
+  </UnstructuredGrid>
+  <AppendedData encoding=\"raw\">
+   _",
+        tags[..nf].concat(),
+        tags[nf],
+        tags[nf + 1..].concat()
+    );
+
+    write_atomically(path, |w| {
+        w.write_all(xml.as_bytes())?;
+        for array in arrays.iter().rev() {
+            array.payload.write_to(w)?;
+        }
+        // The newline before the closing tag is required by meshio, which
+        // drops everything after the last newline of the appended block.
+        w.write_all(b"\n  </AppendedData>\n</VTKFile>\n")
+    })
+}
+
+/// A time series of `.vtu` snapshots indexed by a ParaView `.pvd` collection.
+///
+/// Snapshots go to `<dir>/<snapshot_subdir>/<stem>_NNNNNN.vtu` (6-digit
+/// running index from 0, `<stem>` being the `.pvd` name without extension).
+/// The `.pvd` is rewritten atomically (temporary file + rename) after each
+/// snapshot is complete, so it is a valid collection that references only
+/// complete files at every moment, even if the run crashes.
+#[derive(Debug, Clone)]
+pub struct PvdSeries {
+    dir: PathBuf,
+    pvd_path: PathBuf,
+    /// `<snapshot_subdir>/<stem>_` with `/` separators.
+    file_prefix: String,
+    /// `(time, file relative to dir)` per snapshot.
+    entries: Vec<(f64, String)>,
+}
+
+impl PvdSeries {
+    /// Starts a new series in `dir`, creating `dir/snapshot_subdir` and
+    /// writing an empty collection `dir/pvd_name` (`.pvd` is appended to
+    /// `pvd_name` if missing). An existing collection of that name is replaced.
+    ///
+    /// # Errors
+    ///
+    /// [`io::ErrorKind::InvalidInput`] if `pvd_name` is not a plain file name
+    /// or `snapshot_subdir` is not a relative path without `..`; otherwise
+    /// any I/O error from creating the directories or the `.pvd`.
+    pub fn new(dir: &Path, pvd_name: &str, snapshot_subdir: &str) -> io::Result<Self> {
+        let mut parts = Path::new(pvd_name).components();
+        let stem = pvd_name.strip_suffix(".pvd").unwrap_or(pvd_name);
+        if !matches!(
+            (parts.next(), parts.next()),
+            (Some(Component::Normal(_)), None)
+        ) || stem.is_empty()
+        {
+            return Err(invalid(format!(
+                "PVD name '{pvd_name}' must be a plain file name"
+            )));
+        }
+        let mut file_prefix = String::new();
+        for part in Path::new(snapshot_subdir).components() {
+            match part {
+                Component::Normal(s) => {
+                    file_prefix.push_str(&s.to_string_lossy());
+                    file_prefix.push('/');
+                }
+                Component::CurDir => {}
+                _ => {
+                    return Err(invalid(format!(
+                        "snapshot subdirectory '{snapshot_subdir}' must be relative, without '..'"
+                    )))
+                }
+            }
+        }
+        fs::create_dir_all(dir.join(snapshot_subdir))?;
+        file_prefix.push_str(stem);
+        let series = Self {
+            dir: dir.to_path_buf(),
+            pvd_path: dir.join(format!("{stem}.pvd")),
+            file_prefix,
+            entries: Vec::new(),
+        };
+        series.write_pvd()?;
+        Ok(series)
+    }
+
+    /// Path of the `.pvd` collection.
+    pub fn pvd_path(&self) -> &Path {
+        &self.pvd_path
+    }
+
+    /// Number of snapshots written so far.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether no snapshot has been written yet.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// Writes the next snapshot (see [`write_vtu`]) at simulation `time`,
+    /// then atomically rewrites the `.pvd` to include it. Returns the path of
+    /// the new `.vtu`. Times should increase from one call to the next.
+    ///
+    /// # Errors
+    ///
+    /// [`io::ErrorKind::InvalidInput`] if `time` is not finite or a field is
+    /// malformed (see [`write_vtu`]); otherwise any I/O error. On error the
+    /// `.pvd` still describes the previous, complete snapshots.
+    pub fn add(
+        &mut self,
+        time: f64,
+        points: &[[f64; 3]],
+        fields: &[PointField],
+    ) -> io::Result<PathBuf> {
+        if !time.is_finite() {
+            return Err(invalid(format!("snapshot time {time} is not finite")));
+        }
+        let file = format!("{}_{:06}.vtu", self.file_prefix, self.entries.len());
+        let path = self.dir.join(&file);
+        write_vtu(&path, points, fields)?;
+        self.entries.push((time, file));
+        if let Err(e) = self.write_pvd() {
+            self.entries.pop();
+            return Err(e);
+        }
+        Ok(path)
+    }
+
+    fn write_pvd(&self) -> io::Result<()> {
+        let sets: String = self
+            .entries
+            .iter()
+            .map(|(time, file)| {
+                let file = xml_escape(file);
+                format!(
+                    "    <DataSet timestep=\"{time:e}\" group=\"\" part=\"0\" file=\"{file}\"/>\n"
+                )
+            })
+            .collect();
+        let xml = format!(
+            "<?xml version=\"1.0\"?>
+<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">
+  <Collection>\n{sets}  </Collection>
+</VTKFile>\n"
+        );
+        write_atomically(&self.pvd_path, |w| w.write_all(xml.as_bytes()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh, empty directory unique to this process and test.
+    fn scratch_dir(test: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("tlsph-vtk-{}-{test}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn fld<'a>(name: &'a str, components: usize, data: &'a [f64]) -> PointField<'a> {
+        PointField {
+            name,
+            components,
+            data,
+        }
+    }
+
+    fn attr<'t>(tag: &'t str, key: &str) -> Option<&'t str> {
+        let start = tag.find(&format!(" {key}=\""))? + key.len() + 3;
+        Some(&tag[start..start + tag[start..].find('"')?])
+    }
+
+    /// One appended array: name, type, components, payload.
+    type Array = (String, String, usize, Vec<u8>);
+
+    /// Splits a `.vtu` into its XML header (up to the `AppendedData` tag),
+    /// the DataArray offsets in document order and the arrays, checking the
+    /// framing: `_` first, contiguous UInt64-counted blocks, proper closing.
+    fn parse(path: &Path) -> (String, Vec<usize>, Vec<Array>) {
+        let raw = fs::read(path).unwrap();
+        let marker = b"<AppendedData encoding=\"raw\">";
+        let end = marker.len() + raw.windows(marker.len()).position(|w| w == marker).unwrap();
+        let header = String::from_utf8(raw[..end].to_vec()).unwrap();
+        let rest = &raw[end..];
+        let underscore = rest.iter().position(|&b| b == b'_').unwrap();
+        assert!(
+            rest[..underscore].iter().all(u8::is_ascii_whitespace),
+            "'_' must come first"
+        );
+        let data = &rest[underscore + 1..];
+
+        let tags: Vec<&str> = header
+            .match_indices("<DataArray ")
+            .map(|(i, _)| &header[i..i + header[i..].find("/>").unwrap()])
+            .collect();
+        let offsets: Vec<usize> = tags
+            .iter()
+            .map(|t| attr(t, "offset").unwrap().parse().unwrap())
+            .collect();
+        let mut order: Vec<usize> = (0..tags.len()).collect();
+        order.sort_by_key(|&i| offsets[i]);
+        let (mut arrays, mut next) = (Vec::new(), 0);
+        for i in order {
+            let (tag, at) = (tags[i], offsets[i]);
+            assert_eq!(at, next, "arrays must be contiguous");
+            assert_eq!(attr(tag, "format"), Some("appended"));
+            let count = u64::from_le_bytes(data[at..at + 8].try_into().unwrap()) as usize;
+            next = at + 8 + count;
+            let comps = attr(tag, "NumberOfComponents").map_or(1, |c| c.parse().unwrap());
+            let (name, ty) = (attr(tag, "Name").unwrap(), attr(tag, "type").unwrap());
+            arrays.push((name.into(), ty.into(), comps, data[at + 8..next].to_vec()));
+        }
+        assert_eq!(
+            &data[next..],
+            b"\n  </AppendedData>\n</VTKFile>\n",
+            "trailing bytes"
+        );
+        (header, offsets, arrays)
+    }
+
+    fn array<'p>(arrays: &'p [Array], name: &str) -> &'p Array {
+        arrays.iter().find(|a| a.0 == name).unwrap()
+    }
+
+    /// Little-endian 8-byte words of `bytes`, as raw bits.
+    fn words(bytes: &[u8]) -> Vec<u64> {
+        bytes
+            .chunks_exact(8)
+            .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
+            .collect()
+    }
+
+    fn bits(values: &[f64]) -> Vec<u64> {
+        values.iter().map(|v| v.to_bits()).collect()
+    }
+
+    #[test]
+    fn vtu_round_trips_header_framing_and_values() {
+        let dir = scratch_dir("roundtrip");
+        let path = dir.join("snap.vtu");
+        let points = [[0.0, 1.5, -2.0], [1e-300, f64::MAX, -0.0], [3.0, 4.0, 5.0]];
+        let velocity: Vec<f64> = (0..9).map(|i| i as f64 * 0.1).collect();
+        let stress: Vec<f64> = (0..27).map(|i| -(i as f64) * 1e9).collect();
+        let fields = [
+            fld("pressure", 1, &[1.0, f64::NAN, f64::NEG_INFINITY]),
+            fld("velocity", 3, &velocity),
+            fld("stress", 9, &stress),
+            fld("a<b&\"c\"", 1, &[0.0; 3]),
+        ];
+        write_vtu(&path, &points, &fields).unwrap();
+        assert!(!dir.join("snap.vtu.tmp").exists());
+
+        let (header, offsets, arrays) = parse(&path);
+        assert!(header.starts_with("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\""));
+        for needle in [
+            "header_type=\"UInt64\"",
+            "byte_order=\"LittleEndian\"",
+            "<Piece NumberOfPoints=\"3\" NumberOfCells=\"3\">",
+            "Name=\"a&lt;b&amp;&quot;c&quot;\"",
+        ] {
+            assert!(header.contains(needle), "missing {needle}");
+        }
+        // Reverse document order of the blocks (see write_vtu, for meshio).
+        assert!(offsets.windows(2).all(|w| w[0] > w[1]), "{offsets:?}");
+        assert_eq!(arrays.len(), 8);
+
+        let pts = array(&arrays, "Points");
+        assert_eq!((pts.1.as_str(), pts.2), ("Float64", 3));
+        assert_eq!(words(&pts.3), bits(points.as_flattened()));
+        for f in &fields[..3] {
+            let a = array(&arrays, f.name);
+            assert_eq!((a.1.as_str(), a.2), ("Float64", f.components));
+            assert_eq!(words(&a.3), bits(f.data), "field {}", f.name);
+        }
+        let conn = array(&arrays, "connectivity");
+        assert_eq!((conn.1.as_str(), words(&conn.3)), ("Int64", vec![0, 1, 2]));
+        let offs = array(&arrays, "offsets");
+        assert_eq!((offs.1.as_str(), words(&offs.3)), ("Int64", vec![1, 2, 3]));
+        let types = array(&arrays, "types");
+        assert_eq!(
+            (types.1.as_str(), types.3.clone()),
+            ("UInt8", vec![VTK_VERTEX; 3])
+        );
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn empty_point_set_is_well_formed() {
+        let dir = scratch_dir("empty");
+        let path = dir.join("empty.vtu");
+        write_vtu(&path, &[], &[fld("damage", 1, &[])]).unwrap();
+        assert!(parse(&path).2.iter().all(|a| a.3.is_empty()));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn malformed_fields_are_invalid_input_naming_the_field() {
+        let dir = scratch_dir("invalid");
+        let path = dir.join("bad.vtu");
+        let z = [0.0; 5];
+        let cases: [(&[PointField], &str); 4] = [
+            (&[fld("velocity", 3, &z)], "velocity"),
+            (&[fld("density", 0, &[])], "density"),
+            (&[fld("body", 1, &z[..2]), fld("body", 1, &z[..2])], "body"),
+            (&[fld("", 1, &z[..2])], "empty name"),
+        ];
+        for (fields, name) in cases {
+            let err = write_vtu(&path, &[[0.0; 3]; 2], fields).unwrap_err();
+            assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
+            assert!(err.to_string().contains(name), "{err}");
+        }
+        assert_eq!(
+            fs::read_dir(&dir).unwrap().count(),
+            0,
+            "nothing may be written"
+        );
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// `(timestep, file)` of every `DataSet` in a `.pvd`.
+    fn pvd_entries(path: &Path) -> Vec<(f64, String)> {
+        let xml = fs::read_to_string(path).unwrap();
+        assert!(xml.contains("<VTKFile type=\"Collection\""));
+        assert!(xml.ends_with("  </Collection>\n</VTKFile>\n"));
+        let sets = xml.lines().filter(|l| l.contains("<DataSet "));
+        sets.map(|l| {
+            assert!(l.contains(" group=\"\" part=\"0\" "), "{l}");
+            let time = attr(l, "timestep").unwrap().parse().unwrap();
+            (time, attr(l, "file").unwrap().to_string())
+        })
+        .collect()
+    }
+
+    #[test]
+    fn series_is_valid_after_new_and_every_add() {
+        let dir = scratch_dir("series");
+        let mut series = PvdSeries::new(&dir, "particles.pvd", "snapshots").unwrap();
+        assert_eq!(series.pvd_path(), dir.join("particles.pvd"));
+        assert!(series.is_empty() && pvd_entries(series.pvd_path()).is_empty());
+
+        let pts = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
+        for (i, t) in [0.0, 1.234_567_890_123_456_7e-7].into_iter().enumerate() {
+            let rho = [7800.0 + i as f64, 7801.0];
+            let written = series.add(t, &pts, &[fld("density", 1, &rho)]).unwrap();
+            let expected = format!("snapshots/particles_{i:06}.vtu");
+            assert_eq!(written, dir.join(&expected));
+            let entries = pvd_entries(series.pvd_path());
+            assert_eq!(entries.len(), i + 1);
+            assert_eq!(entries[i].0.to_bits(), t.to_bits(), "time must round-trip");
+            assert_eq!(entries[i].1, expected);
+            assert_eq!(words(&array(&parse(&written).2, "density").3), bits(&rho));
+        }
+        let err = series.add(f64::NAN, &pts, &[]).unwrap_err();
+        assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
+        assert!(series.add(1.0, &pts, &[fld("damage", 1, &[0.0])]).is_err());
+        assert_eq!((series.len(), pvd_entries(series.pvd_path()).len()), (2, 2));
+
+        let names: Vec<String> = [dir.clone(), dir.join("snapshots")]
+            .iter()
+            .flat_map(|d| fs::read_dir(d).unwrap())
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(!names.iter().any(|n| n.ends_with(".tmp")), "{names:?}");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn series_rejects_unsafe_names() {
+        let dir = scratch_dir("names");
+        for (pvd, sub) in [
+            ("a/b.pvd", "s"),
+            (".pvd", "s"),
+            ("p.pvd", "../x"),
+            ("p", "/abs"),
+        ] {
+            assert!(PvdSeries::new(&dir, pvd, sub).is_err(), "{pvd} {sub}");
+        }
+        let s = PvdSeries::new(&dir, "run", "").unwrap();
+        assert_eq!(s.pvd_path(), dir.join("run.pvd"));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}

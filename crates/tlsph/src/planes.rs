@@ -1,0 +1,81 @@
+//! Lattice planes normal to x that can open: contact interfaces now, spall planes later.
+//!
+//! Plane `k` lies between lattice layers `k` and `k + 1` and spans the whole cross-section of
+//! the column. It carries an opening `delta_k >= 0` [m]: a jump of the x displacement across the
+//! plane that is *not* strain of the solid. Every bond that crosses the plane shares it, so the
+//! opening lives on the crack geometry, not on bonds. Kinematics see the *solid* position of a
+//! particle, `xi_i = x_i - o_i e_x`, with `o_i` the sum of the openings of all planes before its
+//! layer; a bond's solid separation is then `xi_j - xi_i`, which subtracts exactly the openings
+//! the bond crosses.
+//!
+//! A plane of kind [`PlaneKind::Contact`] is cut from the start: it transmits compression
+//! through the ordinary bonds while closed and opens freely under tension, which is contact
+//! without switching any bond (physics.md 3.7 item 1). [`PlaneKind::Solid`] planes never open.
+
+/// What a lattice plane can do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlaneKind {
+    /// Never opens (inside a body without damage, or a bonded interface).
+    Solid,
+    /// Cut from the start: compression only (an interface of kind `contact`).
+    Contact,
+}
+
+/// The openable lattice planes of a simulation and their state.
+#[derive(Debug, Clone, Default)]
+pub struct Planes {
+    /// Kind of each plane `k` (between layer `k` and `k + 1`).
+    pub kind: Vec<PlaneKind>,
+    /// Opening `delta_k` [m].
+    pub opening: Vec<f64>,
+    /// Opening at the start of the current step [m].
+    pub opening_old: Vec<f64>,
+    /// Normal traction across the plane at the end of the last step, tension positive [Pa].
+    pub traction: Vec<f64>,
+    /// Cross-section area of the plane [m^(D-1)] (1 in 1D).
+    pub area: Vec<f64>,
+    /// Stiffness `-dT/d delta` of each plane [Pa/m], from the elastic tangents of its stencil.
+    pub stiffness: Vec<f64>,
+    /// Planes that can open (kind other than Solid), in increasing order.
+    pub active: Vec<usize>,
+}
+
+impl Planes {
+    /// Planes of the given kinds with zero opening.
+    pub fn new(kind: Vec<PlaneKind>, area: Vec<f64>) -> Self {
+        let n = kind.len();
+        let active = (0..n).filter(|&k| kind[k] != PlaneKind::Solid).collect();
+        Planes {
+            kind,
+            opening: vec![0.0; n],
+            opening_old: vec![0.0; n],
+            traction: vec![0.0; n],
+            area,
+            stiffness: vec![0.0; n],
+            active,
+        }
+    }
+
+    /// Offset `o` of every layer: the sum of the openings of the planes before it
+    /// (`len = planes + 1`).
+    pub fn layer_offsets(&self, out: &mut Vec<f64>) {
+        out.clear();
+        out.push(0.0);
+        let mut sum = 0.0;
+        for &d in &self.opening {
+            sum += d;
+            out.push(sum);
+        }
+    }
+
+    /// Whether the plane is cut (carries no tension).
+    pub fn is_cut(&self, k: usize) -> bool {
+        self.kind[k] == PlaneKind::Contact
+    }
+
+    /// Whether any plane between layers `a` and `b` (in either order) is cut.
+    pub fn crosses_cut(&self, a: u32, b: u32) -> bool {
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        (lo..hi).any(|k| self.is_cut(k as usize))
+    }
+}

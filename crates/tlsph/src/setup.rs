@@ -1,0 +1,318 @@
+//! Building a [`Simulation`] from bodies on the reference lattice: particles, bonds, planes.
+//!
+//! The builder is dimension-generic; the case loader (`case`) is the one place that picks `D`.
+
+use crate::bonds;
+use crate::dim::{Tensor, Tensor3, Vector};
+use crate::error::{Error, Result};
+use crate::kinematics::compute_correction;
+use crate::material::{Material, PointState, PointUpdate};
+use crate::numerics::Numerics;
+use crate::particles::{fill_box, Lattice, Particles};
+use crate::planes::{PlaneKind, Planes};
+use crate::simulation::{Body, Scratch, Simulation};
+
+/// A body to fill with particles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySetup<const D: usize> {
+    /// Name (unique).
+    pub name: String,
+    /// Index into [`Setup::materials`].
+    pub material: usize,
+    /// Lower corner of the box [m].
+    pub lo: Vector<D>,
+    /// Upper corner of the box [m].
+    pub hi: Vector<D>,
+    /// Initial velocity [m/s].
+    pub velocity: Vector<D>,
+}
+
+/// How two touching bodies interact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InterfaceKind {
+    /// Compression only, free to separate (the default for touching bodies).
+    Contact,
+    /// Bonds across the interface, like one body (a glued gauge package).
+    Bonded,
+}
+
+/// An interface between two bodies (indices into [`Setup::bodies`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct InterfaceSetup {
+    /// The two bodies.
+    pub bodies: [usize; 2],
+    /// Contact or bonded.
+    pub kind: InterfaceKind,
+}
+
+/// Everything needed to build a simulation.
+#[derive(Debug, Clone)]
+pub struct Setup<const D: usize> {
+    /// Particle spacing `dx` [m].
+    pub spacing: f64,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// Material names (for messages and outputs).
+    pub material_names: Vec<String>,
+    /// Bodies.
+    pub bodies: Vec<BodySetup<D>>,
+    /// Interfaces that differ from the default (contact).
+    pub interfaces: Vec<InterfaceSetup>,
+    /// Numerical parameters.
+    pub numerics: Numerics,
+}
+
+/// How two boxes touch: along which axis and whether the lateral faces coincide exactly.
+fn touching<const D: usize>(a: &BodySetup<D>, b: &BodySetup<D>, tol: f64) -> Option<(usize, bool)> {
+    for axis in 0..D {
+        let meet = (a.hi[axis] - b.lo[axis]).abs() < tol || (b.hi[axis] - a.lo[axis]).abs() < tol;
+        if !meet {
+            continue;
+        }
+        let mut overlap = true;
+        let mut same = true;
+        for o in (0..D).filter(|&o| o != axis) {
+            let lo = a.lo[o].max(b.lo[o]);
+            let hi = a.hi[o].min(b.hi[o]);
+            overlap &= hi - lo > tol;
+            same &= (a.lo[o] - b.lo[o]).abs() < tol && (a.hi[o] - b.hi[o]).abs() < tol;
+        }
+        if overlap {
+            return Some((axis, same));
+        }
+    }
+    None
+}
+
+fn overlaps<const D: usize>(a: &BodySetup<D>, b: &BodySetup<D>, tol: f64) -> bool {
+    (0..D).all(|k| a.lo[k].max(b.lo[k]) < a.hi[k].min(b.hi[k]) - tol)
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Builds a simulation: fills the bodies, sorts the particles by layer, finds the bonds,
+    /// computes the correction matrices and sets up the contact planes.
+    pub fn new(setup: Setup<D>) -> Result<Self> {
+        let dx = setup.spacing;
+        if !(dx > 0.0 && dx.is_finite()) {
+            return Err(Error::invalid(
+                "discretisation.spacing",
+                format!("must be a positive length in m, got {dx}"),
+            ));
+        }
+        if setup.bodies.is_empty() {
+            return Err(Error::invalid("body", "at least one body is needed"));
+        }
+        let tol = 1e-6 * dx;
+        let mut origin = setup.bodies[0].lo;
+        for b in &setup.bodies {
+            origin = origin.inf(&b.lo);
+        }
+        let mut lattice = Lattice {
+            spacing: dx,
+            origin,
+            layers: 0,
+        };
+        // Fill every body; particles stay grouped by body, x slowest.
+        let mut x0 = Vec::new();
+        let mut body_of = Vec::new();
+        let mut velocity = Vec::new();
+        for (bi, b) in setup.bodies.iter().enumerate() {
+            let mut counts = [0usize; D];
+            for a in 0..D {
+                counts[a] = lattice.cells(a, b.lo[a], b.hi[a]).ok_or_else(|| {
+                    Error::invalid(
+                        format!("body.{}.box", b.name),
+                        format!(
+                            "extent [{:e}, {:e}] along axis {a} is not a whole number of \
+                             spacings dx = {dx:e} on the common lattice (boxes must start and \
+                             end on lattice planes, at least one spacing thick)",
+                            b.lo[a], b.hi[a]
+                        ),
+                    )
+                })?;
+            }
+            let pts = fill_box(&b.lo, counts, dx);
+            body_of.extend(std::iter::repeat_n(bi as u16, pts.len()));
+            velocity.extend(std::iter::repeat_n(b.velocity, pts.len()));
+            x0.extend(pts);
+        }
+        for a in 0..setup.bodies.len() {
+            for b in a + 1..setup.bodies.len() {
+                if overlaps(&setup.bodies[a], &setup.bodies[b], tol) {
+                    return Err(Error::invalid(
+                        format!("body.{}.box", setup.bodies[b].name),
+                        format!("overlaps body `{}`", setup.bodies[a].name),
+                    ));
+                }
+            }
+        }
+        let layer_of = |x: &Vector<D>| ((x[0] - origin[0]) / dx - 0.5).round().max(0.0) as u32;
+        // Sort by layer (stable: within a layer by body, then the lateral coordinates).
+        let mut order: Vec<usize> = (0..x0.len()).collect();
+        order.sort_by_key(|&i| layer_of(&x0[i]));
+        let x0: Vec<Vector<D>> = order.iter().map(|&i| x0[i]).collect();
+        let body_of: Vec<u16> = order.iter().map(|&i| body_of[i]).collect();
+        let velocity: Vec<Vector<D>> = order.iter().map(|&i| velocity[i]).collect();
+        let layer: Vec<u32> = x0.iter().map(layer_of).collect();
+        let layers = layer.iter().max().map_or(0, |&l| l as usize + 1);
+        lattice.layers = layers;
+        let mut layer_start = vec![0usize; layers + 1];
+        for &l in &layer {
+            layer_start[l as usize + 1] += 1;
+        }
+        for k in 0..layers {
+            layer_start[k + 1] += layer_start[k];
+        }
+
+        // Which bodies touch, and the planes of their interfaces.
+        let nb = setup.bodies.len();
+        let mut connected = vec![false; nb * nb];
+        let mut plane_kind = vec![PlaneKind::Solid; layers.saturating_sub(1)];
+        for a in 0..nb {
+            connected[a * nb + a] = true;
+            for b in a + 1..nb {
+                let (ba, bb) = (&setup.bodies[a], &setup.bodies[b]);
+                let Some((axis, same)) = touching(ba, bb, tol) else {
+                    continue;
+                };
+                connected[a * nb + b] = true;
+                connected[b * nb + a] = true;
+                let kind = setup
+                    .interfaces
+                    .iter()
+                    .find(|f| f.bodies == [a, b] || f.bodies == [b, a])
+                    .map_or(InterfaceKind::Contact, |f| f.kind);
+                if kind == InterfaceKind::Bonded {
+                    continue;
+                }
+                let key = format!("interface.{}.{}", ba.name, bb.name);
+                if axis != 0 {
+                    return Err(Error::invalid(
+                        key,
+                        "a contact interface must be normal to x (bodies touching along y or z \
+                         can only be `bonded`)",
+                    ));
+                }
+                if !same {
+                    return Err(Error::invalid(
+                        key,
+                        "a contact interface needs both bodies to have the same cross-section \
+                         (contact acts on whole lattice planes)",
+                    ));
+                }
+                let plane_x = if (ba.hi[0] - bb.lo[0]).abs() < tol {
+                    ba.hi[0]
+                } else {
+                    bb.hi[0]
+                };
+                let k = ((plane_x - origin[0]) / dx).round() as usize - 1;
+                plane_kind[k] = PlaneKind::Contact;
+            }
+        }
+
+        let n = x0.len();
+        let numerics = setup.numerics;
+        let h = numerics.smoothing_ratio * dx;
+        let cell_volume = dx.powi(D as i32);
+        let volume0 = vec![cell_volume; n];
+        let material_of: Vec<u16> = body_of
+            .iter()
+            .map(|&b| setup.bodies[b as usize].material as u16)
+            .collect();
+        let mass: Vec<f64> = material_of
+            .iter()
+            .map(|&m| setup.materials[m as usize].density * cell_volume)
+            .collect();
+        let (bonds, pairs) = bonds::build(&x0, &volume0, numerics.kernel, h, |i, j| {
+            connected[body_of[i] as usize * nb + body_of[j] as usize]
+        });
+        let correction = compute_correction(&x0, &volume0, &bonds, numerics.kernel, h);
+        let mut layer_reach = 0usize;
+        for i in 0..n {
+            for k in bonds.row(i) {
+                let j = bonds.neighbour[k] as usize;
+                layer_reach = layer_reach.max(layer[i].abs_diff(layer[j]) as usize);
+            }
+        }
+        let lateral_area = dx.powi(D as i32 - 1);
+        let area: Vec<f64> = (0..plane_kind.len())
+            .map(|k| (layer_start[k + 1] - layer_start[k]) as f64 * lateral_area)
+            .collect();
+        let planes = Planes::new(plane_kind, area);
+
+        let mut particles = Particles::<D>::default();
+        let r = &mut particles.reference;
+        r.x0 = x0.clone();
+        r.volume0 = volume0;
+        r.mass = mass;
+        r.body = body_of;
+        r.material = material_of.clone();
+        r.layer = layer;
+        r.correction = correction;
+        particles.motion.x = x0;
+        particles.motion.v = velocity;
+        particles.motion.acc = vec![Vector::<D>::zeros(); n];
+        particles.deformation.f = vec![Tensor::<D>::identity(); n];
+        particles.deformation.f_dot = vec![Tensor::<D>::zeros(); n];
+        particles.deformation.pk = vec![Tensor::<D>::zeros(); n];
+        let mat = |i: usize| &setup.materials[material_of[i] as usize];
+        let t = &mut particles.thermo;
+        t.state = vec![PointState::default(); n];
+        t.stress = vec![Tensor3::zeros(); n];
+        t.viscous_pressure = vec![0.0; n];
+        t.sound_speed = (0..n).map(|i| mat(i).longitudinal_speed0()).collect();
+        t.tangent = (0..n)
+            .map(|i| mat(i).density * mat(i).longitudinal_speed0().powi(2))
+            .collect();
+        let impedance = (0..n).map(|i| mat(i).impedance0()).collect();
+        let trial = (0..n)
+            .map(|i| PointUpdate {
+                state: PointState::default(),
+                stress: Tensor3::zeros(),
+                viscous_pressure: 0.0,
+                sound_speed: t.sound_speed[i],
+                tangent: t.tangent[i],
+            })
+            .collect();
+        let scratch = Scratch {
+            offsets: Vec::new(),
+            f_new: vec![Tensor::<D>::identity(); n],
+            trial,
+            pk_new: vec![Tensor::<D>::zeros(); n],
+            volumetric_rate: vec![0.0; n],
+            xi_dot: Vec::new(),
+            heating: Vec::new(),
+        };
+        let bodies = setup
+            .bodies
+            .iter()
+            .map(|b| Body {
+                name: b.name.clone(),
+                material: b.material,
+                lo: b.lo.iter().copied().collect(),
+                hi: b.hi.iter().copied().collect(),
+            })
+            .collect();
+        let mut sim = Simulation {
+            particles,
+            bonds,
+            pairs,
+            planes,
+            lattice,
+            layer_start,
+            materials: setup.materials,
+            material_names: setup.material_names,
+            bodies,
+            numerics,
+            h,
+            layer_reach,
+            impedance,
+            time: 0.0,
+            steps: 0,
+            last_dt: 0.0,
+            scratch,
+        };
+        sim.initial_forces();
+        Ok(sim)
+    }
+}

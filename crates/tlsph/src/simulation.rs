@@ -1,0 +1,355 @@
+//! `Simulation<D>` owns the state and advances it; `step()` reads like the algorithm.
+//!
+//! Stage order of one step (velocity Verlet, physics.md 1.9):
+//! 1. `dt` from the CFL condition;
+//! 2. half kick `v += dt/2 a`, drift `x += dt v`;
+//! 3. `compute_stress`: new `F` of every particle from solid positions, constitutive update;
+//! 4. `resolve_openings`: the return map of the openable lattice planes (contact: no tension
+//!    across a cut plane, closure first under compression), which re-updates the particles
+//!    around a plane whose opening changed;
+//! 5. commit the new state, energy of the opening work to heat;
+//! 6. `compute_forces`: pair stress forces and hourglass control; hourglass power to heat;
+//! 7. half kick; stability check (non-finite state or `J <= 0` stops the run with the particle,
+//!    its body and the step).
+
+use crate::bonds::{Bonds, Pairs};
+use crate::dim::{det, Tensor, Tensor3, Vector};
+use crate::error::{Error, Result};
+use crate::forces::{compute_forces, ForceInputs};
+use crate::integrate::{drift, kick, stable_dt};
+use crate::material::{BulkViscosity, Material, PointUpdate};
+use crate::numerics::Numerics;
+use crate::particles::{Lattice, Particles};
+use crate::planes::Planes;
+use crate::stress::{update_particle, StressInputs};
+use rayon::prelude::*;
+
+/// A body of the simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// Name from the case file.
+    pub name: String,
+    /// Index into [`Simulation::materials`].
+    pub material: usize,
+    /// Reference box, lower corner [m].
+    pub lo: Vec<f64>,
+    /// Reference box, upper corner [m].
+    pub hi: Vec<f64>,
+}
+
+/// Per-step work arrays, kept to avoid allocation in the loop.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch<const D: usize> {
+    pub offsets: Vec<f64>,
+    pub f_new: Vec<Tensor<D>>,
+    pub trial: Vec<PointUpdate>,
+    pub pk_new: Vec<Tensor<D>>,
+    pub volumetric_rate: Vec<f64>,
+    pub xi_dot: Vec<Vector<D>>,
+    pub heating: Vec<f64>,
+}
+
+/// A TLSPH simulation in `D` dimensions.
+#[derive(Debug, Clone)]
+pub struct Simulation<const D: usize> {
+    /// Particle state.
+    pub particles: Particles<D>,
+    /// Directed reference bonds.
+    pub bonds: Bonds,
+    /// Undirected pairs with their state.
+    pub pairs: Pairs,
+    /// Openable lattice planes normal to x.
+    pub planes: Planes,
+    /// The reference lattice.
+    pub lattice: Lattice<D>,
+    /// Particles of layer `k` are `layer_start[k]..layer_start[k + 1]`.
+    pub layer_start: Vec<usize>,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// Material names.
+    pub material_names: Vec<String>,
+    /// Bodies.
+    pub bodies: Vec<Body>,
+    /// Numerical parameters.
+    pub numerics: Numerics,
+    /// Smoothing length `h` [m].
+    pub h: f64,
+    /// Longest bond span in layers.
+    pub layer_reach: usize,
+    /// Hourglass impedance of each particle [kg/(m^2 s)].
+    pub impedance: Vec<f64>,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Last time step [s].
+    pub last_dt: f64,
+    pub(crate) scratch: Scratch<D>,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.particles.len()
+    }
+
+    /// Whether the simulation has no particles.
+    pub fn is_empty(&self) -> bool {
+        self.particles.is_empty()
+    }
+
+    /// Bulk-viscosity parameters.
+    pub fn viscosity(&self) -> BulkViscosity {
+        BulkViscosity {
+            quadratic: self.numerics.viscosity_quadratic,
+            linear: self.numerics.viscosity_linear,
+            length: self.lattice.spacing,
+        }
+    }
+
+    /// Kinetic energy [J, per unit area in 1D, per unit length in 2D].
+    pub fn kinetic_energy(&self) -> f64 {
+        let r = &self.particles.reference;
+        let m = &self.particles.motion;
+        (0..self.len())
+            .map(|i| 0.5 * r.mass[i] * m.v[i].norm_squared())
+            .sum()
+    }
+
+    /// Internal energy (elastic, plastic and viscous heat, opening work) [J].
+    pub fn internal_energy(&self) -> f64 {
+        let r = &self.particles.reference;
+        let t = &self.particles.thermo;
+        (0..self.len()).map(|i| r.mass[i] * t.state[i].energy).sum()
+    }
+
+    /// Total linear momentum.
+    pub fn momentum(&self) -> Vector<D> {
+        let r = &self.particles.reference;
+        let m = &self.particles.motion;
+        (0..self.len()).fold(Vector::<D>::zeros(), |acc, i| acc + m.v[i] * r.mass[i])
+    }
+
+    /// Stable time step of the current state [s].
+    pub fn stable_dt(&self) -> f64 {
+        stable_dt(
+            self.numerics.cfl,
+            self.h,
+            self.lattice.spacing,
+            self.numerics.viscosity_quadratic,
+            self.numerics.viscosity_linear,
+            &self.particles.thermo.sound_speed,
+            &self.scratch.volumetric_rate,
+        )
+    }
+
+    /// Advances the simulation by one stable time step.
+    pub fn step(&mut self) -> Result<()> {
+        let dt = self.stable_dt();
+        self.step_by(dt)
+    }
+
+    /// Advances the simulation by `dt` (which must not exceed [`Simulation::stable_dt`]).
+    pub fn step_by(&mut self, dt: f64) -> Result<()> {
+        {
+            let m = &mut self.particles.motion;
+            kick(&mut m.v, &m.acc, dt);
+            drift(&mut m.x, &m.v, dt);
+        }
+        self.planes.opening_old.clone_from(&self.planes.opening);
+        self.compute_stress(dt, None);
+        self.resolve_openings(dt);
+        self.commit(dt);
+        self.compute_forces(dt);
+        {
+            let m = &mut self.particles.motion;
+            kick(&mut m.v, &m.acc, dt);
+        }
+        self.time += dt;
+        self.steps += 1;
+        self.last_dt = dt;
+        self.check_stability()
+    }
+
+    /// Runs until `time >= end`, calling `each_step` after every step; stops early when it
+    /// returns `false`.
+    pub fn run_until(&mut self, end: f64, mut each_step: impl FnMut(&Self) -> bool) -> Result<()> {
+        while self.time < end {
+            let dt = self.stable_dt().min(end - self.time).max(1e-30);
+            self.step_by(dt)?;
+            if !each_step(self) {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// Trial update of all particles (`only = None`) or of the given particle range.
+    pub(crate) fn compute_stress(&mut self, dt: f64, only: Option<std::ops::Range<usize>>) {
+        let mut offsets = std::mem::take(&mut self.scratch.offsets);
+        self.planes.layer_offsets(&mut offsets);
+        let p = &self.particles;
+        let inp = StressInputs {
+            x: &p.motion.x,
+            offsets: &offsets,
+            layer: &p.reference.layer,
+            x0: &p.reference.x0,
+            volume0: &p.reference.volume0,
+            correction: &p.reference.correction,
+            material_of: &p.reference.material,
+            materials: &self.materials,
+            f_old: &p.deformation.f,
+            state_old: &p.thermo.state,
+            stress_old: &p.thermo.stress,
+            bonds: &self.bonds,
+            kernel: self.numerics.kernel,
+            h: self.h,
+            dt,
+            viscosity: self.viscosity(),
+        };
+        let range = only.unwrap_or(0..p.len());
+        let s = &mut self.scratch;
+        let start = range.start;
+        s.f_new[range.clone()]
+            .par_iter_mut()
+            .zip(s.trial[range.clone()].par_iter_mut())
+            .zip(s.pk_new[range].par_iter_mut())
+            .enumerate()
+            .for_each(|(k, ((f, t), pk))| {
+                let (f_new, out, pk_new) = update_particle(&inp, start + k);
+                *f = f_new;
+                *t = out;
+                *pk = pk_new;
+            });
+        self.scratch.offsets = offsets;
+    }
+
+    fn commit(&mut self, dt: f64) {
+        let s = &mut self.scratch;
+        let d = &mut self.particles.deformation;
+        let t = &mut self.particles.thermo;
+        d.f_dot
+            .par_iter_mut()
+            .zip(d.f.par_iter_mut())
+            .zip(s.f_new.par_iter())
+            .for_each(|((fd, f), f_new)| {
+                *fd = (f_new - *f) / dt;
+                *f = *f_new;
+            });
+        d.pk.clone_from(&s.pk_new);
+        for (i, u) in s.trial.iter().enumerate() {
+            t.state[i] = u.state;
+            t.stress[i] = u.stress;
+            t.viscous_pressure[i] = u.viscous_pressure;
+            t.sound_speed[i] = u.sound_speed;
+            t.tangent[i] = u.tangent;
+        }
+        let f = &d.f;
+        let fd = &d.f_dot;
+        s.volumetric_rate
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, tr)| {
+                *tr = f[i]
+                    .try_inverse()
+                    .map(|inv| (fd[i] * inv).trace())
+                    .unwrap_or(0.0);
+            });
+        self.add_opening_work(dt);
+    }
+
+    fn compute_forces(&mut self, dt: f64) {
+        let p = &mut self.particles;
+        let s = &mut self.scratch;
+        // Solid velocities: the opening rate of every plane before a layer is removed.
+        let mut rate_offsets = Vec::with_capacity(self.planes.opening.len() + 1);
+        rate_offsets.push(0.0);
+        let mut sum = 0.0;
+        for k in 0..self.planes.opening.len() {
+            sum += (self.planes.opening[k] - self.planes.opening_old[k]) / dt;
+            rate_offsets.push(sum);
+        }
+        let layer = &p.reference.layer;
+        let v = &p.motion.v;
+        s.xi_dot.par_iter_mut().enumerate().for_each(|(i, w)| {
+            *w = v[i];
+            w[0] -= rate_offsets[layer[i] as usize];
+        });
+        let inp = ForceInputs {
+            x0: &p.reference.x0,
+            volume0: &p.reference.volume0,
+            mass: &p.reference.mass,
+            layer: &p.reference.layer,
+            body: &p.reference.body,
+            pk: &p.deformation.pk,
+            f_dot: &p.deformation.f_dot,
+            v: &p.motion.v,
+            xi_dot: &s.xi_dot,
+            impedance: &self.impedance,
+            damage: &self.pairs.damage,
+            bonds: &self.bonds,
+            planes: &self.planes,
+            kernel: self.numerics.kernel,
+            h: self.h,
+            hourglass: self.numerics.hourglass,
+        };
+        compute_forces(&inp, &mut p.motion.acc, &mut s.heating);
+        let heating = &s.heating;
+        p.thermo
+            .state
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, st)| st.energy += dt * heating[i]);
+    }
+
+    /// Forces of the initial state (called once by the builder).
+    pub(crate) fn initial_forces(&mut self) {
+        let n = self.len();
+        self.scratch.xi_dot = vec![Vector::<D>::zeros(); n];
+        self.scratch.heating = vec![0.0; n];
+        let saved = self.numerics.hourglass;
+        self.numerics.hourglass = 0.0;
+        self.compute_forces(1.0);
+        self.numerics.hourglass = saved;
+    }
+
+    fn check_stability(&self) -> Result<()> {
+        let p = &self.particles;
+        let bad = (0..self.len()).into_par_iter().find_first(|&i| {
+            let j = det(&p.deformation.f[i]);
+            !(j > 0.0)
+                || !p.motion.x[i].iter().all(|v| v.is_finite())
+                || !p.motion.v[i].iter().all(|v| v.is_finite())
+                || !p.thermo.stress[i].iter().all(|v| v.is_finite())
+                || !p.thermo.state[i].energy.is_finite()
+        });
+        match bad {
+            None => Ok(()),
+            Some(i) => {
+                let j = det(&p.deformation.f[i]);
+                let reason = if !(j > 0.0) {
+                    format!("J = det F = {j:.4e} <= 0 (the particle has inverted)")
+                } else {
+                    "non-finite position, velocity, stress or energy (NaN or infinity)".into()
+                };
+                Err(Error::Unstable {
+                    step: self.steps,
+                    time: self.time,
+                    particle: i,
+                    body: self.bodies[p.reference.body[i] as usize].name.clone(),
+                    reason,
+                })
+            }
+        }
+    }
+
+    /// Longitudinal Cauchy stress `sigma_xx` of every particle [Pa, tension positive].
+    pub fn stress_xx(&self) -> Vec<f64> {
+        self.particles
+            .thermo
+            .stress
+            .iter()
+            .map(|s: &Tensor3| s[(0, 0)])
+            .collect()
+    }
+}

@@ -1,0 +1,107 @@
+//! The stress stage: new deformation gradient and constitutive update of one particle.
+//!
+//! Rotations come from the polar decomposition in `D` dimensions and are embedded in 3 x 3;
+//! the first Piola-Kirchhoff stress is `P = J sigma F^-T` (physics.md 1.4), of which the force
+//! stage needs `P K^T` in `D x D`.
+
+use crate::bonds::Bonds;
+use crate::dim::{det, embed, polar_rotation, project, Tensor, Tensor3, Vector};
+use crate::kernel::Kernel;
+use crate::kinematics::deformation_gradient;
+use crate::material::{BulkViscosity, Material, PointState, PointUpdate};
+
+/// Read-only inputs of the stress stage.
+pub struct StressInputs<'a, const D: usize> {
+    /// Current positions.
+    pub x: &'a [Vector<D>],
+    /// Layer offsets `o` from the crack openings (`len = layers`).
+    pub offsets: &'a [f64],
+    /// Lattice layer of each particle.
+    pub layer: &'a [u32],
+    /// Reference positions.
+    pub x0: &'a [Vector<D>],
+    /// Reference volumes.
+    pub volume0: &'a [f64],
+    /// Correction matrices.
+    pub correction: &'a [Tensor<D>],
+    /// Material index of each particle.
+    pub material_of: &'a [u16],
+    /// Materials.
+    pub materials: &'a [Material],
+    /// Deformation gradient at the start of the step.
+    pub f_old: &'a [Tensor<D>],
+    /// Point state at the start of the step.
+    pub state_old: &'a [PointState],
+    /// Total stress at the start of the step.
+    pub stress_old: &'a [Tensor3],
+    /// Bonds.
+    pub bonds: &'a Bonds,
+    /// Kernel.
+    pub kernel: Kernel,
+    /// Smoothing length.
+    pub h: f64,
+    /// Step.
+    pub dt: f64,
+    /// Bulk viscosity.
+    pub viscosity: BulkViscosity,
+}
+
+/// Solid position of particle `j`: its position minus the offset of its layer along x.
+#[inline]
+pub fn solid_position<const D: usize>(
+    x: &[Vector<D>],
+    layer: &[u32],
+    offsets: &[f64],
+    j: usize,
+) -> Vector<D> {
+    let mut p = x[j];
+    p[0] -= offsets[layer[j] as usize];
+    p
+}
+
+/// New `F`, the constitutive update and the new `P K^T` of particle `i`.
+pub fn update_particle<const D: usize>(
+    inp: &StressInputs<D>,
+    i: usize,
+) -> (Tensor<D>, PointUpdate, Tensor<D>) {
+    let f_new = deformation_gradient_solid(inp, i);
+    let f_old = inp.f_old[i];
+    let r_mid = embed(&polar_rotation(&((f_old + f_new) * 0.5)), 1.0);
+    let r_new = embed(&polar_rotation(&f_new), 1.0);
+    let material = &inp.materials[inp.material_of[i] as usize];
+    let out = material.update(
+        &inp.state_old[i],
+        &inp.stress_old[i],
+        &embed(&f_old, 1.0),
+        &embed(&f_new, 1.0),
+        &r_mid,
+        &r_new,
+        inp.dt,
+        &inp.viscosity,
+    );
+    let pk = pk_of(&out.stress, &f_new, &inp.correction[i]);
+    (f_new, out, pk)
+}
+
+/// `P K^T` with `P = J sigma F^-T`, in `D x D`.
+pub fn pk_of<const D: usize>(stress: &Tensor3, f: &Tensor<D>, correction: &Tensor<D>) -> Tensor<D> {
+    let j = det(f);
+    let f_inv_t = f
+        .try_inverse()
+        .map(|m| m.transpose())
+        .unwrap_or_else(Tensor::<D>::zeros);
+    project::<D>(stress) * f_inv_t * j * correction.transpose()
+}
+
+fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
+    deformation_gradient(
+        i,
+        |j| solid_position(inp.x, inp.layer, inp.offsets, j),
+        inp.x0,
+        inp.volume0,
+        inp.correction,
+        inp.bonds,
+        inp.kernel,
+        inp.h,
+    )
+}
