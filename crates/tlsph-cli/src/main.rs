@@ -1,1 +1,181 @@
-fn main(){}
+//! The `tlsph` command: `run`, `check` and `plot` (case-format.md).
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+use tlsph::case;
+use tlsph::output::{figures, RunOptions};
+
+#[derive(Parser)]
+#[command(name = "tlsph", version, about = "Total-Lagrangian SPH for plate-impact spall")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a case and write its outputs.
+    Run {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output directory (overrides `output.directory`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a value by its dotted path, e.g. `discretisation.spacing=5e-6`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// No progress bar and no summary line.
+        #[arg(long)]
+        quiet: bool,
+        /// Do not draw the figures at the end.
+        #[arg(long)]
+        no_plots: bool,
+    },
+    /// Parse, validate and build a case; print a summary; run nothing.
+    Check {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Override a value by its dotted path.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// (Re)draw the figures of one run, or overlay the gauges of several runs.
+    Plot {
+        /// Output directories of runs.
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// Where to write the overlay (default: the first run's directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = execute(cli) {
+        eprintln!("tlsph: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn execute(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Check { case, set } => {
+            let loaded = case::load(&case, &set)?;
+            let prepared = case::build(&loaded)?;
+            print!("{}", prepared.describe());
+            println!("  outputs would go to {}", prepared.output_directory());
+            Ok(())
+        }
+        Command::Plot { runs, out } => {
+            let into = out.unwrap_or_else(|| runs[0].clone());
+            std::fs::create_dir_all(&into).with_context(|| into.display().to_string())?;
+            let written = figures::draw_overlay(&runs, &into)?;
+            for w in written {
+                println!("{}", w.display());
+            }
+            Ok(())
+        }
+        Command::Run {
+            case,
+            out,
+            threads,
+            set,
+            quiet,
+            no_plots,
+        } => run(case, out, threads, set, quiet, no_plots),
+    }
+}
+
+fn run(
+    case_path: PathBuf,
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    set: Vec<String>,
+    quiet: bool,
+    no_plots: bool,
+) -> Result<()> {
+    let threads = threads.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    });
+    if threads == 0 {
+        anyhow::bail!("--threads must be at least 1");
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build_global()
+        .context("could not start the worker threads")?;
+    let loaded = case::load(&case_path, &set)?;
+    let mut prepared = case::build(&loaded)?;
+    let out_dir = out.unwrap_or_else(|| PathBuf::from(prepared.output_directory()));
+    let opts = RunOptions {
+        out_dir: out_dir.clone(),
+        threads,
+        plots: !no_plots,
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
+            .context("could not install the Ctrl-C handler")?;
+    }
+    let end = prepared.end_time();
+    let bar = if !quiet && std::io::stderr().is_terminal() {
+        let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {percent:>3}%  t = {msg}  [{elapsed_precise} < {eta_precise}]",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Some(bar)
+    } else {
+        None
+    };
+    let started = Instant::now();
+    let mut last_draw = Instant::now();
+    let mut observer = |p: &tlsph::output::Progress| {
+        if let Some(bar) = &bar {
+            if last_draw.elapsed().as_millis() >= 100 {
+                last_draw = Instant::now();
+                let rate = p.steps as f64 / started.elapsed().as_secs_f64().max(1e-9);
+                bar.set_position((1000.0 * p.time / end).min(1000.0) as u64);
+                bar.set_message(format!(
+                    "{:.3} us / {:.3} us, step {}, {:.0} steps/s",
+                    p.time * 1e6,
+                    end * 1e6,
+                    p.steps,
+                    rate
+                ));
+            }
+        }
+        !stop.load(Ordering::SeqCst)
+    };
+    let result = prepared.run(&opts, &mut observer);
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let summary = result.with_context(|| format!("outputs so far are in {}", out_dir.display()))?;
+    if !quiet {
+        println!(
+            "{}: {} particles, {} steps, {:.2} s wall, {} broken bonds, energy error {:.2e} -> {}",
+            case_path.display(),
+            summary.particles,
+            summary.steps,
+            summary.wall_time_s,
+            summary.broken_bonds,
+            summary.energy_error,
+            out_dir.display()
+        );
+    }
+    Ok(())
+}

@@ -9,6 +9,7 @@
 //! [`contact`], [`integrate`], [`gauge`].
 
 pub mod bonds;
+pub mod case;
 pub mod contact;
 pub mod dim;
 pub mod error;

@@ -1,4 +1,10 @@
 //! Outputs: histories (CSV), particle snapshots (VTU + PVD), figures (PNG), the run summary.
 
+pub mod figures;
+pub mod files;
 pub mod plot;
+pub mod run;
+pub mod snapshot;
 pub mod vtk;
+
+pub use run::{run, Progress, RunOptions, Summary};

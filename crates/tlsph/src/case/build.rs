@@ -1,0 +1,219 @@
+//! From a validated case to a ready simulation, in the dimension the case asks for.
+
+use super::schema::{CaseFile, InterfaceKindCase, OutputCase};
+use super::LoadedCase;
+use crate::dim::Vector;
+use crate::error::{Error, Result};
+use crate::gauge::Gauge;
+use crate::numerics::Numerics;
+use crate::setup::{BodySetup, InterfaceKind, InterfaceSetup, Setup};
+use crate::simulation::Simulation;
+use toml::Table;
+
+/// A simulation with its gauges and run settings, in `D` dimensions.
+#[derive(Debug, Clone)]
+pub struct PreparedCase<const D: usize> {
+    /// The simulation at t = 0.
+    pub sim: Simulation<D>,
+    /// Gauges, in case-file order.
+    pub gauges: Vec<Gauge<D>>,
+    /// End time [s].
+    pub end_time: f64,
+    /// Output settings.
+    pub output: OutputCase,
+    /// Title of the case.
+    pub title: String,
+    /// The case as run (overrides applied).
+    pub table: Table,
+}
+
+/// A prepared case of any dimension.
+#[derive(Debug, Clone)]
+pub enum Prepared {
+    /// 1D.
+    One(Box<PreparedCase<1>>),
+    /// 2D.
+    Two(Box<PreparedCase<2>>),
+    /// 3D.
+    Three(Box<PreparedCase<3>>),
+}
+
+/// Builds the simulation of a loaded case. The one place that picks the dimension.
+pub fn build(loaded: &LoadedCase) -> Result<Prepared> {
+    Ok(match loaded.case.dimension {
+        1 => Prepared::One(Box::new(build_in::<1>(loaded)?)),
+        2 => Prepared::Two(Box::new(build_in::<2>(loaded)?)),
+        3 => Prepared::Three(Box::new(build_in::<3>(loaded)?)),
+        d => return Err(Error::invalid("dimension", format!("must be 1, 2 or 3, got {d}"))),
+    })
+}
+
+fn vector<const D: usize>(v: &[f64]) -> Vector<D> {
+    Vector::<D>::from_fn(|k, _| v.get(k).copied().unwrap_or(0.0))
+}
+
+/// The numerical parameters of a case (defaults where a key is absent).
+pub fn numerics_of(c: &CaseFile) -> Numerics {
+    let mut n = Numerics::default();
+    if let Some(v) = c.time.cfl {
+        n.cfl = v;
+    }
+    if let Some(v) = c.discretisation.smoothing_ratio {
+        n.smoothing_ratio = v;
+    }
+    if let Some(v) = c.discretisation.kernel {
+        n.kernel = v;
+    }
+    let nc = &c.numerics;
+    if let Some(v) = nc.viscosity_quadratic {
+        n.viscosity_quadratic = v;
+    }
+    if let Some(v) = nc.viscosity_linear {
+        n.viscosity_linear = v;
+    }
+    if let Some(v) = nc.hourglass {
+        n.hourglass = v;
+    }
+    if let Some(v) = nc.opening_iterations {
+        n.opening_iterations = v;
+    }
+    n
+}
+
+fn build_in<const D: usize>(loaded: &LoadedCase) -> Result<PreparedCase<D>> {
+    let c = &loaded.case;
+    let material_names: Vec<String> = c.material.keys().cloned().collect();
+    let materials = c.material.values().copied().collect();
+    let body_index = |name: &str| c.body.iter().position(|b| b.name == name);
+    let bodies = c
+        .body
+        .iter()
+        .map(|b| BodySetup {
+            name: b.name.clone(),
+            material: material_names
+                .iter()
+                .position(|m| *m == b.material)
+                .unwrap_or(0),
+            lo: vector::<D>(&b.region.min),
+            hi: vector::<D>(&b.region.max),
+            velocity: b
+                .velocity
+                .as_deref()
+                .map_or_else(Vector::<D>::zeros, vector::<D>),
+        })
+        .collect();
+    let interfaces = c
+        .interface
+        .iter()
+        .filter_map(|f| {
+            Some(InterfaceSetup {
+                bodies: [body_index(&f.bodies[0])?, body_index(&f.bodies[1])?],
+                kind: match f.kind {
+                    InterfaceKindCase::Contact => InterfaceKind::Contact,
+                    InterfaceKindCase::Bonded => InterfaceKind::Bonded,
+                },
+            })
+        })
+        .collect();
+    let numerics = numerics_of(c);
+    numerics
+        .validate()
+        .map_err(|(k, r)| Error::invalid(format!("numerics.{k}"), r))?;
+    let sim = Simulation::<D>::new(Setup {
+        spacing: c.discretisation.spacing,
+        materials,
+        material_names,
+        bodies,
+        interfaces,
+        numerics,
+    })?;
+    let gauges = c
+        .gauge
+        .iter()
+        .map(|g| Gauge {
+            name: g.name.clone(),
+            position: vector::<D>(&g.position),
+            body: body_index(&g.body).unwrap_or(0),
+            quantity: g.quantity,
+        })
+        .collect();
+    Ok(PreparedCase {
+        sim,
+        gauges,
+        end_time: c.time.end,
+        output: c.output.clone(),
+        title: c.title.clone(),
+        table: loaded.table.clone(),
+    })
+}
+
+/// Applies `$body` to the `PreparedCase<D>` inside a [`Prepared`], whatever its `D`.
+macro_rules! each_dimension {
+    ($prepared:expr, $p:ident => $body:expr) => {
+        match $prepared {
+            Prepared::One($p) => $body,
+            Prepared::Two($p) => $body,
+            Prepared::Three($p) => $body,
+        }
+    };
+}
+
+impl Prepared {
+    /// Runs the case (see [`crate::output::run`]).
+    pub fn run(
+        &mut self,
+        opts: &crate::output::RunOptions,
+        observer: &mut dyn FnMut(&crate::output::Progress) -> bool,
+    ) -> Result<crate::output::Summary> {
+        each_dimension!(self, p => crate::output::run(p, opts, observer))
+    }
+
+    /// The output directory the case asks for.
+    pub fn output_directory(&self) -> &str {
+        each_dimension!(self, p => &p.output.directory)
+    }
+
+    /// End time [s].
+    pub fn end_time(&self) -> f64 {
+        each_dimension!(self, p => p.end_time)
+    }
+
+    /// A few lines that describe the built case (what `tlsph check` prints).
+    pub fn describe(&self) -> String {
+        each_dimension!(self, p => describe(p))
+    }
+}
+
+fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
+    let s = &p.sim;
+    let dt = s.stable_dt();
+    let mut out = format!(
+        "{}\n  dimension {D}, {} particles, {} bonds ({:.1} per particle), {} pairs\n  \
+         spacing {:e} m, h {:e} m, {} lattice layers along x\n",
+        if p.title.is_empty() { "(untitled)" } else { &p.title },
+        s.len(),
+        s.bonds.len(),
+        s.bonds.len() as f64 / s.len().max(1) as f64,
+        s.pairs.i.len(),
+        s.lattice.spacing,
+        s.h,
+        s.lattice.layers,
+    );
+    for (b, body) in s.bodies.iter().enumerate() {
+        let n = s.particles.reference.body.iter().filter(|&&x| x as usize == b).count();
+        out.push_str(&format!(
+            "  body `{}`: material `{}`, {} particles\n",
+            body.name, s.material_names[body.material], n
+        ));
+    }
+    out.push_str(&format!(
+        "  {} contact plane(s); {} gauge(s)\n  first time step {:e} s; end time {:e} s (about {} \
+         steps)\n",
+        s.planes.active.len(),
+        p.gauges.len(),
+        dt,
+        p.end_time,
+        (p.end_time / dt).ceil()
+    ));
+    out
+}

@@ -1,0 +1,145 @@
+//! The serde schema of a case file (case-format.md). Unknown keys are rejected everywhere.
+
+use crate::gauge::Quantity;
+use crate::kernel::Kernel;
+use crate::material::Material;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A whole case file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// Free-text title.
+    #[serde(default)]
+    pub title: String,
+    /// 1, 2 or 3.
+    pub dimension: usize,
+    /// `[time]`.
+    pub time: TimeSection,
+    /// `[discretisation]`.
+    pub discretisation: Discretisation,
+    /// `[material.NAME]` tables.
+    pub material: BTreeMap<String, Material>,
+    /// `[[body]]` tables.
+    pub body: Vec<BodyCase>,
+    /// `[[interface]]` tables.
+    #[serde(default)]
+    pub interface: Vec<InterfaceCase>,
+    /// `[[gauge]]` tables.
+    #[serde(default)]
+    pub gauge: Vec<GaugeCase>,
+    /// `[numerics]`: artificial viscosity, hourglass control, return-map sweeps.
+    #[serde(default)]
+    pub numerics: NumericsCase,
+    /// `[output]`.
+    pub output: OutputCase,
+}
+
+/// `[time]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSection {
+    /// End time [s].
+    pub end: f64,
+    /// Courant number (default 0.3).
+    pub cfl: Option<f64>,
+}
+
+/// `[discretisation]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Discretisation {
+    /// Particle spacing `dx` [m].
+    pub spacing: f64,
+    /// `h / dx` (default 1.2).
+    pub smoothing_ratio: Option<f64>,
+    /// Kernel (default `cubic_spline`).
+    pub kernel: Option<Kernel>,
+}
+
+/// `box = { min = [...], max = [...] }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxCase {
+    /// Lower corner [m], `dimension` components.
+    pub min: Vec<f64>,
+    /// Upper corner [m], `dimension` components.
+    pub max: Vec<f64>,
+}
+
+/// `[[body]]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyCase {
+    /// Unique name.
+    pub name: String,
+    /// Name of a `[material.NAME]` table.
+    pub material: String,
+    /// The box the body fills.
+    #[serde(rename = "box")]
+    pub region: BoxCase,
+    /// Initial velocity [m/s], `dimension` components (default zero).
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// Interface kinds of the case file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InterfaceKindCase {
+    /// Compression only, free to separate.
+    Contact,
+    /// Bonds across the interface.
+    Bonded,
+}
+
+/// `[[interface]]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InterfaceCase {
+    /// The two bodies.
+    pub bodies: [String; 2],
+    /// Contact or bonded.
+    pub kind: InterfaceKindCase,
+}
+
+/// `[[gauge]]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaugeCase {
+    /// Unique name (a column of `gauges.csv`).
+    pub name: String,
+    /// Reference position [m].
+    pub position: Vec<f64>,
+    /// The body it sits in.
+    pub body: String,
+    /// What it records.
+    pub quantity: Quantity,
+}
+
+/// `[numerics]`; every key optional (defaults in `Numerics`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NumericsCase {
+    /// Quadratic bulk-viscosity coefficient (default 1.5).
+    pub viscosity_quadratic: Option<f64>,
+    /// Linear bulk-viscosity coefficient (default 0.3).
+    pub viscosity_linear: Option<f64>,
+    /// Hourglass coefficient (default 1.0; 0 = off).
+    pub hourglass: Option<f64>,
+    /// Most sweeps of the opening return map per step (default 30).
+    pub opening_iterations: Option<usize>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputCase {
+    /// Output directory, relative to the working directory.
+    pub directory: String,
+    /// Time between gauge, energy and x-t samples [s].
+    pub history_interval: f64,
+    /// Time between particle snapshots [s]; 0 = none (default 0).
+    #[serde(default)]
+    pub snapshot_interval: f64,
+}

@@ -1,0 +1,184 @@
+//! Semantic checks of a case, before anything is built. Every message names the dotted key.
+
+use super::schema::CaseFile;
+use crate::error::{Error, Result};
+use std::collections::BTreeSet;
+
+fn positive(key: &str, v: f64, unit: &str) -> Result<()> {
+    if v > 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            key,
+            format!("must be a positive, finite value in {unit}, got {v}"),
+        ))
+    }
+}
+
+fn components(key: &str, v: &[f64], d: usize) -> Result<()> {
+    if v.len() != d {
+        return Err(Error::invalid(
+            key,
+            format!("needs {d} components for dimension = {d}, got {}", v.len()),
+        ));
+    }
+    if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+        return Err(Error::invalid(key, format!("components must be finite, got {bad}")));
+    }
+    Ok(())
+}
+
+/// Checks the values of a deserialized case.
+pub fn validate(c: &CaseFile) -> Result<()> {
+    let d = c.dimension;
+    if !(1..=3).contains(&d) {
+        return Err(Error::invalid("dimension", format!("must be 1, 2 or 3, got {d}")));
+    }
+    positive("time.end", c.time.end, "s")?;
+    if let Some(cfl) = c.time.cfl {
+        if !(cfl > 0.0 && cfl <= 1.0) {
+            return Err(Error::invalid("time.cfl", format!("must be in (0, 1], got {cfl}")));
+        }
+    }
+    let dx = c.discretisation.spacing;
+    positive("discretisation.spacing", dx, "m")?;
+    if let Some(r) = c.discretisation.smoothing_ratio {
+        if !(0.6..=3.0).contains(&r) {
+            return Err(Error::invalid(
+                "discretisation.smoothing_ratio",
+                format!("must be in [0.6, 3], got {r}"),
+            ));
+        }
+    }
+    if c.material.is_empty() {
+        return Err(Error::invalid("material", "at least one material is needed"));
+    }
+    for (name, m) in &c.material {
+        m.validate()
+            .map_err(|(k, r)| Error::invalid(format!("material.{name}.{k}"), r))?;
+    }
+    if c.body.is_empty() {
+        return Err(Error::invalid("body", "at least one [[body]] is needed"));
+    }
+    let mut names = BTreeSet::new();
+    for b in &c.body {
+        let key = format!("body.{}", b.name);
+        if b.name.trim().is_empty() {
+            return Err(Error::invalid("body.name", "must not be empty"));
+        }
+        if !names.insert(b.name.as_str()) {
+            return Err(Error::invalid(format!("{key}.name"), "duplicate body name"));
+        }
+        if !c.material.contains_key(&b.material) {
+            return Err(Error::invalid(
+                format!("{key}.material"),
+                format!(
+                    "no material `{}` (defined: {})",
+                    b.material,
+                    c.material.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+            ));
+        }
+        components(&format!("{key}.box.min"), &b.region.min, d)?;
+        components(&format!("{key}.box.max"), &b.region.max, d)?;
+        for a in 0..d {
+            let len = b.region.max[a] - b.region.min[a];
+            if !(len > 0.0) {
+                return Err(Error::invalid(
+                    format!("{key}.box"),
+                    format!("max must exceed min along axis {a}"),
+                ));
+            }
+            if len < dx * (1.0 - 1e-9) {
+                return Err(Error::invalid(
+                    format!("{key}.box"),
+                    format!(
+                        "is thinner ({len:e} m) than the particle spacing ({dx:e} m) along \
+                         axis {a}"
+                    ),
+                ));
+            }
+        }
+        if let Some(v) = &b.velocity {
+            components(&format!("{key}.velocity"), v, d)?;
+        }
+    }
+    for (n, f) in c.interface.iter().enumerate() {
+        for b in &f.bodies {
+            if !names.contains(b.as_str()) {
+                return Err(Error::invalid(
+                    format!("interface.{n}.bodies"),
+                    format!("no body `{b}`"),
+                ));
+            }
+        }
+        if f.bodies[0] == f.bodies[1] {
+            return Err(Error::invalid(
+                format!("interface.{n}.bodies"),
+                "an interface joins two different bodies",
+            ));
+        }
+    }
+    let mut gauges = BTreeSet::new();
+    for g in &c.gauge {
+        let key = format!("gauge.{}", g.name);
+        if !gauges.insert(g.name.as_str()) {
+            return Err(Error::invalid(format!("{key}.name"), "duplicate gauge name"));
+        }
+        if g.name.contains(',') || g.name.contains('"') {
+            return Err(Error::invalid(
+                format!("{key}.name"),
+                "must not contain commas or quotes (it is a CSV column)",
+            ));
+        }
+        components(&format!("{key}.position"), &g.position, d)?;
+        let Some(body) = c.body.iter().find(|b| b.name == g.body) else {
+            return Err(Error::invalid(format!("{key}.body"), format!("no body `{}`", g.body)));
+        };
+        let tol = 1e-9 * dx;
+        let inside = (0..d).all(|a| {
+            g.position[a] >= body.region.min[a] - tol && g.position[a] <= body.region.max[a] + tol
+        });
+        if !inside {
+            return Err(Error::invalid(
+                format!("{key}.position"),
+                format!("lies outside its body `{}`", g.body),
+            ));
+        }
+    }
+    let n = &c.numerics;
+    for (k, v) in [
+        ("viscosity_quadratic", n.viscosity_quadratic),
+        ("viscosity_linear", n.viscosity_linear),
+        ("hourglass", n.hourglass),
+    ] {
+        if let Some(v) = v {
+            if !(v >= 0.0 && v < 100.0) {
+                return Err(Error::invalid(
+                    format!("numerics.{k}"),
+                    format!("must be in [0, 100), got {v}"),
+                ));
+            }
+        }
+    }
+    if let Some(it) = n.opening_iterations {
+        if it == 0 || it > 1000 {
+            return Err(Error::invalid(
+                "numerics.opening_iterations",
+                format!("must be in [1, 1000], got {it}"),
+            ));
+        }
+    }
+    if c.output.directory.trim().is_empty() {
+        return Err(Error::invalid("output.directory", "must not be empty"));
+    }
+    positive("output.history_interval", c.output.history_interval, "s")?;
+    let s = c.output.snapshot_interval;
+    if !(s >= 0.0 && s.is_finite()) {
+        return Err(Error::invalid(
+            "output.snapshot_interval",
+            format!("must be >= 0 (0 = no snapshots), got {s}"),
+        ));
+    }
+    Ok(())
+}

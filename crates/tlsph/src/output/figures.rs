@@ -1,0 +1,158 @@
+//! The figures of a run, drawn from the files in its output directory (so `tlsph plot` can
+//! redraw a finished or running run, and overlay several).
+//!
+//! * `gauges.png`: the stress gauges in GPa against time in us, compression plotted positive
+//!   as experimenters do; several runs overlaid with a legend;
+//! * `gauges_velocity.png`: velocity gauges in m/s, if any;
+//! * `xt_stress.png`: x-t diagram, reference position (mm) against time (us), colour =
+//!   longitudinal stress (GPa, compression positive);
+//! * `energy.png`: kinetic, internal and total energy against time.
+
+use super::files::read_csv;
+use super::plot::{plot_lines, plot_map, ColourMap, Series};
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+fn plot_err(path: &Path) -> impl Fn(super::plot::PlotError) -> Error + '_ {
+    move |e| Error::Plot {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    }
+}
+
+/// Quantity of each gauge, read from the copy of the case in the run directory
+/// (`case.toml`); a gauge not found there is taken as `stress_xx`.
+fn gauge_quantities(run: &Path) -> Vec<(String, String)> {
+    let text = std::fs::read_to_string(run.join(super::run::CASE_COPY)).unwrap_or_default();
+    let table: toml::Table = text.parse().unwrap_or_default();
+    table
+        .get("gauge")
+        .and_then(|g| g.as_array())
+        .map(|gauges| {
+            gauges
+                .iter()
+                .filter_map(|g| {
+                    Some((
+                        g.get("name")?.as_str()?.to_string(),
+                        g.get("quantity")?.as_str()?.to_string(),
+                    ))
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Draws every figure of one run into its directory; returns the files written.
+pub fn draw_run(dir: &Path) -> Result<Vec<PathBuf>> {
+    draw_overlay(&[dir.to_path_buf()], dir)
+}
+
+/// Draws the gauge traces of several runs overlaid (legend: run directory and gauge) into
+/// `into`, plus the x-t and energy figures of the first run.
+pub fn draw_overlay(runs: &[PathBuf], into: &Path) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let mut stress = Vec::new();
+    let mut velocity = Vec::new();
+    for run in runs {
+        let (header, rows) = read_csv(&run.join("gauges.csv"))?;
+        let time: Vec<f64> = rows.iter().map(|r| r[0] * 1e6).collect();
+        let quantities = gauge_quantities(run);
+        for (c, column) in header.iter().enumerate().skip(1) {
+            let label = if runs.len() > 1 {
+                format!("{} : {}", run.display(), column)
+            } else {
+                column.to_string()
+            };
+            let quantity = quantities
+                .iter()
+                .find(|(n, _)| n == column)
+                .map_or("stress_xx", |(_, q)| q.as_str());
+            match quantity {
+                q if q.starts_with("velocity") => velocity.push(Series {
+                    label,
+                    x: time.clone(),
+                    y: rows.iter().map(|r| r[c]).collect(),
+                }),
+                "stress_xx" => stress.push(Series {
+                    label,
+                    x: time.clone(),
+                    y: rows.iter().map(|r| -r[c] * 1e-9).collect(),
+                }),
+                "pressure" => stress.push(Series {
+                    label,
+                    x: time.clone(),
+                    y: rows.iter().map(|r| r[c] * 1e-9).collect(),
+                }),
+                _ => {}
+            }
+        }
+    }
+    if !stress.is_empty() {
+        let path = into.join("gauges.png");
+        plot_lines(
+            &path,
+            "Gauge stress (compression positive)",
+            "time [us]",
+            "stress [GPa]",
+            &stress,
+        )
+        .map_err(plot_err(&path))?;
+        written.push(path);
+    }
+    if !velocity.is_empty() {
+        let path = into.join("gauges_velocity.png");
+        plot_lines(&path, "Gauge velocity", "time [us]", "velocity [m/s]", &velocity)
+            .map_err(plot_err(&path))?;
+        written.push(path);
+    }
+    let first = &runs[0];
+    let xt = first.join("xt_stress.csv");
+    if xt.exists() {
+        let (header, rows) = read_csv(&xt)?;
+        if !rows.is_empty() && header.len() > 1 {
+            let x: Vec<f64> = header[1..]
+                .iter()
+                .map(|s| s.parse::<f64>().unwrap_or(f64::NAN) * 1e3)
+                .collect();
+            let t: Vec<f64> = rows.iter().map(|r| r[0] * 1e6).collect();
+            let values: Vec<f64> = rows
+                .iter()
+                .flat_map(|r| r[1..].iter().map(|v| -v * 1e-9))
+                .collect();
+            let path = into.join("xt_stress.png");
+            plot_map(
+                &path,
+                "Longitudinal stress (compression positive)",
+                "reference position X [mm]",
+                "time [us]",
+                "stress [GPa]",
+                &x,
+                &t,
+                &values,
+                ColourMap::Diverging,
+            )
+            .map_err(plot_err(&path))?;
+            written.push(path);
+        }
+    }
+    let energy = first.join("energy.csv");
+    if energy.exists() {
+        let (header, rows) = read_csv(&energy)?;
+        let t: Vec<f64> = rows.iter().map(|r| r[0] * 1e6).collect();
+        let series: Vec<Series> = header
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(c, name)| Series {
+                label: name.clone(),
+                x: t.clone(),
+                y: rows.iter().map(|r| r[c]).collect(),
+            })
+            .collect();
+        let path = into.join("energy.png");
+        plot_lines(&path, "Energy", "time [us]", "energy [J, per unit area in 1D]", &series)
+            .map_err(plot_err(&path))?;
+        written.push(path);
+    }
+    Ok(written)
+}

@@ -1,0 +1,103 @@
+//! Small file helpers of the output stage: atomic writes and line-flushed CSV tables.
+
+use crate::error::{Error, Result};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Writes `contents` to `path` atomically: to `path.tmp`, then a rename, so a reader (or a
+/// crash) never sees half a file.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    let tmp = path.with_extension("tmp");
+    let run = || -> std::io::Result<()> {
+        let mut f = File::create(&tmp)?;
+        f.write_all(contents)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    };
+    run().map_err(|e| Error::io(path, e))
+}
+
+/// A CSV table written row by row and flushed after every row, so an interrupted run keeps
+/// every row written so far.
+#[derive(Debug)]
+pub struct CsvTable {
+    path: PathBuf,
+    out: BufWriter<File>,
+}
+
+impl CsvTable {
+    /// Creates the file and writes the header.
+    pub fn create(path: &Path, header: &[String]) -> Result<Self> {
+        let file = File::create(path).map_err(|e| Error::io(path, e))?;
+        let mut t = CsvTable {
+            path: path.to_path_buf(),
+            out: BufWriter::new(file),
+        };
+        t.write_line(&header.join(","))?;
+        Ok(t)
+    }
+
+    /// Appends one row of numbers (full precision).
+    pub fn row(&mut self, values: &[f64]) -> Result<()> {
+        let line = values
+            .iter()
+            .map(|v| format!("{v:e}"))
+            .collect::<Vec<_>>()
+            .join(",");
+        self.write_line(&line)
+    }
+
+    fn write_line(&mut self, line: &str) -> Result<()> {
+        writeln!(self.out, "{line}")
+            .and_then(|_| self.out.flush())
+            .map_err(|e| Error::io(&self.path, e))
+    }
+}
+
+/// Reads a numeric CSV written by [`CsvTable`]: the header and the rows.
+pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect();
+    let mut rows = Vec::new();
+    for (n, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let row: std::result::Result<Vec<f64>, _> =
+            line.split(',').map(|s| s.trim().parse::<f64>()).collect();
+        match row {
+            Ok(r) if r.len() == header.len() => rows.push(r),
+            // A last line cut by a crash is skipped; anything else is an error.
+            _ if n + 2 == text.lines().count() => {}
+            _ => {
+                return Err(Error::io(
+                    path,
+                    std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        format!("line {}: not {} numbers", n + 2, header.len()),
+                    ),
+                ))
+            }
+        }
+    }
+    Ok((header, rows))
+}
+
+/// Peak resident memory of this process [bytes] (`VmHWM`), 0 where unknown.
+pub fn peak_memory_bytes() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<u64>().ok())
+        })
+        .map_or(0, |kb| kb * 1024)
+}

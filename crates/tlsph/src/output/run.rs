@@ -1,0 +1,275 @@
+//! The run driver: steps a prepared case to its end time and writes every output as it goes.
+//!
+//! Written during the run (flushed row by row, so an interrupted or crashed run keeps them):
+//! `gauges.csv`, `energy.csv`, `xt_stress.csv`, `particles.pvd` + `snapshots/*.vtu`. Written at
+//! the end, atomically, also when the run stops early (instability, interruption):
+//! `final.csv`, `summary.json`; then the figures. `case.toml` is the case as run.
+
+use super::figures::draw_run;
+use super::files::{peak_memory_bytes, write_atomic, CsvTable};
+use super::snapshot::{write_final, write_snapshot};
+use super::vtk::PvdSeries;
+use crate::case::PreparedCase;
+use crate::error::{Error, Result};
+use crate::simulation::Simulation;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// File name of the copy of the case as run.
+pub const CASE_COPY: &str = "case.toml";
+/// At most this many columns in the x-t history.
+const XT_COLUMNS: usize = 600;
+
+/// How to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Output directory.
+    pub out_dir: PathBuf,
+    /// Worker threads (recorded in the summary).
+    pub threads: usize,
+    /// Draw the figures at the end.
+    pub plots: bool,
+}
+
+/// What the observer of a run sees after each step.
+#[derive(Debug, Clone, Copy)]
+pub struct Progress {
+    /// Simulated time [s].
+    pub time: f64,
+    /// End time [s].
+    pub end_time: f64,
+    /// Steps so far.
+    pub steps: u64,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Case title.
+    pub title: String,
+    /// `completed`, `unstable` or `interrupted`.
+    pub status: String,
+    /// The error message when the run did not complete.
+    pub message: Option<String>,
+    /// 1, 2 or 3.
+    pub dimension: usize,
+    /// Particles.
+    pub particles: usize,
+    /// Directed bonds (neighbour entries).
+    pub bonds: usize,
+    /// Undirected pairs.
+    pub pairs: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time [s].
+    pub simulated_time: f64,
+    /// Wall-clock time of the stepping loop [s].
+    pub wall_time_s: f64,
+    /// Worker threads.
+    pub threads: usize,
+    /// Particles times steps per wall-clock second.
+    pub particle_steps_per_s: f64,
+    /// Undirected pairs fully broken.
+    pub broken_bonds: usize,
+    /// Relative drift of total energy, `(E - E0) / E0`.
+    pub energy_error: f64,
+    /// Total energy at the start [J].
+    pub initial_energy: f64,
+    /// Total energy at the end [J].
+    pub final_energy: f64,
+    /// Peak resident memory of the process [bytes].
+    pub peak_memory_bytes: u64,
+}
+
+struct Recorder {
+    gauges: CsvTable,
+    energy: CsvTable,
+    xt: CsvTable,
+    xt_bins: Vec<std::ops::Range<usize>>,
+    snapshots: Option<PvdSeries>,
+    initial_energy: f64,
+}
+
+fn create_dir(path: &Path) -> Result<()> {
+    std::fs::create_dir_all(path).map_err(|e| Error::io(path, e))
+}
+
+/// Layer ranges of the x-t columns (adjacent layers merged so there are at most
+/// [`XT_COLUMNS`]).
+fn xt_bins(layers: usize) -> Vec<std::ops::Range<usize>> {
+    let per = layers.div_ceil(XT_COLUMNS).max(1);
+    (0..layers)
+        .step_by(per)
+        .map(|a| a..(a + per).min(layers))
+        .collect()
+}
+
+impl Recorder {
+    fn open<const D: usize>(p: &PreparedCase<D>, dir: &Path) -> Result<Self> {
+        create_dir(dir)?;
+        let case_text = toml::to_string(&p.table).unwrap_or_default();
+        write_atomic(&dir.join(CASE_COPY), case_text.as_bytes())?;
+        let mut header = vec!["time".to_string()];
+        header.extend(p.gauges.iter().map(|g| g.name.clone()));
+        let gauges = CsvTable::create(&dir.join("gauges.csv"), &header)?;
+        let energy = CsvTable::create(
+            &dir.join("energy.csv"),
+            &["time", "kinetic", "internal", "total"].map(String::from),
+        )?;
+        let sim = &p.sim;
+        let bins = xt_bins(sim.lattice.layers);
+        let mut xt_header = vec!["time".to_string()];
+        xt_header.extend(bins.iter().map(|b| {
+            let centre = 0.5 * (b.start + b.end) as f64;
+            format!("{:e}", sim.lattice.origin[0] + centre * sim.lattice.spacing)
+        }));
+        let xt = CsvTable::create(&dir.join("xt_stress.csv"), &xt_header)?;
+        let snapshots = if p.output.snapshot_interval > 0.0 {
+            Some(
+                PvdSeries::new(dir, "particles.pvd", "snapshots")
+                    .map_err(|e| Error::io(dir.join("particles.pvd"), e))?,
+            )
+        } else {
+            None
+        };
+        Ok(Recorder {
+            gauges,
+            energy,
+            xt,
+            xt_bins: bins,
+            snapshots,
+            initial_energy: sim.kinetic_energy() + sim.internal_energy(),
+        })
+    }
+
+    fn sample<const D: usize>(&mut self, p: &PreparedCase<D>) -> Result<()> {
+        let sim = &p.sim;
+        let mut row = vec![sim.time];
+        row.extend(p.gauges.iter().map(|g| sim.gauge_value(g)));
+        self.gauges.row(&row)?;
+        let (k, u) = (sim.kinetic_energy(), sim.internal_energy());
+        self.energy.row(&[sim.time, k, u, k + u])?;
+        let mut xt = vec![sim.time];
+        xt.extend(self.xt_bins.iter().map(|b| layer_mean_stress(sim, b.clone())));
+        self.xt.row(&xt)
+    }
+
+    fn snapshot<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<()> {
+        match &mut self.snapshots {
+            Some(s) => write_snapshot(s, sim),
+            None => Ok(()),
+        }
+    }
+}
+
+fn layer_mean_stress<const D: usize>(sim: &Simulation<D>, layers: std::ops::Range<usize>) -> f64 {
+    let range = sim.layer_start[layers.start]..sim.layer_start[layers.end];
+    if range.is_empty() {
+        return f64::NAN;
+    }
+    let n = range.len() as f64;
+    range
+        .map(|i| sim.particles.thermo.stress[i][(0, 0)])
+        .sum::<f64>()
+        / n
+}
+
+/// Runs a prepared case to its end time, writing all outputs into `opts.out_dir`.
+/// `observer` is called after every step and stops the run (as interrupted) by returning
+/// `false`. On an instability or interruption every output is still written, then the error
+/// is returned.
+pub fn run<const D: usize>(
+    p: &mut PreparedCase<D>,
+    opts: &RunOptions,
+    observer: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<Summary> {
+    let dir = &opts.out_dir;
+    let mut rec = Recorder::open(p, dir)?;
+    rec.sample(p)?;
+    rec.snapshot(&p.sim)?;
+    let history = p.output.history_interval;
+    let snap = p.output.snapshot_interval;
+    let mut next_sample = history;
+    let mut next_snapshot = snap;
+    let start = Instant::now();
+    let steps0 = p.sim.steps;
+    let mut failure = None;
+    while p.sim.time < p.end_time {
+        let dt = p.sim.stable_dt().min(p.end_time - p.sim.time).max(1e-30);
+        if let Err(e) = p.sim.step_by(dt) {
+            failure = Some(e);
+            break;
+        }
+        if p.sim.time >= next_sample * (1.0 - 1e-12) {
+            rec.sample(p)?;
+            while next_sample <= p.sim.time * (1.0 + 1e-12) {
+                next_sample += history;
+            }
+        }
+        if snap > 0.0 && p.sim.time >= next_snapshot * (1.0 - 1e-12) {
+            rec.snapshot(&p.sim)?;
+            while next_snapshot <= p.sim.time * (1.0 + 1e-12) {
+                next_snapshot += snap;
+            }
+        }
+        let progress = Progress {
+            time: p.sim.time,
+            end_time: p.end_time,
+            steps: p.sim.steps,
+        };
+        if !observer(&progress) {
+            failure = Some(Error::Interrupted {
+                step: p.sim.steps,
+                time: p.sim.time,
+            });
+            break;
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let sim = &p.sim;
+    let final_energy = sim.kinetic_energy() + sim.internal_energy();
+    let steps = sim.steps - steps0;
+    let status = match &failure {
+        None => "completed",
+        Some(Error::Interrupted { .. }) => "interrupted",
+        Some(_) => "unstable",
+    };
+    let summary = Summary {
+        title: p.title.clone(),
+        status: status.into(),
+        message: failure.as_ref().map(|e| e.to_string()),
+        dimension: D,
+        particles: sim.len(),
+        bonds: sim.bonds.len(),
+        pairs: sim.pairs.i.len(),
+        steps: sim.steps,
+        simulated_time: sim.time,
+        wall_time_s: wall,
+        threads: opts.threads,
+        particle_steps_per_s: if wall > 0.0 {
+            sim.len() as f64 * steps as f64 / wall
+        } else {
+            0.0
+        },
+        broken_bonds: sim.broken_bonds(),
+        energy_error: (final_energy - rec.initial_energy) / rec.initial_energy.abs().max(1e-300),
+        initial_energy: rec.initial_energy,
+        final_energy,
+        peak_memory_bytes: peak_memory_bytes(),
+    };
+    if failure.is_none() && sim.time > 0.0 {
+        rec.snapshot(sim)?;
+    }
+    write_final(&dir.join("final.csv"), sim)?;
+    let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
+    write_atomic(&dir.join("summary.json"), json.as_bytes())?;
+    drop(rec);
+    if opts.plots {
+        draw_run(dir)?;
+    }
+    match failure {
+        Some(e) => Err(e),
+        None => Ok(summary),
+    }
+}

@@ -1,0 +1,7 @@
+//! Physics regression tests on the canonical cases (validation.md section 2), in release mode:
+//! `cargo test --release`. Each figure is read with the feature definitions of validation.md.
+
+mod regression {
+    pub mod features;
+    pub mod plate_impact_nodamage;
+}

@@ -1,0 +1,118 @@
+//! T1: kernel normalisation, continuous and discrete (physics.md 1.1-1.2).
+
+use crate::support::centred_lattice;
+use tlsph::bonds;
+use tlsph::Kernel;
+
+const KERNELS: [Kernel; 2] = [Kernel::CubicSpline, Kernel::WendlandC2];
+
+/// `int W dV = S_D int_0^{2h} W(r) r^(D-1) dr`, composite Simpson on `[0, h]` and `[h, 2h]`
+/// separately (the kernels are polynomials on each piece, so the error is far below 1e-10).
+fn integral<const D: usize>(k: Kernel, h: f64) -> f64 {
+    let surface = match D {
+        1 => 2.0,
+        2 => 2.0 * std::f64::consts::PI,
+        _ => 4.0 * std::f64::consts::PI,
+    };
+    let n = 2000;
+    let mut total = 0.0;
+    for piece in 0..2 {
+        let a = piece as f64 * h;
+        let dr = h / n as f64;
+        let mut s = 0.0;
+        for m in 0..=n {
+            // Stay inside the piece at its ends (the kernels are continuous, so this only
+            // avoids evaluating the other branch's formula at the break).
+            let r = (a + m as f64 * dr).clamp(a + 1e-15 * h, a + h * (1.0 - 1e-15));
+            let wgt = if m == 0 || m == n {
+                1.0
+            } else if m % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            s += wgt * k.w::<D>(r, h) * r.powi(D as i32 - 1);
+        }
+        total += s * dr / 3.0;
+    }
+    surface * total
+}
+
+/// T1a: `int W dV = 1` in 1D, 2D, 3D for both kernels (quadrature to 1e-10).
+#[test]
+fn kernel_integrates_to_one() {
+    for k in KERNELS {
+        for h in [1.0, 1.2e-5] {
+            for (d, i) in [
+                (1, integral::<1>(k, h)),
+                (2, integral::<2>(k, h)),
+                (3, integral::<3>(k, h)),
+            ] {
+                assert!((i - 1.0).abs() < 1e-10, "{k:?} D={d} h={h:e}: int W = {i}");
+            }
+        }
+    }
+}
+
+/// Lattice sum `sum_j V_j W_ij` (self term included) of the most central particle of a
+/// regular lattice whose stencil lies wholly inside the body.
+fn lattice_sum<const D: usize>(k: Kernel, ratio: f64) -> f64 {
+    let dx = 1.0e-5;
+    let h = ratio * dx;
+    // Enough cells that the centre particle is more than 2h from every face.
+    let n = 2 * (2.0 * ratio).ceil() as usize + 3;
+    let x0 = centred_lattice::<D>(n, dx);
+    let v0 = vec![dx.powi(D as i32); x0.len()];
+    let (bonds, _) = bonds::build(&x0, &v0, k, h, |_, _| true);
+    let centre = (0..x0.len())
+        .min_by(|&a, &b| x0[a].norm().total_cmp(&x0[b].norm()))
+        .unwrap();
+    let lo = -0.5 * n as f64 * dx;
+    assert!(crate::support::distance_to_faces(&x0[centre], lo, -lo) > 2.0 * h);
+    let mut s = v0[centre] * k.w::<D>(0.0, h);
+    for b in bonds.row(centre) {
+        let j = bonds.neighbour[b] as usize;
+        s += v0[j] * k.w::<D>((x0[j] - x0[centre]).norm(), h);
+    }
+    s
+}
+
+/// T1b: the interior lattice sum `sum_j V_j W_ij = 1` within 1 % for `h >= 1.2 dx`, D = 1, 2, 3,
+/// both kernels.
+#[test]
+fn interior_lattice_sum_is_one_within_one_percent() {
+    for k in KERNELS {
+        for ratio in [1.2, 1.3, 1.5, 1.75, 2.0] {
+            for (d, s) in [
+                (1, lattice_sum::<1>(k, ratio)),
+                (2, lattice_sum::<2>(k, ratio)),
+                (3, lattice_sum::<3>(k, ratio)),
+            ] {
+                eprintln!("T1 lattice sum {k:?} D={d} h/dx={ratio}: {s:.6}");
+                assert!((s - 1.0).abs() < 0.01, "{k:?} D={d} h/dx={ratio}: sum V W = {s}");
+            }
+        }
+    }
+}
+
+/// The uncorrected 1D moment `B = sum_j V_j X_ij dW/dX_i` of a uniform cubic-spline lattice:
+/// 1.0224 (h = 1.2 dx), 0.9877 (h = 1.5 dx), 1.0000 (h = 2 dx) (physics.md 1.2), to the quoted
+/// four decimals.
+#[test]
+fn uncorrected_first_moment_in_1d() {
+    let dx = 1.0e-5;
+    for (ratio, expected) in [(1.2, 1.0224), (1.5, 0.9877), (2.0, 1.0000)] {
+        let h = ratio * dx;
+        let x0 = centred_lattice::<1>(21, dx);
+        let v0 = vec![dx; x0.len()];
+        let (bonds, _) = bonds::build(&x0, &v0, Kernel::CubicSpline, h, |_, _| true);
+        let i = 10;
+        let mut b = 0.0;
+        for k in bonds.row(i) {
+            let j = bonds.neighbour[k] as usize;
+            let g = bonds::grad_w0(Kernel::CubicSpline, h, &x0[i], &x0[j]);
+            b += v0[j] * (x0[j][0] - x0[i][0]) * g[0];
+        }
+        assert!((b - expected).abs() < 5e-5, "h/dx={ratio}: B = {b}");
+    }
+}
