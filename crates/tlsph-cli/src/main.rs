@@ -12,7 +12,11 @@ use tlsph::case;
 use tlsph::output::{figures, RunOptions};
 
 #[derive(Parser)]
-#[command(name = "tlsph", version, about = "Total-Lagrangian SPH for plate-impact spall")]
+#[command(
+    name = "tlsph",
+    version,
+    about = "Total-Lagrangian SPH for plate-impact spall"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -104,9 +108,8 @@ fn run(
     quiet: bool,
     no_plots: bool,
 ) -> Result<()> {
-    let threads = threads.unwrap_or_else(|| {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    });
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if threads == 0 {
         anyhow::bail!("--threads must be at least 1");
     }

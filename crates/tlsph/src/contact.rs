@@ -52,7 +52,7 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Normal traction across plane `k` from the `P K^T` values `pk`, per unit area
-    /// `area` [Pa, tension positive].
+    /// `area` (Pa, tension positive).
     pub(crate) fn traction_from(
         &self,
         k: usize,
@@ -93,7 +93,7 @@ impl<const D: usize> Simulation<D> {
         (stencil, w)
     }
 
-    /// Stiffness `-dT_k/d delta_k` from the trial tangents [Pa/m].
+    /// Stiffness `-dT_k/d delta_k` from the trial tangents (Pa/m).
     fn plane_stiffness(&self, k: usize) -> f64 {
         let r = &self.particles.reference;
         let (stencil, w) = self.plane_weights(k);

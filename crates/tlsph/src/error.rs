@@ -39,7 +39,7 @@ pub enum Error {
     Unstable {
         /// Step at which the check failed.
         step: u64,
-        /// Simulated time at that step [s].
+        /// Simulated time at that step (s).
         time: f64,
         /// Index of the particle (as in `final.csv`).
         particle: usize,
@@ -53,7 +53,7 @@ pub enum Error {
     Interrupted {
         /// Step at which the run stopped.
         step: u64,
-        /// Simulated time at that step [s].
+        /// Simulated time at that step (s).
         time: f64,
     },
     /// Reading or writing a file failed.

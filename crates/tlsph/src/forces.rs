@@ -3,7 +3,7 @@
 //! ```text
 //! m_i a_i = sum_j (P_i K_i^T + P_j K_j^T) A0_ij (1 - D_ij) + f_i^HG,    A0_ij = V0_i V0_j grad_w0_ij
 //! ```
-//! This is the seed's `F_i = sum_j [sigma_i rho_j/rho_i + sigma_j rho_i/rho_j] A_ij (1 - D_ij)`
+//! This is the seed's `F_i = sum_j (sigma_i rho_j/rho_i + sigma_j rho_i/rho_j) A_ij (1 - D_ij)`
 //! written in the reference configuration with the nominal stress (transposed into PK1) and the
 //! corrected gradient (physics.md 1.5; LAMMPS `pair_smd_tlsph` writes the same). The pair term
 //! is antisymmetric, so linear momentum is conserved to round-off, and its power is exactly
@@ -38,7 +38,7 @@ pub struct ForceInputs<'a, const D: usize> {
     pub v: &'a [Vector<D>],
     /// Solid velocities (crack-opening rates removed).
     pub xi_dot: &'a [Vector<D>],
-    /// Hourglass impedance `Z` of each particle [kg/(m^2 s)].
+    /// Hourglass impedance `Z` of each particle (kg/(m^2 s)).
     pub impedance: &'a [f64],
     /// Bond damage of each pair, 0 = intact.
     pub damage: &'a [f64],
@@ -48,9 +48,9 @@ pub struct ForceInputs<'a, const D: usize> {
     pub planes: &'a Planes,
     /// Kernel.
     pub kernel: Kernel,
-    /// Smoothing length [m].
+    /// Smoothing length (m).
     pub h: f64,
-    /// Hourglass coefficient `alpha` [-].
+    /// Hourglass coefficient `alpha` (-).
     pub hourglass: f64,
 }
 
@@ -70,7 +70,7 @@ pub fn compute_forces<const D: usize>(
         });
 }
 
-/// Total force on particle `i` and its hourglass heating rate [W].
+/// Total force on particle `i` and its hourglass heating rate (W).
 #[inline]
 fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64) {
     let mut f = Vector::<D>::zeros();

@@ -21,19 +21,19 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Quantity {
-    /// Longitudinal stress [Pa, tension positive].
+    /// Longitudinal stress (Pa, tension positive).
     StressXx,
-    /// Velocity along x [m/s].
+    /// Velocity along x (m/s).
     VelocityX,
-    /// Velocity along y [m/s] (2D, 3D).
+    /// Velocity along y (m/s) (2D, 3D).
     VelocityY,
-    /// Velocity along z [m/s] (3D).
+    /// Velocity along z (m/s) (3D).
     VelocityZ,
-    /// Pressure from the equation of state [Pa, compression positive].
+    /// Pressure from the equation of state (Pa, compression positive).
     Pressure,
-    /// Density [kg/m^3].
+    /// Density (kg/m^3).
     Density,
-    /// Equivalent plastic strain [-].
+    /// Equivalent plastic strain (-).
     PlasticStrain,
 }
 
@@ -57,7 +57,7 @@ impl Quantity {
 pub struct Gauge<const D: usize> {
     /// Name (the column of `gauges.csv`).
     pub name: String,
-    /// Reference position [m].
+    /// Reference position (m).
     pub position: Vector<D>,
     /// Index of the body the gauge sits in.
     pub body: usize,

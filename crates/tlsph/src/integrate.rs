@@ -12,7 +12,7 @@
 use crate::dim::Vector;
 use rayon::prelude::*;
 
-/// Stable time step [s].
+/// Stable time step (s).
 pub fn stable_dt(
     cfl: f64,
     h: f64,

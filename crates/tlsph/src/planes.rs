@@ -1,7 +1,7 @@
 //! Lattice planes normal to x that can open: contact interfaces now, spall planes later.
 //!
 //! Plane `k` lies between lattice layers `k` and `k + 1` and spans the whole cross-section of
-//! the column. It carries an opening `delta_k >= 0` [m]: a jump of the x displacement across the
+//! the column. It carries an opening `delta_k >= 0` (m): a jump of the x displacement across the
 //! plane that is *not* strain of the solid. Every bond that crosses the plane shares it, so the
 //! opening lives on the crack geometry, not on bonds. Kinematics see the *solid* position of a
 //! particle, `xi_i = x_i - o_i e_x`, with `o_i` the sum of the openings of all planes before its
@@ -26,15 +26,15 @@ pub enum PlaneKind {
 pub struct Planes {
     /// Kind of each plane `k` (between layer `k` and `k + 1`).
     pub kind: Vec<PlaneKind>,
-    /// Opening `delta_k` [m].
+    /// Opening `delta_k` (m).
     pub opening: Vec<f64>,
-    /// Opening at the start of the current step [m].
+    /// Opening at the start of the current step (m).
     pub opening_old: Vec<f64>,
-    /// Normal traction across the plane at the end of the last step, tension positive [Pa].
+    /// Normal traction across the plane at the end of the last step, tension positive (Pa).
     pub traction: Vec<f64>,
-    /// Cross-section area of the plane [m^(D-1)] (1 in 1D).
+    /// Cross-section area of the plane (m^(D-1)) (1 in 1D).
     pub area: Vec<f64>,
-    /// Stiffness `-dT/d delta` of each plane [Pa/m], from the elastic tangents of its stencil.
+    /// Stiffness `-dT/d delta` of each plane (Pa/m), from the elastic tangents of its stencil.
     pub stiffness: Vec<f64>,
     /// Planes that can open (kind other than Solid), in increasing order.
     pub active: Vec<usize>,

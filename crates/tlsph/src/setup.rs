@@ -19,11 +19,11 @@ pub struct BodySetup<const D: usize> {
     pub name: String,
     /// Index into [`Setup::materials`].
     pub material: usize,
-    /// Lower corner of the box [m].
+    /// Lower corner of the box (m).
     pub lo: Vector<D>,
-    /// Upper corner of the box [m].
+    /// Upper corner of the box (m).
     pub hi: Vector<D>,
-    /// Initial velocity [m/s].
+    /// Initial velocity (m/s).
     pub velocity: Vector<D>,
 }
 
@@ -48,7 +48,7 @@ pub struct InterfaceSetup {
 /// Everything needed to build a simulation.
 #[derive(Debug, Clone)]
 pub struct Setup<const D: usize> {
-    /// Particle spacing `dx` [m].
+    /// Particle spacing `dx` (m).
     pub spacing: f64,
     /// Materials.
     pub materials: Vec<Material>,

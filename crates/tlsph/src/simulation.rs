@@ -31,9 +31,9 @@ pub struct Body {
     pub name: String,
     /// Index into [`Simulation::materials`].
     pub material: usize,
-    /// Reference box, lower corner [m].
+    /// Reference box, lower corner (m).
     pub lo: Vec<f64>,
-    /// Reference box, upper corner [m].
+    /// Reference box, upper corner (m).
     pub hi: Vec<f64>,
 }
 
@@ -62,7 +62,7 @@ pub struct Simulation<const D: usize> {
     pub planes: Planes,
     /// The reference lattice.
     pub lattice: Lattice<D>,
-    /// Particles of layer `k` are `layer_start[k]..layer_start[k + 1]`.
+    /// Particles of layer `k` are `layer_start(k)..layer_start(k + 1)`.
     pub layer_start: Vec<usize>,
     /// Materials.
     pub materials: Vec<Material>,
@@ -72,17 +72,17 @@ pub struct Simulation<const D: usize> {
     pub bodies: Vec<Body>,
     /// Numerical parameters.
     pub numerics: Numerics,
-    /// Smoothing length `h` [m].
+    /// Smoothing length `h` (m).
     pub h: f64,
     /// Longest bond span in layers.
     pub layer_reach: usize,
-    /// Hourglass impedance of each particle [kg/(m^2 s)].
+    /// Hourglass impedance of each particle (kg/(m^2 s)).
     pub impedance: Vec<f64>,
-    /// Simulated time [s].
+    /// Simulated time (s).
     pub time: f64,
     /// Steps taken.
     pub steps: u64,
-    /// Last time step [s].
+    /// Last time step (s).
     pub last_dt: f64,
     pub(crate) scratch: Scratch<D>,
 }
@@ -107,7 +107,7 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Kinetic energy [J, per unit area in 1D, per unit length in 2D].
+    /// Kinetic energy (J, per unit area in 1D, per unit length in 2D).
     pub fn kinetic_energy(&self) -> f64 {
         let r = &self.particles.reference;
         let m = &self.particles.motion;
@@ -116,7 +116,7 @@ impl<const D: usize> Simulation<D> {
             .sum()
     }
 
-    /// Internal energy (elastic, plastic and viscous heat, opening work) [J].
+    /// Internal energy (elastic, plastic and viscous heat, opening work) (J).
     pub fn internal_energy(&self) -> f64 {
         let r = &self.particles.reference;
         let t = &self.particles.thermo;
@@ -130,7 +130,7 @@ impl<const D: usize> Simulation<D> {
         (0..self.len()).fold(Vector::<D>::zeros(), |acc, i| acc + m.v[i] * r.mass[i])
     }
 
-    /// Stable time step of the current state [s].
+    /// Stable time step of the current state (s).
     pub fn stable_dt(&self) -> f64 {
         stable_dt(
             self.numerics.cfl,
@@ -343,7 +343,7 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Longitudinal Cauchy stress `sigma_xx` of every particle [Pa, tension positive].
+    /// Longitudinal Cauchy stress `sigma_xx` of every particle (Pa, tension positive).
     pub fn stress_xx(&self) -> Vec<f64> {
         self.particles
             .thermo

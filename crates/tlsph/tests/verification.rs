@@ -4,12 +4,22 @@
 //! compares with and the tolerance, taken from `validation.md`; a test that fails is
 //! information about the code or the reference, never a reason to widen the tolerance.
 
+#[path = "verification/support.rs"]
 mod support;
 
+#[path = "verification/conservation.rs"]
 mod conservation;
+#[path = "verification/equilibrium.rs"]
 mod equilibrium;
+#[path = "verification/hourglass_mode.rs"]
 mod hourglass_mode;
+#[path = "verification/kernel_moments.rs"]
 mod kernel_moments;
+#[path = "verification/objectivity.rs"]
 mod objectivity;
+#[path = "verification/patch.rs"]
 mod patch;
+#[path = "verification/waves.rs"]
 mod waves;
+#[path = "verification/scratch.rs"]
+mod scratch;

@@ -1,7 +1,7 @@
 //! Reference-configuration bonds, found once, never changed.
 //!
 //! [`Bonds`] is a CSR list of *directed* bonds: the neighbours of particle `i` are
-//! `neighbour[offsets[i]..offsets[i + 1]]`, sorted by index, and `pair[k]` is the undirected
+//! `neighbour[offsets(i)..offsets(i + 1)]`, sorted by index, and `pair(k)` is the undirected
 //! pair of bond `k`. Both `i -> j` and `j -> i` exist, so a row loop over particles can write
 //! only its own particle: no atomics. [`Pairs`] holds the per-pair state (interaction area now,
 //! bond damage later), so the two directions share it by construction.
@@ -36,9 +36,9 @@ pub struct Pairs {
     /// Second particle.
     pub j: Vec<u32>,
     /// Magnitude of the reference interaction area `|A0_ij| = V0_i V0_j |W'(R_ij)|`
-    /// [m^(D-1)] (physics.md 3.2).
+    /// (m^(D-1)) (physics.md 3.2).
     pub area: Vec<f64>,
-    /// Bond damage `D_ij` in [0, 1]; the pair force carries `(1 - D_ij)`. Zero unless a bond
+    /// Bond damage `D_ij` in (0, 1); the pair force carries `(1 - D_ij)`. Zero unless a bond
     /// damage model is active.
     pub damage: Vec<f64>,
 }

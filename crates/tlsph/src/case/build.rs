@@ -17,7 +17,7 @@ pub struct PreparedCase<const D: usize> {
     pub sim: Simulation<D>,
     /// Gauges, in case-file order.
     pub gauges: Vec<Gauge<D>>,
-    /// End time [s].
+    /// End time (s).
     pub end_time: f64,
     /// Output settings.
     pub output: OutputCase,
@@ -44,7 +44,12 @@ pub fn build(loaded: &LoadedCase) -> Result<Prepared> {
         1 => Prepared::One(Box::new(build_in::<1>(loaded)?)),
         2 => Prepared::Two(Box::new(build_in::<2>(loaded)?)),
         3 => Prepared::Three(Box::new(build_in::<3>(loaded)?)),
-        d => return Err(Error::invalid("dimension", format!("must be 1, 2 or 3, got {d}"))),
+        d => {
+            return Err(Error::invalid(
+                "dimension",
+                format!("must be 1, 2 or 3, got {d}"),
+            ))
+        }
     })
 }
 
@@ -159,7 +164,7 @@ macro_rules! each_dimension {
 }
 
 impl Prepared {
-    /// Runs the case (see [`crate::output::run`]).
+    /// Runs the case (see [`crate::output::run()`]).
     pub fn run(
         &mut self,
         opts: &crate::output::RunOptions,
@@ -173,7 +178,7 @@ impl Prepared {
         each_dimension!(self, p => &p.output.directory)
     }
 
-    /// End time [s].
+    /// End time (s).
     pub fn end_time(&self) -> f64 {
         each_dimension!(self, p => p.end_time)
     }
@@ -190,7 +195,11 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
     let mut out = format!(
         "{}\n  dimension {D}, {} particles, {} bonds ({:.1} per particle), {} pairs\n  \
          spacing {:e} m, h {:e} m, {} lattice layers along x\n",
-        if p.title.is_empty() { "(untitled)" } else { &p.title },
+        if p.title.is_empty() {
+            "(untitled)"
+        } else {
+            &p.title
+        },
         s.len(),
         s.bonds.len(),
         s.bonds.len() as f64 / s.len().max(1) as f64,
@@ -200,7 +209,13 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
         s.lattice.layers,
     );
     for (b, body) in s.bodies.iter().enumerate() {
-        let n = s.particles.reference.body.iter().filter(|&&x| x as usize == b).count();
+        let n = s
+            .particles
+            .reference
+            .body
+            .iter()
+            .filter(|&&x| x as usize == b)
+            .count();
         out.push_str(&format!(
             "  body `{}`: material `{}`, {} particles\n",
             body.name, s.material_names[body.material], n

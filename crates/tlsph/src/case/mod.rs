@@ -66,11 +66,18 @@ fn deserialize(table: &Table) -> Result<CaseFile> {
         let key = named_path(table, &e.path().to_string());
         let inner = e.into_inner().to_string();
         let reason = inner.lines().next().unwrap_or("invalid value").to_string();
-        Error::invalid(if key == "." { String::from("(top level)") } else { key }, reason)
+        Error::invalid(
+            if key == "." {
+                String::from("(top level)")
+            } else {
+                key
+            },
+            reason,
+        )
     })
 }
 
-/// Rewrites `body[1].box` as `body.target.box` where the element has a `name`.
+/// Rewrites `body(1).box` as `body.target.box` where the element has a `name`.
 fn named_path(table: &Table, path: &str) -> String {
     let mut out = Vec::new();
     for segment in path.split('.') {

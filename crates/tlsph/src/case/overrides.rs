@@ -2,7 +2,7 @@
 //!
 //! Arrays of tables (`body`, `gauge`, `interface`) are addressed by the element's `name`
 //! (`body.flyer.velocity`) or by index (`interface.0.kind`). The value is read as TOML
-//! (`5e-6`, `[250.0]`, `"wendland_c2"`); a bare word that is not valid TOML is taken as a
+//! (`5e-6`, `(250.0)`, `"wendland_c2"`); a bare word that is not valid TOML is taken as a
 //! string, so `--set discretisation.kernel=wendland_c2` works.
 
 use crate::error::{Error, Result};
@@ -69,9 +69,7 @@ pub fn apply(root: &mut Table, key: &str, value: Value) -> Result<()> {
                 walked.push_str(selector);
                 let position = items
                     .iter()
-                    .position(|v| {
-                        v.get("name").and_then(Value::as_str) == Some(selector)
-                    })
+                    .position(|v| v.get("name").and_then(Value::as_str) == Some(selector))
                     .or_else(|| selector.parse::<usize>().ok().filter(|&n| n < items.len()));
                 let Some(pos) = position else {
                     return Err(err(format!("no element `{selector}` in `{part}`")));

@@ -15,42 +15,42 @@ pub struct CaseFile {
     pub title: String,
     /// 1, 2 or 3.
     pub dimension: usize,
-    /// `[time]`.
+    /// `(time)`.
     pub time: TimeSection,
-    /// `[discretisation]`.
+    /// `(discretisation)`.
     pub discretisation: Discretisation,
-    /// `[material.NAME]` tables.
+    /// `(material.NAME)` tables.
     pub material: BTreeMap<String, Material>,
-    /// `[[body]]` tables.
+    /// `[(body)]` tables.
     pub body: Vec<BodyCase>,
-    /// `[[interface]]` tables.
+    /// `[(interface)]` tables.
     #[serde(default)]
     pub interface: Vec<InterfaceCase>,
-    /// `[[gauge]]` tables.
+    /// `[(gauge)]` tables.
     #[serde(default)]
     pub gauge: Vec<GaugeCase>,
-    /// `[numerics]`: artificial viscosity, hourglass control, return-map sweeps.
+    /// `(numerics)`: artificial viscosity, hourglass control, return-map sweeps.
     #[serde(default)]
     pub numerics: NumericsCase,
-    /// `[output]`.
+    /// `(output)`.
     pub output: OutputCase,
 }
 
-/// `[time]`.
+/// `(time)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeSection {
-    /// End time [s].
+    /// End time (s).
     pub end: f64,
     /// Courant number (default 0.3).
     pub cfl: Option<f64>,
 }
 
-/// `[discretisation]`.
+/// `(discretisation)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Discretisation {
-    /// Particle spacing `dx` [m].
+    /// Particle spacing `dx` (m).
     pub spacing: f64,
     /// `h / dx` (default 1.2).
     pub smoothing_ratio: Option<f64>,
@@ -58,28 +58,28 @@ pub struct Discretisation {
     pub kernel: Option<Kernel>,
 }
 
-/// `box = { min = [...], max = [...] }`.
+/// `box = { min = (...), max = (...) }`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BoxCase {
-    /// Lower corner [m], `dimension` components.
+    /// Lower corner (m), `dimension` components.
     pub min: Vec<f64>,
-    /// Upper corner [m], `dimension` components.
+    /// Upper corner (m), `dimension` components.
     pub max: Vec<f64>,
 }
 
-/// `[[body]]`.
+/// `[(body)]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BodyCase {
     /// Unique name.
     pub name: String,
-    /// Name of a `[material.NAME]` table.
+    /// Name of a `(material.NAME)` table.
     pub material: String,
     /// The box the body fills.
     #[serde(rename = "box")]
     pub region: BoxCase,
-    /// Initial velocity [m/s], `dimension` components (default zero).
+    /// Initial velocity (m/s), `dimension` components (default zero).
     pub velocity: Option<Vec<f64>>,
 }
 
@@ -93,7 +93,7 @@ pub enum InterfaceKindCase {
     Bonded,
 }
 
-/// `[[interface]]`.
+/// `[(interface)]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InterfaceCase {
@@ -103,13 +103,13 @@ pub struct InterfaceCase {
     pub kind: InterfaceKindCase,
 }
 
-/// `[[gauge]]`.
+/// `[(gauge)]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GaugeCase {
     /// Unique name (a column of `gauges.csv`).
     pub name: String,
-    /// Reference position [m].
+    /// Reference position (m).
     pub position: Vec<f64>,
     /// The body it sits in.
     pub body: String,
@@ -117,7 +117,7 @@ pub struct GaugeCase {
     pub quantity: Quantity,
 }
 
-/// `[numerics]`; every key optional (defaults in `Numerics`).
+/// `(numerics)`; every key optional (defaults in `Numerics`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericsCase {
@@ -131,15 +131,15 @@ pub struct NumericsCase {
     pub opening_iterations: Option<usize>,
 }
 
-/// `[output]`.
+/// `(output)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputCase {
     /// Output directory, relative to the working directory.
     pub directory: String,
-    /// Time between gauge, energy and x-t samples [s].
+    /// Time between gauge, energy and x-t samples (s).
     pub history_interval: f64,
-    /// Time between particle snapshots [s]; 0 = none (default 0).
+    /// Time between particle snapshots (s); 0 = none (default 0).
     #[serde(default)]
     pub snapshot_interval: f64,
 }

@@ -23,7 +23,10 @@ fn components(key: &str, v: &[f64], d: usize) -> Result<()> {
         ));
     }
     if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
-        return Err(Error::invalid(key, format!("components must be finite, got {bad}")));
+        return Err(Error::invalid(
+            key,
+            format!("components must be finite, got {bad}"),
+        ));
     }
     Ok(())
 }
@@ -32,12 +35,18 @@ fn components(key: &str, v: &[f64], d: usize) -> Result<()> {
 pub fn validate(c: &CaseFile) -> Result<()> {
     let d = c.dimension;
     if !(1..=3).contains(&d) {
-        return Err(Error::invalid("dimension", format!("must be 1, 2 or 3, got {d}")));
+        return Err(Error::invalid(
+            "dimension",
+            format!("must be 1, 2 or 3, got {d}"),
+        ));
     }
     positive("time.end", c.time.end, "s")?;
     if let Some(cfl) = c.time.cfl {
         if !(cfl > 0.0 && cfl <= 1.0) {
-            return Err(Error::invalid("time.cfl", format!("must be in (0, 1], got {cfl}")));
+            return Err(Error::invalid(
+                "time.cfl",
+                format!("must be in (0, 1], got {cfl}"),
+            ));
         }
     }
     let dx = c.discretisation.spacing;
@@ -51,7 +60,10 @@ pub fn validate(c: &CaseFile) -> Result<()> {
         }
     }
     if c.material.is_empty() {
-        return Err(Error::invalid("material", "at least one material is needed"));
+        return Err(Error::invalid(
+            "material",
+            "at least one material is needed",
+        ));
     }
     for (name, m) in &c.material {
         m.validate()
@@ -123,7 +135,10 @@ pub fn validate(c: &CaseFile) -> Result<()> {
     for g in &c.gauge {
         let key = format!("gauge.{}", g.name);
         if !gauges.insert(g.name.as_str()) {
-            return Err(Error::invalid(format!("{key}.name"), "duplicate gauge name"));
+            return Err(Error::invalid(
+                format!("{key}.name"),
+                "duplicate gauge name",
+            ));
         }
         if g.name.contains(',') || g.name.contains('"') {
             return Err(Error::invalid(
@@ -133,7 +148,10 @@ pub fn validate(c: &CaseFile) -> Result<()> {
         }
         components(&format!("{key}.position"), &g.position, d)?;
         let Some(body) = c.body.iter().find(|b| b.name == g.body) else {
-            return Err(Error::invalid(format!("{key}.body"), format!("no body `{}`", g.body)));
+            return Err(Error::invalid(
+                format!("{key}.body"),
+                format!("no body `{}`", g.body),
+            ));
         };
         let tol = 1e-9 * dx;
         let inside = (0..d).all(|a| {
@@ -153,7 +171,7 @@ pub fn validate(c: &CaseFile) -> Result<()> {
         ("hourglass", n.hourglass),
     ] {
         if let Some(v) = v {
-            if !(v >= 0.0 && v < 100.0) {
+            if !(0.0..100.0).contains(&v) {
                 return Err(Error::invalid(
                     format!("numerics.{k}"),
                     format!("must be in [0, 100), got {v}"),

@@ -25,7 +25,7 @@ impl Kernel {
     /// Support radius as a multiple of `h` (both kernels: 2).
     pub const SUPPORT: f64 = 2.0;
 
-    /// Kernel value `W(r, h)` in dimension `D` [m^-D].
+    /// Kernel value `W(r, h)` in dimension `D` (m^-D).
     pub fn w<const D: usize>(self, r: f64, h: f64) -> f64 {
         let q = r / h;
         match self {
@@ -34,7 +34,7 @@ impl Kernel {
         }
     }
 
-    /// Radial derivative `dW/dr` in dimension `D` [m^-(D+1)]; zero at `r = 0`.
+    /// Radial derivative `dW/dr` in dimension `D` (m^-(D+1)); zero at `r = 0`.
     pub fn dw_dr<const D: usize>(self, r: f64, h: f64) -> f64 {
         let q = r / h;
         match self {

@@ -19,31 +19,31 @@ use serde::{Deserialize, Serialize};
 pub enum Eos {
     /// Mie-Gruneisen with a linear shock-velocity/particle-velocity Hugoniot.
     MieGruneisen {
-        /// Bulk sound speed `C0` [m/s] (intercept of the Us-up line).
+        /// Bulk sound speed `C0` (m/s) (intercept of the Us-up line).
         c0: f64,
-        /// Slope `s` of the Us-up line [-].
+        /// Slope `s` of the Us-up line (-).
         s: f64,
-        /// Gruneisen coefficient `Gamma0` [-].
+        /// Gruneisen coefficient `Gamma0` (-).
         gamma0: f64,
     },
 }
 
 impl Eos {
-    /// Grüneisen coefficient `Gamma0` [-] (the factor of `rho0 e` in the pressure).
+    /// Grüneisen coefficient `Gamma0` (-) (the factor of `rho0 e` in the pressure).
     pub fn gamma0(&self) -> f64 {
         match *self {
             Eos::MieGruneisen { gamma0, .. } => gamma0,
         }
     }
 
-    /// Ambient bulk sound speed [m/s].
+    /// Ambient bulk sound speed (m/s).
     pub fn c0(&self) -> f64 {
         match *self {
             Eos::MieGruneisen { c0, .. } => c0,
         }
     }
 
-    /// The energy-independent part of the pressure, `p(mu, e = 0)` [Pa], with `mu = rho/rho0 - 1`.
+    /// The energy-independent part of the pressure, `p(mu, e = 0)` (Pa), with `mu = rho/rho0 - 1`.
     pub fn cold_pressure(&self, rho0: f64, mu: f64) -> f64 {
         match *self {
             Eos::MieGruneisen { c0, s, gamma0 } => {
@@ -58,12 +58,12 @@ impl Eos {
         }
     }
 
-    /// Pressure [Pa] at `mu = rho/rho0 - 1` and specific internal energy `e` [J/kg].
+    /// Pressure (Pa) at `mu = rho/rho0 - 1` and specific internal energy `e` (J/kg).
     pub fn pressure(&self, rho0: f64, mu: f64, e: f64) -> f64 {
         self.cold_pressure(rho0, mu) + self.gamma0() * rho0 * e
     }
 
-    /// Isentropic bulk sound speed squared [m^2/s^2] at `mu` and pressure `p`:
+    /// Isentropic bulk sound speed squared (m^2/s^2) at `mu` and pressure `p`:
     /// `c^2 = dp/drho|_e + p/rho^2 dp/de|_rho`. Never below a tenth of `C0^2`, so the time step
     /// stays finite in strong tension.
     pub fn bulk_sound_speed_sq(&self, rho0: f64, mu: f64, p: f64) -> f64 {
@@ -80,12 +80,15 @@ impl Eos {
         match *self {
             Eos::MieGruneisen { c0, s, gamma0 } => {
                 if !(c0 > 0.0 && c0.is_finite()) {
-                    return Err(("c0", format!("must be a positive sound speed in m/s, got {c0}")));
+                    return Err((
+                        "c0",
+                        format!("must be a positive sound speed in m/s, got {c0}"),
+                    ));
                 }
-                if !(s >= 0.0 && s < 10.0) {
+                if !(0.0..10.0).contains(&s) {
                     return Err(("s", format!("must be in [0, 10), got {s}")));
                 }
-                if !(gamma0 >= 0.0 && gamma0 < 10.0) {
+                if !(0.0..10.0).contains(&gamma0) {
                     return Err(("gamma0", format!("must be in [0, 10), got {gamma0}")));
                 }
                 Ok(())
@@ -121,7 +124,10 @@ mod tests {
         let p0 = CU.pressure(8930.0, 0.02, 0.0);
         let p1 = CU.pressure(8930.0, 0.02, 1.0e4);
         assert!((p1 - p0 - 2.0 * 8930.0 * 1.0e4).abs() < 1e-6);
-        assert_eq!(CU.pressure(8930.0, -0.01, 0.0), -8930.0 * 3940.0f64.powi(2) * 0.01);
+        assert_eq!(
+            CU.pressure(8930.0, -0.01, 0.0),
+            -8930.0 * 3940.0f64.powi(2) * 0.01
+        );
     }
 
     #[test]

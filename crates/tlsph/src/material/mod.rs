@@ -1,6 +1,6 @@
 //! Materials: reference density + equation of state + strength, as pure point functions.
 //!
-//! A [`Material`] is what the case file's `[material.NAME]` table describes. The stress update
+//! A [`Material`] is what the case file's `(material.NAME)` table describes. The stress update
 //! ([`Material::update`]) is a pure function of the old point state and the old and new
 //! deformation gradients, in 3 x 3, so it is written once for 1D, 2D and 3D.
 
@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
-    /// Reference density `rho0` [kg/m^3].
+    /// Reference density `rho0` (kg/m^3).
     pub density: f64,
     /// Equation of state.
     pub eos: Eos,
@@ -27,13 +27,13 @@ pub struct Material {
 }
 
 impl Material {
-    /// Ambient longitudinal (uniaxial-strain) wave speed `sqrt((K + 4G/3)/rho0)` [m/s].
+    /// Ambient longitudinal (uniaxial-strain) wave speed `sqrt((K + 4G/3)/rho0)` (m/s).
     pub fn longitudinal_speed0(&self) -> f64 {
         let k = self.density * self.eos.c0().powi(2);
         ((k + 4.0 / 3.0 * self.strength.shear_modulus()) / self.density).sqrt()
     }
 
-    /// Ambient longitudinal impedance `rho0 c_L0` [kg/(m^2 s)].
+    /// Ambient longitudinal impedance `rho0 c_L0` (kg/(m^2 s)).
     pub fn impedance0(&self) -> f64 {
         self.density * self.longitudinal_speed0()
     }

@@ -21,37 +21,37 @@ pub enum Strength {
     Hydrodynamic,
     /// Linear (hypo-)elastic deviator, no yield.
     Elastic {
-        /// Shear modulus `G` [Pa].
+        /// Shear modulus `G` (Pa).
         shear_modulus: f64,
     },
     /// Elastic-perfectly-plastic von Mises (J2) with radial return.
     VonMises {
-        /// Shear modulus `G` [Pa].
+        /// Shear modulus `G` (Pa).
         shear_modulus: f64,
-        /// Yield stress `Y` [Pa].
+        /// Yield stress `Y` (Pa).
         yield_stress: f64,
     },
     /// Johnson-Cook rate- and temperature-dependent hardening with radial return.
     JohnsonCook {
-        /// Shear modulus `G` [Pa].
+        /// Shear modulus `G` (Pa).
         shear_modulus: f64,
-        /// Initial yield stress `A` [Pa].
+        /// Initial yield stress `A` (Pa).
         a: f64,
-        /// Hardening modulus `B` [Pa].
+        /// Hardening modulus `B` (Pa).
         b: f64,
-        /// Hardening exponent `n` [-].
+        /// Hardening exponent `n` (-).
         n: f64,
-        /// Strain-rate coefficient `C` [-].
+        /// Strain-rate coefficient `C` (-).
         c: f64,
-        /// Thermal-softening exponent `m` [-].
+        /// Thermal-softening exponent `m` (-).
         m: f64,
-        /// Reference strain rate [1/s].
+        /// Reference strain rate (1/s).
         reference_strain_rate: f64,
-        /// Room temperature [K].
+        /// Room temperature (K).
         room_temperature: f64,
-        /// Melt temperature [K].
+        /// Melt temperature (K).
         melt_temperature: f64,
-        /// Specific heat `c_p` [J/(kg K)].
+        /// Specific heat `c_p` (J/(kg K)).
         specific_heat: f64,
     },
 }
@@ -59,16 +59,16 @@ pub enum Strength {
 /// Result of a deviatoric update.
 #[derive(Debug, Clone, Copy)]
 pub struct DeviatorUpdate {
-    /// New deviator in the unrotated frame [Pa].
+    /// New deviator in the unrotated frame (Pa).
     pub deviator: Tensor3,
-    /// Increment of the equivalent plastic strain [-].
+    /// Increment of the equivalent plastic strain (-).
     pub plastic_increment: f64,
     /// Whether the step stayed elastic (for the consistent tangent).
     pub elastic: bool,
 }
 
 impl Strength {
-    /// Shear modulus [Pa] (0 for hydrodynamic).
+    /// Shear modulus (Pa) (0 for hydrodynamic).
     pub fn shear_modulus(&self) -> f64 {
         match *self {
             Strength::Hydrodynamic => 0.0,
@@ -78,7 +78,7 @@ impl Strength {
         }
     }
 
-    /// Current yield stress [Pa], `f64::INFINITY` for elastic and 0 for hydrodynamic.
+    /// Current yield stress (Pa), `f64::INFINITY` for elastic and 0 for hydrodynamic.
     pub fn yield_stress(&self, plastic_strain: f64, strain_rate: f64, energy: f64) -> f64 {
         match *self {
             Strength::Hydrodynamic => 0.0,
@@ -210,14 +210,16 @@ mod tests {
             shear_modulus: 47.7e9,
             yield_stress: 0.12e9,
         };
-        let d = Tensor3::from_diagonal(&nalgebra::Vector3::new(-1.0e5, 0.0, 0.0));
+        // A 1 % uniaxial compression in one step: far beyond yield.
+        let d = Tensor3::from_diagonal(&nalgebra::Vector3::new(-1.0e7, 0.0, 0.0));
         let out = vm.update(&Tensor3::zeros(), &d, 1e-9, 0.0, 0.0);
         let eq = (1.5 * out.deviator.norm_squared()).sqrt();
         assert!((eq - 0.12e9).abs() < 1e-3);
         // Uniaxial strain: s_yy = s_zz = -s_xx/2 and |s_xx| = 2Y/3.
         assert!((out.deviator[(0, 0)].abs() - 0.08e9).abs() < 1e-2);
         assert!((out.deviator[(1, 1)] + 0.5 * out.deviator[(0, 0)]).abs() < 1e-3);
-        let trial_eq = 1.5 * 2.0 * 47.7e9 * 1e-4 * (2.0 / 3.0);
+        // Uniaxial strain increment de: the trial equivalent stress is 2 G de.
+        let trial_eq = 2.0 * 47.7e9 * 1e-2;
         assert!((out.plastic_increment - (trial_eq - 0.12e9) / (3.0 * 47.7e9)).abs() < 1e-12);
     }
 

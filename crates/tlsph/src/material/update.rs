@@ -21,13 +21,13 @@ use crate::dim::{sym, Tensor3};
 /// State of a material point that the update carries from step to step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointState {
-    /// Deviatoric stress in the unrotated frame [Pa].
+    /// Deviatoric stress in the unrotated frame (Pa).
     pub deviator: Tensor3,
-    /// Pressure from the equation of state, compression positive [Pa].
+    /// Pressure from the equation of state, compression positive (Pa).
     pub pressure: f64,
-    /// Specific internal energy [J/kg].
+    /// Specific internal energy (J/kg).
     pub energy: f64,
-    /// Equivalent plastic strain [-].
+    /// Equivalent plastic strain (-).
     pub plastic_strain: f64,
 }
 
@@ -45,11 +45,11 @@ impl Default for PointState {
 /// Artificial bulk viscosity coefficients.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BulkViscosity {
-    /// Quadratic coefficient `C_Q` [-].
+    /// Quadratic coefficient `C_Q` (-).
     pub quadratic: f64,
-    /// Linear coefficient `C_L` [-].
+    /// Linear coefficient `C_L` (-).
     pub linear: f64,
-    /// Length scale `l` [m] (the particle spacing).
+    /// Length scale `l` (m) (the particle spacing).
     pub length: f64,
 }
 
@@ -58,14 +58,14 @@ pub struct BulkViscosity {
 pub struct PointUpdate {
     /// The new carried state.
     pub state: PointState,
-    /// Total Cauchy stress, rotated, viscous pressure included, tension positive [Pa].
+    /// Total Cauchy stress, rotated, viscous pressure included, tension positive (Pa).
     pub stress: Tensor3,
-    /// Viscous pressure `q` [Pa].
+    /// Viscous pressure `q` (Pa).
     pub viscous_pressure: f64,
-    /// Longitudinal wave speed of the new state [m/s].
+    /// Longitudinal wave speed of the new state (m/s).
     pub sound_speed: f64,
     /// Tangent `d sigma_xx / d eps_xx` of the step (bulk plus `4G/3` if the deviator stayed
-    /// elastic) [Pa].
+    /// elastic) (Pa).
     pub tangent: f64,
 }
 
@@ -116,8 +116,8 @@ impl Material {
             0.0
         };
 
-        let work_old = j_old
-            * stress_old.dot(&(f_dot * f_old.try_inverse().unwrap_or_else(Tensor3::zeros)));
+        let work_old =
+            j_old * stress_old.dot(&(f_dot * f_old.try_inverse().unwrap_or_else(Tensor3::zeros)));
         let l_new = f_dot * f_new.try_inverse().unwrap_or_else(Tensor3::zeros);
         let tr_new = l_new.trace();
         let p_cold = self.eos.cold_pressure(rho0, mu_new);

@@ -101,8 +101,14 @@ pub fn draw_overlay(runs: &[PathBuf], into: &Path) -> Result<Vec<PathBuf>> {
     }
     if !velocity.is_empty() {
         let path = into.join("gauges_velocity.png");
-        plot_lines(&path, "Gauge velocity", "time [us]", "velocity [m/s]", &velocity)
-            .map_err(plot_err(&path))?;
+        plot_lines(
+            &path,
+            "Gauge velocity",
+            "time [us]",
+            "velocity [m/s]",
+            &velocity,
+        )
+        .map_err(plot_err(&path))?;
         written.push(path);
     }
     let first = &runs[0];
@@ -150,8 +156,14 @@ pub fn draw_overlay(runs: &[PathBuf], into: &Path) -> Result<Vec<PathBuf>> {
             })
             .collect();
         let path = into.join("energy.png");
-        plot_lines(&path, "Energy", "time [us]", "energy [J, per unit area in 1D]", &series)
-            .map_err(plot_err(&path))?;
+        plot_lines(
+            &path,
+            "Energy",
+            "time [us]",
+            "energy [J, per unit area in 1D]",
+            &series,
+        )
+        .map_err(plot_err(&path))?;
         written.push(path);
     }
     Ok(written)

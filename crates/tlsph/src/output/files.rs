@@ -90,7 +90,7 @@ pub fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
     Ok((header, rows))
 }
 
-/// Peak resident memory of this process [bytes] (`VmHWM`), 0 where unknown.
+/// Peak resident memory of this process (bytes) (`VmHWM`), 0 where unknown.
 pub fn peak_memory_bytes() -> u64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()

@@ -54,7 +54,7 @@ pub enum ColourMap {
     /// Blue-white-red, symmetric about zero over `±max|v|`: for signed
     /// quantities such as stress or velocity.
     Diverging,
-    /// White to dark red over `[min, max]`: for non-negative quantities such
+    /// White to dark red over `(min, max)`: for non-negative quantities such
     /// as damage in `0..1`.
     Sequential,
 }
@@ -79,7 +79,7 @@ fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
     move |e| PlotError::Draw(format!("{}: {e}", path.display()))
 }
 
-/// Widens `[lo, hi]` by 4 % each side, or to a non-empty range if constant.
+/// Widens `(lo, hi)` by 4 % each side, or to a non-empty range if constant.
 fn padded(lo: f64, hi: f64) -> Range<f64> {
     let span = hi - lo;
     let half = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
@@ -276,7 +276,7 @@ pub fn plot_lines(
     root.present().map_err(&err)
 }
 
-/// Colour of `t` in `[0, 1]` on a piecewise-linear scale through `stops`.
+/// Colour of `t` in `(0, 1)` on a piecewise-linear scale through `stops`.
 fn interpolate(stops: &[(u8, u8, u8)], t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
     let i = (t.floor() as usize).min(stops.len() - 2);
@@ -287,7 +287,7 @@ fn interpolate(stops: &[(u8, u8, u8)], t: f64) -> RGBColor {
 }
 
 impl ColourMap {
-    /// Value range shown for finite data spanning `[lo, hi]`; never empty.
+    /// Value range shown for finite data spanning `(lo, hi)`; never empty.
     fn range(self, lo: f64, hi: f64) -> (f64, f64) {
         match self {
             ColourMap::Diverging => {
@@ -301,7 +301,7 @@ impl ColourMap {
         }
     }
 
-    /// Colour of `v` on the scale `[lo, hi]`; grey for non-finite values.
+    /// Colour of `v` on the scale `(lo, hi)`; grey for non-finite values.
     fn colour(self, v: f64, (lo, hi): (f64, f64)) -> RGBColor {
         if !v.is_finite() {
             return NAN_COLOUR;
@@ -368,7 +368,7 @@ fn check_axis(name: &str, c: &[f64]) -> Result<(), PlotError> {
 /// Draws a raster map ("x-t diagram") with a colour bar into a PNG at `path`.
 ///
 /// `values` is row-major with `y.len()` rows of `x.len()` columns:
-/// `values[row * x.len() + col]` is the value at `(x[col], y[row])`. Each
+/// `values(row * x.len() + col)` is the value at `(x(col), y(row))`. Each
 /// value fills a rectangle centred on its coordinates, which must be strictly
 /// ascending but may be non-uniform. Non-finite values are drawn grey. Inputs
 /// with more than 800 rows or 1000 columns are subsampled by taking every

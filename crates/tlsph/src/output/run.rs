@@ -35,9 +35,9 @@ pub struct RunOptions {
 /// What the observer of a run sees after each step.
 #[derive(Debug, Clone, Copy)]
 pub struct Progress {
-    /// Simulated time [s].
+    /// Simulated time (s).
     pub time: f64,
-    /// End time [s].
+    /// End time (s).
     pub end_time: f64,
     /// Steps so far.
     pub steps: u64,
@@ -62,9 +62,9 @@ pub struct Summary {
     pub pairs: usize,
     /// Steps taken.
     pub steps: u64,
-    /// Simulated time [s].
+    /// Simulated time (s).
     pub simulated_time: f64,
-    /// Wall-clock time of the stepping loop [s].
+    /// Wall-clock time of the stepping loop (s).
     pub wall_time_s: f64,
     /// Worker threads.
     pub threads: usize,
@@ -74,11 +74,11 @@ pub struct Summary {
     pub broken_bonds: usize,
     /// Relative drift of total energy, `(E - E0) / E0`.
     pub energy_error: f64,
-    /// Total energy at the start [J].
+    /// Total energy at the start (J).
     pub initial_energy: f64,
-    /// Total energy at the end [J].
+    /// Total energy at the end (J).
     pub final_energy: f64,
-    /// Peak resident memory of the process [bytes].
+    /// Peak resident memory of the process (bytes).
     pub peak_memory_bytes: u64,
 }
 
@@ -151,7 +151,11 @@ impl Recorder {
         let (k, u) = (sim.kinetic_energy(), sim.internal_energy());
         self.energy.row(&[sim.time, k, u, k + u])?;
         let mut xt = vec![sim.time];
-        xt.extend(self.xt_bins.iter().map(|b| layer_mean_stress(sim, b.clone())));
+        xt.extend(
+            self.xt_bins
+                .iter()
+                .map(|b| layer_mean_stress(sim, b.clone())),
+        );
         self.xt.row(&xt)
     }
 

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 impl<const D: usize> Simulation<D> {
-    /// Largest bond damage of every particle, in [0, 1].
+    /// Largest bond damage of every particle, in (0, 1).
     pub fn particle_damage(&self) -> Vec<f64> {
         (0..self.len())
             .map(|i| {
@@ -33,9 +33,12 @@ pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D
     let n = sim.len();
     let points: Vec<[f64; 3]> = p.motion.x.iter().map(pad3).collect();
     let velocity: Vec<f64> = p.motion.v.iter().flat_map(pad3).collect();
-    let stress: Vec<f64> = p.thermo.stress.iter().flat_map(|s| {
-        (0..9).map(move |k| s[(k / 3, k % 3)])
-    }).collect();
+    let stress: Vec<f64> = p
+        .thermo
+        .stress
+        .iter()
+        .flat_map(|s| (0..9).map(move |k| s[(k / 3, k % 3)]))
+        .collect();
     let pressure: Vec<f64> = p.thermo.state.iter().map(|s| s.pressure).collect();
     let density: Vec<f64> = (0..n)
         .map(|i| sim.materials[p.reference.material[i] as usize].density / det(&p.deformation.f[i]))
@@ -45,14 +48,46 @@ pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D
     let body: Vec<f64> = p.reference.body.iter().map(|&b| b as f64).collect();
     let reference: Vec<f64> = p.reference.x0.iter().flat_map(pad3).collect();
     let fields = [
-        PointField { name: "velocity", components: 3, data: &velocity },
-        PointField { name: "stress", components: 9, data: &stress },
-        PointField { name: "pressure", components: 1, data: &pressure },
-        PointField { name: "density", components: 1, data: &density },
-        PointField { name: "plastic_strain", components: 1, data: &plastic },
-        PointField { name: "damage", components: 1, data: &damage },
-        PointField { name: "body", components: 1, data: &body },
-        PointField { name: "reference_position", components: 3, data: &reference },
+        PointField {
+            name: "velocity",
+            components: 3,
+            data: &velocity,
+        },
+        PointField {
+            name: "stress",
+            components: 9,
+            data: &stress,
+        },
+        PointField {
+            name: "pressure",
+            components: 1,
+            data: &pressure,
+        },
+        PointField {
+            name: "density",
+            components: 1,
+            data: &density,
+        },
+        PointField {
+            name: "plastic_strain",
+            components: 1,
+            data: &plastic,
+        },
+        PointField {
+            name: "damage",
+            components: 1,
+            data: &damage,
+        },
+        PointField {
+            name: "body",
+            components: 1,
+            data: &body,
+        },
+        PointField {
+            name: "reference_position",
+            components: 3,
+            data: &reference,
+        },
     ];
     series
         .add(sim.time, &points, &fields)
@@ -61,7 +96,7 @@ pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D
 }
 
 /// Writes `final.csv` atomically: one row per particle,
-/// `id,body,X,[Y,Z,]x,[y,z,]vx,[vy,vz,]stress_xx,pressure,plastic_strain,damage`.
+/// `id,body,X,(Y,Z,)x,(y,z,)vx,(vy,vz,)stress_xx,pressure,plastic_strain,damage`.
 pub fn write_final<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<()> {
     let axes = ["X", "Y", "Z"];
     let lower = ["x", "y", "z"];
@@ -76,7 +111,11 @@ pub fn write_final<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<(
     let damage = sim.particle_damage();
     for i in 0..sim.len() {
         let _ = write!(out, "{i},{}", sim.bodies[p.reference.body[i] as usize].name);
-        for v in p.reference.x0[i].iter().chain(p.motion.x[i].iter()).chain(p.motion.v[i].iter()) {
+        for v in p.reference.x0[i]
+            .iter()
+            .chain(p.motion.x[i].iter())
+            .chain(p.motion.v[i].iter())
+        {
             let _ = write!(out, ",{v:e}");
         }
         let s = &p.thermo.state[i];

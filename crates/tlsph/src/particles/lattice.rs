@@ -9,26 +9,27 @@ use crate::dim::Vector;
 /// The lattice: spacing, origin and the layers along x.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Lattice<const D: usize> {
-    /// Particle spacing `dx` [m].
+    /// Particle spacing `dx` (m).
     pub spacing: f64,
-    /// Corner of the lattice (the smallest box corner over all bodies) [m].
+    /// Corner of the lattice (the smallest box corner over all bodies) (m).
     pub origin: Vector<D>,
     /// Number of layers along x.
     pub layers: usize,
 }
 
 impl<const D: usize> Lattice<D> {
-    /// The x position of the lattice plane between layer `k` and layer `k + 1` [m].
+    /// The x position of the lattice plane between layer `k` and layer `k + 1` (m).
     pub fn plane_position(&self, k: usize) -> f64 {
         self.origin[0] + (k + 1) as f64 * self.spacing
     }
 
     /// Layer index of a reference position (x only).
     pub fn layer_of(&self, x: f64) -> usize {
-        (((x - self.origin[0]) / self.spacing).floor().max(0.0) as usize).min(self.layers.max(1) - 1)
+        (((x - self.origin[0]) / self.spacing).floor().max(0.0) as usize)
+            .min(self.layers.max(1) - 1)
     }
 
-    /// Number of lattice cells `n` on `[lo, hi]` along an axis, if `hi - lo` is a positive
+    /// Number of lattice cells `n` on `(lo, hi)` along an axis, if `hi - lo` is a positive
     /// multiple of the spacing (relative tolerance 1e-6) and `lo` lies on a lattice plane.
     pub fn cells(&self, axis: usize, lo: f64, hi: f64) -> Option<usize> {
         let n = (hi - lo) / self.spacing;
@@ -42,9 +43,13 @@ impl<const D: usize> Lattice<D> {
     }
 }
 
-/// Reference positions of a box `[lo, hi]` filled with the lattice, x slowest. The box must be
-/// aligned (see [`Lattice::cells`]); `counts[a]` is the number of cells along axis `a`.
-pub fn fill_box<const D: usize>(lo: &Vector<D>, counts: [usize; D], spacing: f64) -> Vec<Vector<D>> {
+/// Reference positions of a box `(lo, hi)` filled with the lattice, x slowest. The box must be
+/// aligned (see [`Lattice::cells`]); `counts(a)` is the number of cells along axis `a`.
+pub fn fill_box<const D: usize>(
+    lo: &Vector<D>,
+    counts: [usize; D],
+    spacing: f64,
+) -> Vec<Vector<D>> {
     let total: usize = counts.iter().product();
     let mut out = Vec::with_capacity(total);
     let mut idx = [0usize; D];

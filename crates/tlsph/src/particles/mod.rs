@@ -16,11 +16,11 @@ use crate::material::PointState;
 /// Frozen reference-configuration data.
 #[derive(Debug, Clone, Default)]
 pub struct Reference<const D: usize> {
-    /// Reference positions `X` [m].
+    /// Reference positions `X` (m).
     pub x0: Vec<Vector<D>>,
-    /// Reference volumes `V0` [m^D] (per unit area in 1D, per unit length in 2D).
+    /// Reference volumes `V0` (m^D) (per unit area in 1D, per unit length in 2D).
     pub volume0: Vec<f64>,
-    /// Masses `m = rho0 V0` [kg, per unit area in 1D, per unit length in 2D].
+    /// Masses `m = rho0 V0` (kg, per unit area in 1D, per unit length in 2D).
     pub mass: Vec<f64>,
     /// Index of the particle's body in the simulation's body list.
     pub body: Vec<u16>,
@@ -36,11 +36,11 @@ pub struct Reference<const D: usize> {
 /// Positions, velocities and accelerations.
 #[derive(Debug, Clone, Default)]
 pub struct Motion<const D: usize> {
-    /// Current positions `x` [m].
+    /// Current positions `x` (m).
     pub x: Vec<Vector<D>>,
-    /// Velocities `v` [m/s].
+    /// Velocities `v` (m/s).
     pub v: Vec<Vector<D>>,
-    /// Accelerations [m/s^2].
+    /// Accelerations (m/s^2).
     pub acc: Vec<Vector<D>>,
 }
 
@@ -49,9 +49,9 @@ pub struct Motion<const D: usize> {
 pub struct Deformation<const D: usize> {
     /// Deformation gradient `F` of the solid (crack openings excluded).
     pub f: Vec<Tensor<D>>,
-    /// Rate `F_dot` over the last step [1/s].
+    /// Rate `F_dot` over the last step (1/s).
     pub f_dot: Vec<Tensor<D>>,
-    /// First Piola-Kirchhoff stress times the transposed correction, `P K^T` [Pa], the particle
+    /// First Piola-Kirchhoff stress times the transposed correction, `P K^T` (Pa), the particle
     /// factor of the pair forces.
     pub pk: Vec<Tensor<D>>,
 }
@@ -61,13 +61,13 @@ pub struct Deformation<const D: usize> {
 pub struct Thermo {
     /// Carried material state (unrotated deviator, pressure, energy, plastic strain).
     pub state: Vec<PointState>,
-    /// Total Cauchy stress, viscous pressure included, tension positive [Pa].
+    /// Total Cauchy stress, viscous pressure included, tension positive (Pa).
     pub stress: Vec<Tensor3>,
-    /// Viscous pressure `q` of the last step [Pa].
+    /// Viscous pressure `q` of the last step (Pa).
     pub viscous_pressure: Vec<f64>,
-    /// Longitudinal wave speed [m/s].
+    /// Longitudinal wave speed (m/s).
     pub sound_speed: Vec<f64>,
-    /// Uniaxial tangent `d sigma_xx / d eps_xx` of the last step [Pa].
+    /// Uniaxial tangent `d sigma_xx / d eps_xx` of the last step (Pa).
     pub tangent: Vec<f64>,
 }
 

@@ -160,7 +160,12 @@ fn copper_stress_behind_the_shock_is_the_epp_hugoniot_state() {
 #[test]
 fn t13_rankine_hugoniot_state() {
     let r = canonical();
-    within("interface velocity [m/s]", r.interface_velocity, 152.0, 0.01);
+    within(
+        "interface velocity [m/s]",
+        r.interface_velocity,
+        152.0,
+        0.01,
+    );
     let us = (r.shock_x[1] - r.shock_x[0]) / 0.4e-6;
     within("shock speed [m/s]", us, 4166.0, 0.01);
     assert!(
@@ -187,7 +192,12 @@ fn elastic_precursor_is_visible_and_fast() {
 fn t14_gauge_plateau_is_the_pmma_transmitted_stress() {
     let f = features();
     within("gauge plateau [GPa]", f.plateau, 0.984, 0.02);
-    within("gauge plateau vs impedance match [GPa]", f.plateau, 0.988, 0.02);
+    within(
+        "gauge plateau vs impedance match [GPa]",
+        f.plateau,
+        0.988,
+        0.02,
+    );
     let r = canonical();
     let (t, v) = (&r.gauge.t, &r.gauge_velocity);
     let plateau_v: Vec<f64> = (0..t.len())
@@ -201,8 +211,16 @@ fn t14_gauge_plateau_is_the_pmma_transmitted_stress() {
 #[test]
 fn gauge_arrival_and_release_timing() {
     let f = features();
-    assert!((f.arrival_us - 1.211).abs() <= 0.03, "arrival {} us", f.arrival_us);
-    assert!((f.release_us - 2.108).abs() <= 0.06, "release onset {} us", f.release_us);
+    assert!(
+        (f.arrival_us - 1.211).abs() <= 0.03,
+        "arrival {} us",
+        f.arrival_us
+    );
+    assert!(
+        (f.release_us - 2.108).abs() <= 0.06,
+        "release onset {} us",
+        f.release_us
+    );
 }
 
 #[test]
@@ -249,7 +267,11 @@ fn total_energy_is_conserved() {
 fn odd_even_mode_is_suppressed_without_moving_the_plateau() {
     let r = canonical();
     assert!(r.odd_even_cu < 0.02, "Cu alternation {} dx", r.odd_even_cu);
-    assert!(r.odd_even_pmma < 0.02, "PMMA alternation {} dx", r.odd_even_pmma);
+    assert!(
+        r.odd_even_pmma < 0.02,
+        "PMMA alternation {} dx",
+        r.odd_even_pmma
+    );
     let off = run(&["numerics.hourglass=0.0"]);
     assert!(
         off.odd_even_cu > 0.05,
@@ -257,6 +279,16 @@ fn odd_even_mode_is_suppressed_without_moving_the_plateau() {
         off.odd_even_cu
     );
     let (on, off) = (r.gauge.features(), off.gauge.features());
-    within("plateau with/without control", on.plateau, off.plateau, 0.01);
-    within("release onset with/without control", on.release_us, off.release_us, 0.01);
+    within(
+        "plateau with/without control",
+        on.plateau,
+        off.plateau,
+        0.01,
+    );
+    within(
+        "release onset with/without control",
+        on.release_us,
+        off.release_us,
+        0.01,
+    );
 }

@@ -26,7 +26,10 @@ fn spin<const D: usize>(omega: f64) -> Tensor<D> {
     let w3 = if D == 2 {
         Tensor3::new(0.0, -omega, 0.0, omega, 0.0, 0.0, 0.0, 0.0, 0.0)
     } else {
-        nalgebra::Vector3::new(1.0, 2.0, 3.0).normalize().cross_matrix() * omega
+        nalgebra::Vector3::new(1.0, 2.0, 3.0)
+            .normalize()
+            .cross_matrix()
+            * omega
     };
     Tensor::<D>::from_fn(|r, c| w3[(r, c)])
 }
@@ -72,11 +75,18 @@ fn rigid_kinematics<const D: usize>() {
         for i in 0..l.x0.len() {
             let f = deformation_gradient(i, |j| x[j], &l.x0, &l.v0, &l.k, &l.bonds, KERNEL, l.h);
             let fd = deformation_rate(i, &v, &l.x0, &l.v0, &l.k, &l.bonds, KERNEL, l.h);
-            assert!((f - r).amax() < 1e-12, "T4 D={D} {deg} deg particle {i}: F != R");
+            assert!(
+                (f - r).amax() < 1e-12,
+                "T4 D={D} {deg} deg particle {i}: F != R"
+            );
             assert!((det(&f) - 1.0).abs() < 1e-12, "T4 D={D}: J = {}", det(&f));
             let lg = fd * f.try_inverse().unwrap();
             let d = (lg + lg.transpose()) * 0.5;
-            assert!(d.amax() < 1e-12 * omega, "T4 D={D} {deg} deg: |d| = {:e}", d.amax());
+            assert!(
+                d.amax() < 1e-12 * omega,
+                "T4 D={D} {deg} deg: |d| = {:e}",
+                d.amax()
+            );
             assert!((lg - w).amax() < 1e-12 * omega, "T4 D={D}: l != Omega");
         }
     }
@@ -163,7 +173,10 @@ fn spin_stays_stress_free<const D: usize>() {
         },
     );
     eprintln!("T4 D={D}: spin to 90 deg, largest |sigma| = {worst:.3e} Pa");
-    assert!(worst < 1e-9 * k0, "T4 D={D}: spinning created stress {worst:e} Pa");
+    assert!(
+        worst < 1e-9 * k0,
+        "T4 D={D}: spinning created stress {worst:e} Pa"
+    );
 }
 
 /// T4c: a pre-stressed body (stretched by a general symmetric `U`, elastically, in 100 steps)
@@ -190,7 +203,10 @@ fn prestressed_rotation<const D: usize>() {
     );
     let sigma0 = stress[0];
     let scale = sigma0.amax();
-    assert!(scale > 1e7, "the pre-stress must be substantial: {scale:e} Pa");
+    assert!(
+        scale > 1e7,
+        "the pre-stress must be substantial: {scale:e} Pa"
+    );
     for s in &stress {
         assert!((s - sigma0).amax() < 1e-9 * scale, "pre-stress not uniform");
     }
@@ -213,7 +229,10 @@ fn prestressed_rotation<const D: usize>() {
         },
     );
     eprintln!("T4 D={D}: pre-stressed rotation to 90 deg, worst relative error {worst:.3e}");
-    assert!(worst < 1e-9, "T4 D={D}: sigma != R sigma0 R^T, error {worst:e}");
+    assert!(
+        worst < 1e-9,
+        "T4 D={D}: sigma != R sigma0 R^T, error {worst:e}"
+    );
 }
 
 /// T4 in 2D: `F = R`, `J = 1`, `d = 0`; spinning keeps zero stress; a pre-stress is carried as

@@ -142,8 +142,14 @@ fn affine_pure<const D: usize>() {
                 let fd = deformation_rate(i, &v, &x0, &v0, &k, &bonds, kernel, h);
                 let ef = max_abs(&(f - a)) / max_abs(&a);
                 let ed = max_abs(&(fd - a_dot)) / max_abs(&a_dot);
-                assert!(ef < 1e-12, "T3 D={D} {kernel:?} particle {i}: F error {ef:.3e}");
-                assert!(ed < 1e-12, "T3 D={D} {kernel:?} particle {i}: F_dot error {ed:.3e}");
+                assert!(
+                    ef < 1e-12,
+                    "T3 D={D} {kernel:?} particle {i}: F error {ef:.3e}"
+                );
+                assert!(
+                    ed < 1e-12,
+                    "T3 D={D} {kernel:?} particle {i}: F_dot error {ed:.3e}"
+                );
             }
         }
     }
@@ -199,7 +205,10 @@ fn affine_step<const D: usize>() {
         let ef = max_abs(&(f - f_expected)) / max_abs(&f_expected);
         let ed = max_abs(&(fd - a_dot)) / max_abs(&a_dot);
         assert!(ef < 1e-12, "T3 step D={D} particle {i}: F error {ef:.3e}");
-        assert!(ed < 1e-12, "T3 step D={D} particle {i}: F_dot error {ed:.3e}");
+        assert!(
+            ed < 1e-12,
+            "T3 step D={D} particle {i}: F_dot error {ed:.3e}"
+        );
     }
 }
 

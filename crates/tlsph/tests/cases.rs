@@ -1,0 +1,246 @@
+//! Every file in `cases/` parses, validates, builds and runs a few steps; bad input is
+//! rejected before anything runs, with the dotted key in the message; outputs are written.
+
+use std::path::{Path, PathBuf};
+use tlsph::case;
+use tlsph::output::RunOptions;
+use tlsph::Error;
+
+fn cases_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases")
+}
+
+fn canonical_text() -> String {
+    std::fs::read_to_string(cases_dir().join("plate_impact_1d_nodamage.toml")).unwrap()
+}
+
+#[test]
+fn every_case_parses_builds_and_steps() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(cases_dir()).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let loaded = case::load(&path, &[]).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut prepared =
+            case::build(&loaded).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let dir = std::env::temp_dir().join(format!("tlsph-case-{}", std::process::id()));
+        let opts = RunOptions {
+            out_dir: dir.join(path.file_stem().unwrap()),
+            threads: 1,
+            plots: false,
+        };
+        let mut steps = 0;
+        let result = prepared.run(&opts, &mut |_| {
+            steps += 1;
+            steps < 5
+        });
+        assert!(
+            matches!(result, Err(Error::Interrupted { .. })),
+            "{}: {result:?}",
+            path.display()
+        );
+        // An interrupted run keeps and completes its outputs.
+        for f in ["gauges.csv", "energy.csv", "final.csv", "summary.json"] {
+            assert!(
+                opts.out_dir.join(f).exists(),
+                "{}: missing {f}",
+                path.display()
+            );
+        }
+        n += 1;
+    }
+    assert!(n >= 1, "no cases found");
+}
+
+fn reject(text: &str, key: &str) {
+    match case::load_str(text, "test.toml", &[]) {
+        Ok(_) => panic!("accepted a case that should fail at `{key}`"),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(msg.contains(key), "message `{msg}` does not name `{key}`");
+        }
+    }
+}
+
+#[test]
+fn unknown_missing_and_mistyped_keys_are_named() {
+    let good = canonical_text();
+    reject(
+        &good.replace("spacing = 1.0e-5", "spacing = 1.0e-5\nspaceing = 1.0"),
+        "discretisation",
+    );
+    reject(&good.replace("[time]\nend = 6.0e-6", "[time]"), "time");
+    reject(
+        &good.replace("density = 8930.0", "density = \"heavy\""),
+        "material.copper.density",
+    );
+    reject(
+        &good.replace("c0 = 3940.0", "c0 = 3940.0, cc = 1.0"),
+        "material.copper.eos",
+    );
+    reject(
+        &good.replace("model = \"von_mises\"", "model = \"von_mises_x\""),
+        "material.copper.strength",
+    );
+    reject(
+        &good.replace("velocity = [304.0]", "velocity = [304.0, 1.0]"),
+        "body.flyer.velocity",
+    );
+    reject(
+        &good.replace("quantity = \"stress_xx\"", "quantity = \"strain\""),
+        "gauge.gauge.quantity",
+    );
+}
+
+#[test]
+fn non_physical_values_are_rejected() {
+    let good = canonical_text();
+    reject(
+        &good.replace("density = 8930.0", "density = -8930.0"),
+        "material.copper.density",
+    );
+    reject(
+        &good.replace("c0 = 3940.0", "c0 = 0.0"),
+        "material.copper.eos.c0",
+    );
+    reject(
+        &good.replace("yield_stress = 0.12e9", "yield_stress = -1.0"),
+        "material.copper.strength.yield_stress",
+    );
+    reject(
+        &good.replace("spacing = 1.0e-5", "spacing = 1.0e-2"),
+        "body.flyer.box",
+    );
+    reject(&good.replace("end = 6.0e-6", "end = -1.0"), "time.end");
+    reject(
+        &good.replace(
+            "position = [5.0e-3]\nbody = \"window\"\nquantity = \"stress_xx\"",
+            "position = [20.0e-3]\nbody = \"window\"\nquantity = \"stress_xx\"",
+        ),
+        "gauge.gauge.position",
+    );
+    reject(
+        &good.replace("material = \"pmma\"", "material = \"glass\""),
+        "body.window.material",
+    );
+    reject(&good.replace("dimension = 1", "dimension = 4"), "dimension");
+}
+
+#[test]
+fn geometry_errors_are_found_by_the_builder() {
+    let good = canonical_text();
+    let overlapping = good.replace(
+        "box = { min = [0.0], max = [5.0e-3] }",
+        "box = { min = [-1.0e-3], max = [5.0e-3] }",
+    );
+    let loaded = case::load_str(&overlapping, "t", &[]).unwrap();
+    let err = case::build(&loaded).unwrap_err().to_string();
+    assert!(
+        err.contains("body.target.box") && err.contains("overlaps"),
+        "{err}"
+    );
+    let misaligned = good.replace("max = [5.0e-3] }", "max = [5.0005e-3] }");
+    let loaded = case::load_str(&misaligned, "t", &[]);
+    match loaded.map(|l| case::build(&l)) {
+        Ok(Err(e)) | Err(e) => assert!(e.to_string().contains("body."), "{e}"),
+        Ok(Ok(_)) => panic!("misaligned box accepted"),
+    }
+}
+
+#[test]
+fn syntax_errors_give_line_and_column() {
+    let bad = canonical_text().replace("dimension = 1", "dimension = = 1");
+    match case::load_str(&bad, "bad.toml", &[]) {
+        Err(Error::Syntax { line, .. }) => assert_eq!(line, 2),
+        other => panic!("expected a syntax error, got {other:?}"),
+    }
+}
+
+#[test]
+fn overrides_reach_named_elements_and_are_validated() {
+    let text = canonical_text();
+    let sets = [
+        "body.flyer.velocity=[250.0]".to_string(),
+        "discretisation.spacing=2e-5".to_string(),
+    ];
+    let loaded = case::load_str(&text, "t", &sets).unwrap();
+    assert_eq!(loaded.case.body[0].velocity.as_deref(), Some(&[250.0][..]));
+    assert_eq!(loaded.case.discretisation.spacing, 2e-5);
+    let bad = ["material.copper.density=-1".to_string()];
+    assert!(case::load_str(&text, "t", &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("material.copper.density"));
+    let unknown = ["body.nobody.velocity=[1.0]".to_string()];
+    assert!(case::load_str(&text, "t", &unknown).is_err());
+}
+
+#[test]
+fn a_run_that_blows_up_names_particle_body_and_step() {
+    // A time step twenty times the stable one makes the run invert particles.
+    let loaded = case::load_str(
+        &canonical_text(),
+        "t",
+        &["discretisation.spacing=5e-5".into()],
+    )
+    .unwrap();
+    let mut p = match case::build(&loaded).unwrap() {
+        case::Prepared::One(p) => *p,
+        _ => unreachable!(),
+    };
+    let dt = 20.0 * p.sim.stable_dt();
+    let mut err = None;
+    for _ in 0..2000 {
+        if let Err(e) = p.sim.step_by(dt) {
+            err = Some(e);
+            break;
+        }
+    }
+    match err {
+        Some(Error::Unstable {
+            particle,
+            body,
+            step,
+            ..
+        }) => {
+            assert!(particle < p.sim.len());
+            assert!(["flyer", "target", "window"].contains(&body.as_str()));
+            assert!(step > 0);
+        }
+        other => panic!("expected an instability, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_short_run_writes_every_output() {
+    let text = canonical_text().replace("end = 6.0e-6", "end = 3.0e-7");
+    let loaded = case::load_str(&text, "t", &["discretisation.spacing=5e-5".into()]).unwrap();
+    let mut prepared = case::build(&loaded).unwrap();
+    let dir = std::env::temp_dir().join(format!("tlsph-out-{}", std::process::id()));
+    let opts = RunOptions {
+        out_dir: dir.clone(),
+        threads: 1,
+        plots: true,
+    };
+    let summary = prepared.run(&opts, &mut |_| true).unwrap();
+    assert_eq!(summary.status, "completed");
+    for f in [
+        "gauges.csv",
+        "energy.csv",
+        "final.csv",
+        "summary.json",
+        "particles.pvd",
+        "gauges.png",
+        "xt_stress.png",
+        "case.toml",
+    ] {
+        assert!(dir.join(f).exists(), "missing {f}");
+    }
+    let gauges = std::fs::read_to_string(dir.join("gauges.csv")).unwrap();
+    assert!(gauges.starts_with("time,gauge,interface_velocity\n"));
+    let final_csv = std::fs::read_to_string(dir.join("final.csv")).unwrap();
+    assert!(final_csv.starts_with("id,body,X,x,vx,stress_xx,pressure,plastic_strain,damage\n"));
+    assert_eq!(final_csv.lines().count(), summary.particles + 1);
+}
