@@ -28,12 +28,26 @@ pub struct ForceInputs<'a, const D: usize> {
     pub mass: &'a [f64],
     /// Lattice layer of each particle.
     pub layer: &'a [u32],
-    /// Body of each particle.
-    pub body: &'a [u16],
     /// `P K^T` of each particle.
     pub pk: &'a [Tensor<D>],
-    /// `F_dot` of each particle.
+    /// `F_dot` of each particle over the last step.
     pub f_dot: &'a [Tensor<D>],
+    /// `F_dot` of the step before (for the work of the previous hourglass force).
+    pub f_dot_old: &'a [Tensor<D>],
+    /// `F` at the end and at the start of the last step.
+    pub f: &'a [Tensor<D>],
+    /// `F` at the start of the last step.
+    pub f_old: &'a [Tensor<D>],
+    /// Solid positions at the end and at the start of the last step.
+    pub xi: &'a [Vector<D>],
+    /// Solid positions at the start of the last step.
+    pub xi_old: &'a [Vector<D>],
+    /// Solid velocities of the step before.
+    pub xi_dot_old: &'a [Vector<D>],
+    /// Material of each particle.
+    pub material: &'a [u16],
+    /// Ambient longitudinal modulus of each particle (Pa).
+    pub modulus: &'a [f64],
     /// Actual velocities.
     pub v: &'a [Vector<D>],
     /// Solid velocities (crack-opening rates removed).
@@ -52,6 +66,10 @@ pub struct ForceInputs<'a, const D: usize> {
     pub h: f64,
     /// Hourglass coefficient `alpha` (-).
     pub hourglass: f64,
+    /// Stiffness coefficient `beta` of the interface gap control (-).
+    pub interface_stiffness: f64,
+    /// Damping coefficient of the interface gap control (-).
+    pub interface_damping: f64,
 }
 
 /// Computes accelerations and the hourglass heating rate (per unit mass) of every particle.
@@ -71,6 +89,10 @@ pub fn compute_forces<const D: usize>(
 }
 
 /// Total force on particle `i` and its hourglass heating rate (W).
+///
+/// The heating books the work of the hourglass force of a pair over the two half kicks it acts
+/// in, `dt/2 (f_n + f_(n+1)) . v_ij`, so total energy is conserved; `f_n` is re-evaluated from
+/// the rates of the step before.
 #[inline]
 fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64) {
     let mut f = Vector::<D>::zeros();
@@ -82,28 +104,62 @@ fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64)
         let g = grad_w0(inp.kernel, inp.h, &inp.x0[i], &inp.x0[j]);
         let area = g * (inp.volume0[i] * inp.volume0[j]);
         f += (inp.pk[i] + inp.pk[j]) * area * intact;
-        if inp.hourglass > 0.0
-            && inp.body[i] == inp.body[j]
-            && !inp.planes.crosses_cut(inp.layer[i], inp.layer[j])
+        let same_material = inp.material[i] == inp.material[j];
+        // The gap control across a material interface is part of the coupling, not an option.
+        if (same_material && inp.hourglass <= 0.0)
+            || inp.planes.crosses_cut(inp.layer[i], inp.layer[j])
         {
-            let x0_ij = inp.x0[j] - inp.x0[i];
-            let r = x0_ij.norm();
-            let weight =
-                inp.volume0[i] * inp.volume0[j] * inp.kernel.w::<D>(r, inp.h) * hg_scale * intact;
-            let z = 0.5 * (inp.impedance[i] + inp.impedance[j]);
-            let xi_dot_ij = inp.xi_dot[j] - inp.xi_dot[i];
-            let fh = hourglass::pair_force(
-                inp.hourglass,
-                z,
-                weight,
-                &inp.f_dot[i],
-                &inp.f_dot[j],
-                &x0_ij,
-                &xi_dot_ij,
-            );
-            f += fh;
-            heat += 0.5 * fh.dot(&(inp.v[j] - inp.v[i]));
+            continue;
         }
+        let x0_ij = inp.x0[j] - inp.x0[i];
+        let r = x0_ij.norm();
+        let weight =
+            inp.volume0[i] * inp.volume0[j] * inp.kernel.w::<D>(r, inp.h) * hg_scale * intact;
+        let z = 0.5 * (inp.impedance[i] + inp.impedance[j]);
+        let pair = |f_i: &Tensor<D>,
+                    f_j: &Tensor<D>,
+                    fd_i: &Tensor<D>,
+                    fd_j: &Tensor<D>,
+                    xi_ij: &Vector<D>,
+                    xi_dot_ij: &Vector<D>| {
+            if same_material {
+                hourglass::pair_force(inp.hourglass, z, weight, fd_i, fd_j, &x0_ij, xi_dot_ij)
+            } else {
+                hourglass::interface_pair_force(
+                    inp.interface_damping,
+                    inp.interface_stiffness,
+                    z,
+                    inp.modulus[i].min(inp.modulus[j]),
+                    inp.h,
+                    weight,
+                    f_i,
+                    f_j,
+                    fd_i,
+                    fd_j,
+                    &x0_ij,
+                    xi_ij,
+                    xi_dot_ij,
+                )
+            }
+        };
+        let now = pair(
+            &inp.f[i],
+            &inp.f[j],
+            &inp.f_dot[i],
+            &inp.f_dot[j],
+            &(inp.xi[j] - inp.xi[i]),
+            &(inp.xi_dot[j] - inp.xi_dot[i]),
+        );
+        let before = pair(
+            &inp.f_old[i],
+            &inp.f_old[j],
+            &inp.f_dot_old[i],
+            &inp.f_dot_old[j],
+            &(inp.xi_old[j] - inp.xi_old[i]),
+            &(inp.xi_dot_old[j] - inp.xi_dot_old[i]),
+        );
+        f += now;
+        heat += 0.25 * (now + before).dot(&(inp.v[j] - inp.v[i]));
     }
     (f, heat)
 }

@@ -17,8 +17,27 @@
 //! motion (the plateau, the release fans) alone; being viscous it carries no static load at a
 //! displacement kink such as a bonded Cu/PMMA interface, which a stiffness form does (it pulls
 //! the gauge plateau down by about 5 %). The force is antisymmetric (momentum is conserved) and
-//! its power `f_i . v_ij` per pair goes to heat, half to each particle, so total energy is
-//! conserved. Pairs that cross a cut plane are left out.
+//! its work goes to heat, half to each particle, so total energy is conserved. Pairs that
+//! cross a cut plane are left out.
+//!
+//! **Material interfaces.** Where two materials are bonded, each particle's `F` is computed
+//! from its own material's neighbours only (a one-sided, still linearly exact stencil), because
+//! a kernel that straddles a strain jump (copper and PMMA differ 25-fold in stiffness) mixes the
+//! two strains, and the central-difference-like TLSPH stencil then answers the jump with a
+//! persistent odd-even pattern of the gaps (20 % of dx in the PMMA next to the interface). The
+//! pairs across the interface then carry the stress forces (with the all-bond correction) and,
+//! in place of the viscous control, a *gap control* that ties the two sides together:
+//!
+//! ```text
+//! gamma_ij = 1/2 (F_i + F_j) X_ij - s_ij        (s_ij: solid separation)
+//! f_i += -V0_i V0_j W_ij / h * (beta M_ij / h * gamma_ij + alpha Z_ij gamma_dot_ij)
+//! ```
+//! with `M_ij` the smaller longitudinal modulus of the two. For the piecewise-linear
+//! displacement of a bonded interface under uniform stress, `gamma_ij` is exactly zero (each
+//! side's `F` is its own strain), so the gap control carries no load in equilibrium and does
+//! not shift the transmitted stress. Without it the gap across the interface would be a free
+//! mode (no `F` sees it), so it stays on, with its own damping coefficient, when the
+//! hourglass control is switched off.
 
 use crate::dim::{Tensor, Vector};
 
@@ -36,4 +55,26 @@ pub fn pair_force<const D: usize>(
     let predicted = (f_dot_i + f_dot_j) * x0_ij * 0.5;
     let error = predicted - xi_dot_ij;
     error * (-alpha * impedance * weight)
+}
+
+/// Gap control of a pair across a bonded material interface (`f_j = -f_i`).
+#[inline]
+pub fn interface_pair_force<const D: usize>(
+    alpha: f64,
+    beta: f64,
+    impedance: f64,
+    modulus: f64,
+    h: f64,
+    weight: f64,
+    f_i: &Tensor<D>,
+    f_j: &Tensor<D>,
+    f_dot_i: &Tensor<D>,
+    f_dot_j: &Tensor<D>,
+    x0_ij: &Vector<D>,
+    xi_ij: &Vector<D>,
+    xi_dot_ij: &Vector<D>,
+) -> Vector<D> {
+    let gap = (f_i + f_j) * x0_ij * 0.5 - xi_ij;
+    let rate = (f_dot_i + f_dot_j) * x0_ij * 0.5 - xi_dot_ij;
+    (gap * (beta * modulus / h) + rate * (alpha * impedance)) * (-weight)
 }

@@ -24,12 +24,28 @@ pub fn compute_correction<const D: usize>(
     kernel: Kernel,
     h: f64,
 ) -> Vec<Tensor<D>> {
+    compute_correction_where(x0, volume0, bonds, kernel, h, |_, _| true)
+}
+
+/// Correction matrices over the bonds `i -> j` that `include(i, j)` keeps (e.g. only bonds
+/// within one material, for a one-sided stencil at a material interface).
+pub fn compute_correction_where<const D: usize>(
+    x0: &[Vector<D>],
+    volume0: &[f64],
+    bonds: &Bonds,
+    kernel: Kernel,
+    h: f64,
+    include: impl Fn(usize, usize) -> bool + Sync,
+) -> Vec<Tensor<D>> {
     (0..x0.len())
         .into_par_iter()
         .map(|i| {
             let mut b = Tensor::<D>::zeros();
             for k in bonds.row(i) {
                 let j = bonds.neighbour[k] as usize;
+                if !include(i, j) {
+                    continue;
+                }
                 let g = grad_w0(kernel, h, &x0[i], &x0[j]);
                 b += (x0[j] - x0[i]) * g.transpose() * volume0[j];
             }
@@ -51,12 +67,41 @@ pub fn deformation_gradient<const D: usize>(
     kernel: Kernel,
     h: f64,
 ) -> Tensor<D> {
+    deformation_gradient_where(
+        i,
+        |j| Some(position(j)),
+        x0,
+        volume0,
+        correction,
+        bonds,
+        kernel,
+        h,
+    )
+}
+
+/// As [`deformation_gradient`], over the bonds for which `position(j)` is `Some` (with the
+/// matching correction, see [`compute_correction_where`]).
+#[inline]
+pub fn deformation_gradient_where<const D: usize>(
+    i: usize,
+    position: impl Fn(usize) -> Option<Vector<D>>,
+    x0: &[Vector<D>],
+    volume0: &[f64],
+    correction: &[Tensor<D>],
+    bonds: &Bonds,
+    kernel: Kernel,
+    h: f64,
+) -> Tensor<D> {
     let mut sum = Tensor::<D>::zeros();
-    let xi_i = position(i);
+    let Some(xi_i) = position(i) else {
+        return Tensor::<D>::identity();
+    };
     for k in bonds.row(i) {
         let j = bonds.neighbour[k] as usize;
-        let g = grad_w0(kernel, h, &x0[i], &x0[j]);
-        sum += (position(j) - xi_i) * g.transpose() * volume0[j];
+        if let Some(xi_j) = position(j) {
+            let g = grad_w0(kernel, h, &x0[i], &x0[j]);
+            sum += (xi_j - xi_i) * g.transpose() * volume0[j];
+        }
     }
     sum * correction[i]
 }

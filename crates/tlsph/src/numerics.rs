@@ -26,6 +26,13 @@ pub struct Numerics {
     /// Hourglass coefficient `alpha` of the viscous pair control (see `hourglass`); default
     /// 1.0. Zero switches the control off.
     pub hourglass: f64,
+    /// Stiffness coefficient `beta` of the gap control across bonded material interfaces
+    /// (see `hourglass`); default 1.0.
+    pub interface_stiffness: f64,
+    /// Damping coefficient of the same gap control (its `alpha`); default 1.0. It is apart
+    /// from `hourglass` so that switching the hourglass control off keeps the interface
+    /// coupled and damped.
+    pub interface_damping: f64,
     /// Most Newton/secant sweeps of the contact/opening return map per step; default 30.
     pub opening_iterations: usize,
 }
@@ -39,6 +46,8 @@ impl Default for Numerics {
             viscosity_quadratic: 1.5,
             viscosity_linear: 0.3,
             hourglass: 1.0,
+            interface_stiffness: 1.0,
+            interface_damping: 1.0,
             opening_iterations: 30,
         }
     }
@@ -60,6 +69,8 @@ impl Numerics {
             ("viscosity_quadratic", self.viscosity_quadratic),
             ("viscosity_linear", self.viscosity_linear),
             ("hourglass", self.hourglass),
+            ("interface_stiffness", self.interface_stiffness),
+            ("interface_damping", self.interface_damping),
         ] {
             if !(v >= 0.0 && v.is_finite() && v < 100.0) {
                 return Err((k, format!("must be in [0, 100), got {v}")));

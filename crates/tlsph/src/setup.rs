@@ -5,7 +5,7 @@
 use crate::bonds;
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
-use crate::kinematics::compute_correction;
+use crate::kinematics::{compute_correction, compute_correction_where};
 use crate::material::{Material, PointState, PointUpdate};
 use crate::numerics::Numerics;
 use crate::particles::{fill_box, Lattice, Particles};
@@ -226,7 +226,27 @@ impl<const D: usize> Simulation<D> {
         let (bonds, pairs) = bonds::build(&x0, &volume0, numerics.kernel, h, |i, j| {
             connected[body_of[i] as usize * nb + body_of[j] as usize]
         });
-        let correction = compute_correction(&x0, &volume0, &bonds, numerics.kernel, h);
+        let force_correction = compute_correction(&x0, &volume0, &bonds, numerics.kernel, h);
+        // The kinematic stencil stops at bonded material interfaces (see `hourglass`); across
+        // a contact plane it stays whole.
+        let crosses_contact = |i: usize, j: usize| {
+            let (a, b) = (
+                layer[i].min(layer[j]) as usize,
+                layer[i].max(layer[j]) as usize,
+            );
+            (a..b).any(|k| plane_kind[k] == PlaneKind::Contact)
+        };
+        let kinematic =
+            |i: usize, j: usize| material_of[i] == material_of[j] || crosses_contact(i, j);
+        let correction =
+            compute_correction_where(&x0, &volume0, &bonds, numerics.kernel, h, kinematic);
+        let interface_particles: Vec<usize> = (0..n)
+            .filter(|&i| {
+                bonds
+                    .row(i)
+                    .any(|k| !kinematic(i, bonds.neighbour[k] as usize))
+            })
+            .collect();
         let mut layer_reach = 0usize;
         for i in 0..n {
             for k in bonds.row(i) {
@@ -249,6 +269,7 @@ impl<const D: usize> Simulation<D> {
         r.material = material_of.clone();
         r.layer = layer;
         r.correction = correction;
+        r.force_correction = force_correction;
         particles.motion.x = x0;
         particles.motion.v = velocity;
         particles.motion.acc = vec![Vector::<D>::zeros(); n];
@@ -265,6 +286,10 @@ impl<const D: usize> Simulation<D> {
             .map(|i| mat(i).density * mat(i).longitudinal_speed0().powi(2))
             .collect();
         let impedance = (0..n).map(|i| mat(i).impedance0()).collect();
+
+        let modulus = (0..n)
+            .map(|i| mat(i).density * mat(i).longitudinal_speed0().powi(2))
+            .collect();
         let trial = (0..n)
             .map(|i| PointUpdate {
                 state: PointState::default(),
@@ -281,6 +306,12 @@ impl<const D: usize> Simulation<D> {
             pk_new: vec![Tensor::<D>::zeros(); n],
             volumetric_rate: vec![0.0; n],
             xi_dot: Vec::new(),
+            xi_dot_old: Vec::new(),
+            xi: Vec::new(),
+            xi_old: Vec::new(),
+            f_old: Vec::new(),
+            f_dot_old: Vec::new(),
+            stress_old: Vec::new(),
             heating: Vec::new(),
         };
         let bodies = setup
@@ -307,6 +338,9 @@ impl<const D: usize> Simulation<D> {
             h,
             layer_reach,
             impedance,
+            modulus,
+            interface_f: vec![Tensor::<D>::identity(); interface_particles.len()],
+            interface_particles,
             time: 0.0,
             steps: 0,
             last_dt: 0.0,

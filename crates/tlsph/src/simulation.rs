@@ -46,6 +46,12 @@ pub(crate) struct Scratch<const D: usize> {
     pub pk_new: Vec<Tensor<D>>,
     pub volumetric_rate: Vec<f64>,
     pub xi_dot: Vec<Vector<D>>,
+    pub xi_dot_old: Vec<Vector<D>>,
+    pub xi: Vec<Vector<D>>,
+    pub xi_old: Vec<Vector<D>>,
+    pub f_old: Vec<Tensor<D>>,
+    pub f_dot_old: Vec<Tensor<D>>,
+    pub stress_old: Vec<Tensor3>,
     pub heating: Vec<f64>,
 }
 
@@ -78,6 +84,12 @@ pub struct Simulation<const D: usize> {
     pub layer_reach: usize,
     /// Hourglass impedance of each particle (kg/(m^2 s)).
     pub impedance: Vec<f64>,
+    /// Ambient longitudinal modulus `rho0 c_L0^2` of each particle (Pa).
+    pub modulus: Vec<f64>,
+    /// Particles with bonds into another material (one-sided kinematic stencil).
+    pub interface_particles: Vec<usize>,
+    /// Their all-bond deformation gradient at the end of the last step.
+    pub interface_f: Vec<Tensor<D>>,
     /// Simulated time (s).
     pub time: f64,
     /// Steps taken.
@@ -196,12 +208,14 @@ impl<const D: usize> Simulation<D> {
             x0: &p.reference.x0,
             volume0: &p.reference.volume0,
             correction: &p.reference.correction,
+            force_correction: &p.reference.force_correction,
             material_of: &p.reference.material,
             materials: &self.materials,
             f_old: &p.deformation.f,
             state_old: &p.thermo.state,
             stress_old: &p.thermo.stress,
             bonds: &self.bonds,
+            planes: &self.planes,
             kernel: self.numerics.kernel,
             h: self.h,
             dt,
@@ -228,6 +242,9 @@ impl<const D: usize> Simulation<D> {
         let s = &mut self.scratch;
         let d = &mut self.particles.deformation;
         let t = &mut self.particles.thermo;
+        s.f_old.clone_from(&d.f);
+        s.f_dot_old.clone_from(&d.f_dot);
+        s.stress_old.clone_from(&t.stress);
         d.f_dot
             .par_iter_mut()
             .zip(d.f.par_iter_mut())
@@ -256,6 +273,52 @@ impl<const D: usize> Simulation<D> {
                     .unwrap_or(0.0);
             });
         self.add_opening_work(dt);
+        self.add_interface_work();
+    }
+
+    /// All-bond deformation gradient (force correction) of particle `i` from solid positions.
+    fn all_bond_gradient(&self, i: usize) -> Tensor<D> {
+        let p = &self.particles;
+        let offsets = &self.scratch.offsets;
+        crate::kinematics::deformation_gradient(
+            i,
+            |j| crate::stress::solid_position(&p.motion.x, &p.reference.layer, offsets, j),
+            &p.reference.x0,
+            &p.reference.volume0,
+            &p.reference.force_correction,
+            &self.bonds,
+            self.numerics.kernel,
+            self.h,
+        )
+    }
+
+    /// At a bonded material interface the pair forces (all bonds) and the one-sided `F` of the
+    /// energy equation see slightly different rates; the difference of their work,
+    /// `V0 (P_n + P_(n+1))/2 : (dF_all - dF_own)`, is booked into the particle's internal energy
+    /// so that total energy stays conserved.
+    fn add_interface_work(&mut self) {
+        for idx in 0..self.interface_particles.len() {
+            let i = self.interface_particles[idx];
+            let f_all = self.all_bond_gradient(i);
+            let p = &self.particles;
+            let f_old = self.scratch.f_old[i];
+            let f_new = p.deformation.f[i];
+            let p_of = |stress: &Tensor3, f: &Tensor<D>| {
+                crate::dim::project::<D>(stress)
+                    * f.try_inverse()
+                        .map(|m| m.transpose())
+                        .unwrap_or_else(Tensor::<D>::zeros)
+                    * det(f)
+            };
+            let p_mid = (p_of(&self.scratch.stress_old[i], &f_old)
+                + p_of(&p.thermo.stress[i], &f_new))
+                * 0.5;
+            let mismatch = (f_all - self.interface_f[idx]) - (f_new - f_old);
+            let work = p.reference.volume0[i] * p_mid.dot(&mismatch);
+            let m = p.reference.mass[i];
+            self.particles.thermo.state[i].energy += work / m;
+            self.interface_f[idx] = f_all;
+        }
     }
 
     fn compute_forces(&mut self, dt: f64) {
@@ -271,27 +334,44 @@ impl<const D: usize> Simulation<D> {
         }
         let layer = &p.reference.layer;
         let v = &p.motion.v;
+        let x = &p.motion.x;
+        let offsets = &s.offsets;
+        std::mem::swap(&mut s.xi_dot, &mut s.xi_dot_old);
+        std::mem::swap(&mut s.xi, &mut s.xi_old);
         s.xi_dot.par_iter_mut().enumerate().for_each(|(i, w)| {
             *w = v[i];
             w[0] -= rate_offsets[layer[i] as usize];
+        });
+        s.xi.par_iter_mut().enumerate().for_each(|(i, w)| {
+            *w = x[i];
+            w[0] -= offsets[layer[i] as usize];
         });
         let inp = ForceInputs {
             x0: &p.reference.x0,
             volume0: &p.reference.volume0,
             mass: &p.reference.mass,
             layer: &p.reference.layer,
-            body: &p.reference.body,
+            material: &p.reference.material,
             pk: &p.deformation.pk,
             f_dot: &p.deformation.f_dot,
+            f_dot_old: &s.f_dot_old,
+            f: &p.deformation.f,
+            f_old: &s.f_old,
+            xi: &s.xi,
+            xi_old: &s.xi_old,
             v: &p.motion.v,
             xi_dot: &s.xi_dot,
+            xi_dot_old: &s.xi_dot_old,
             impedance: &self.impedance,
+            modulus: &self.modulus,
             damage: &self.pairs.damage,
             bonds: &self.bonds,
             planes: &self.planes,
             kernel: self.numerics.kernel,
             h: self.h,
             hourglass: self.numerics.hourglass,
+            interface_stiffness: self.numerics.interface_stiffness,
+            interface_damping: self.numerics.interface_damping,
         };
         compute_forces(&inp, &mut p.motion.acc, &mut s.heating);
         let heating = &s.heating;
@@ -305,12 +385,17 @@ impl<const D: usize> Simulation<D> {
     /// Forces of the initial state (called once by the builder).
     pub(crate) fn initial_forces(&mut self) {
         let n = self.len();
-        self.scratch.xi_dot = vec![Vector::<D>::zeros(); n];
-        self.scratch.heating = vec![0.0; n];
-        let saved = self.numerics.hourglass;
-        self.numerics.hourglass = 0.0;
+        let x0 = self.particles.reference.x0.clone();
+        let s = &mut self.scratch;
+        s.xi_dot = vec![Vector::<D>::zeros(); n];
+        s.xi_dot_old = vec![Vector::<D>::zeros(); n];
+        s.xi = x0.clone();
+        s.xi_old = x0;
+        s.f_old = vec![Tensor::<D>::identity(); n];
+        s.f_dot_old = vec![Tensor::<D>::zeros(); n];
+        s.heating = vec![0.0; n];
+        self.planes.layer_offsets(&mut self.scratch.offsets);
         self.compute_forces(1.0);
-        self.numerics.hourglass = saved;
     }
 
     fn check_stability(&self) -> Result<()> {

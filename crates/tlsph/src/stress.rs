@@ -7,8 +7,9 @@
 use crate::bonds::Bonds;
 use crate::dim::{det, embed, polar_rotation, project, Tensor, Tensor3, Vector};
 use crate::kernel::Kernel;
-use crate::kinematics::deformation_gradient;
+use crate::kinematics::deformation_gradient_where;
 use crate::material::{BulkViscosity, Material, PointState, PointUpdate};
+use crate::planes::Planes;
 
 /// Read-only inputs of the stress stage.
 pub struct StressInputs<'a, const D: usize> {
@@ -22,8 +23,10 @@ pub struct StressInputs<'a, const D: usize> {
     pub x0: &'a [Vector<D>],
     /// Reference volumes.
     pub volume0: &'a [f64],
-    /// Correction matrices.
+    /// Kinematic correction matrices (own material).
     pub correction: &'a [Tensor<D>],
+    /// Force correction matrices (all bonds).
+    pub force_correction: &'a [Tensor<D>],
     /// Material index of each particle.
     pub material_of: &'a [u16],
     /// Materials.
@@ -36,6 +39,9 @@ pub struct StressInputs<'a, const D: usize> {
     pub stress_old: &'a [Tensor3],
     /// Bonds.
     pub bonds: &'a Bonds,
+    /// Openable planes (a bond across a contact plane joins the kinematic stencil even between
+    /// two materials).
+    pub planes: &'a Planes,
     /// Kernel.
     pub kernel: Kernel,
     /// Smoothing length.
@@ -79,7 +85,7 @@ pub fn update_particle<const D: usize>(
         inp.dt,
         &inp.viscosity,
     );
-    let pk = pk_of(&out.stress, &f_new, &inp.correction[i]);
+    let pk = pk_of(&out.stress, &f_new, &inp.force_correction[i]);
     (f_new, out, pk)
 }
 
@@ -94,9 +100,13 @@ pub fn pk_of<const D: usize>(stress: &Tensor3, f: &Tensor<D>, correction: &Tenso
 }
 
 fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
-    deformation_gradient(
+    let kinematic = |j: usize| {
+        inp.material_of[j] == inp.material_of[i]
+            || inp.planes.crosses_cut(inp.layer[i], inp.layer[j])
+    };
+    deformation_gradient_where(
         i,
-        |j| solid_position(inp.x, inp.layer, inp.offsets, j),
+        |j| kinematic(j).then(|| solid_position(inp.x, inp.layer, inp.offsets, j)),
         inp.x0,
         inp.volume0,
         inp.correction,

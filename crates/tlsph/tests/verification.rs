@@ -21,5 +21,3 @@ mod objectivity;
 mod patch;
 #[path = "verification/waves.rs"]
 mod waves;
-#[path = "verification/scratch.rs"]
-mod scratch;

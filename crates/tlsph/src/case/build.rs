@@ -79,6 +79,12 @@ pub fn numerics_of(c: &CaseFile) -> Numerics {
     if let Some(v) = nc.hourglass {
         n.hourglass = v;
     }
+    if let Some(v) = nc.interface_stiffness {
+        n.interface_stiffness = v;
+    }
+    if let Some(v) = nc.interface_damping {
+        n.interface_damping = v;
+    }
     if let Some(v) = nc.opening_iterations {
         n.opening_iterations = v;
     }

@@ -15,28 +15,28 @@ pub struct CaseFile {
     pub title: String,
     /// 1, 2 or 3.
     pub dimension: usize,
-    /// `(time)`.
+    /// `[time]`.
     pub time: TimeSection,
-    /// `(discretisation)`.
+    /// `[discretisation]`.
     pub discretisation: Discretisation,
-    /// `(material.NAME)` tables.
+    /// `[material.NAME]` tables.
     pub material: BTreeMap<String, Material>,
-    /// `[(body)]` tables.
+    /// `[[body]]` tables.
     pub body: Vec<BodyCase>,
-    /// `[(interface)]` tables.
+    /// `[[interface]]` tables.
     #[serde(default)]
     pub interface: Vec<InterfaceCase>,
-    /// `[(gauge)]` tables.
+    /// `[[gauge]]` tables.
     #[serde(default)]
     pub gauge: Vec<GaugeCase>,
-    /// `(numerics)`: artificial viscosity, hourglass control, return-map sweeps.
+    /// `[numerics]`: artificial viscosity, hourglass control, return-map sweeps.
     #[serde(default)]
     pub numerics: NumericsCase,
-    /// `(output)`.
+    /// `[output]`.
     pub output: OutputCase,
 }
 
-/// `(time)`.
+/// `[time]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeSection {
@@ -46,7 +46,7 @@ pub struct TimeSection {
     pub cfl: Option<f64>,
 }
 
-/// `(discretisation)`.
+/// `[discretisation]`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Discretisation {
@@ -68,13 +68,13 @@ pub struct BoxCase {
     pub max: Vec<f64>,
 }
 
-/// `[(body)]`.
+/// `[[body]]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BodyCase {
     /// Unique name.
     pub name: String,
-    /// Name of a `(material.NAME)` table.
+    /// Name of a `[material.NAME]` table.
     pub material: String,
     /// The box the body fills.
     #[serde(rename = "box")]
@@ -93,7 +93,7 @@ pub enum InterfaceKindCase {
     Bonded,
 }
 
-/// `[(interface)]`.
+/// `[[interface]]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InterfaceCase {
@@ -103,7 +103,7 @@ pub struct InterfaceCase {
     pub kind: InterfaceKindCase,
 }
 
-/// `[(gauge)]`.
+/// `[[gauge]]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GaugeCase {
@@ -117,7 +117,7 @@ pub struct GaugeCase {
     pub quantity: Quantity,
 }
 
-/// `(numerics)`; every key optional (defaults in `Numerics`).
+/// `[numerics]`; every key optional (defaults in `Numerics`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericsCase {
@@ -127,11 +127,15 @@ pub struct NumericsCase {
     pub viscosity_linear: Option<f64>,
     /// Hourglass coefficient (default 1.0; 0 = off).
     pub hourglass: Option<f64>,
+    /// Stiffness of the gap control across bonded material interfaces (default 1.0).
+    pub interface_stiffness: Option<f64>,
+    /// Damping of that gap control (default 1.0).
+    pub interface_damping: Option<f64>,
     /// Most sweeps of the opening return map per step (default 30).
     pub opening_iterations: Option<usize>,
 }
 
-/// `(output)`.
+/// `[output]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputCase {

@@ -169,6 +169,8 @@ pub fn validate(c: &CaseFile) -> Result<()> {
         ("viscosity_quadratic", n.viscosity_quadratic),
         ("viscosity_linear", n.viscosity_linear),
         ("hourglass", n.hourglass),
+        ("interface_stiffness", n.interface_stiffness),
+        ("interface_damping", n.interface_damping),
     ] {
         if let Some(v) = v {
             if !(0.0..100.0).contains(&v) {

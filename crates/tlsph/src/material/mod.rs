@@ -1,6 +1,6 @@
 //! Materials: reference density + equation of state + strength, as pure point functions.
 //!
-//! A [`Material`] is what the case file's `(material.NAME)` table describes. The stress update
+//! A [`Material`] is what the case file's `[material.NAME]` table describes. The stress update
 //! ([`Material::update`]) is a pure function of the old point state and the old and new
 //! deformation gradients, in 3 x 3, so it is written once for 1D, 2D and 3D.
 

@@ -63,9 +63,15 @@ fn uniform_stress<const D: usize>() {
     load(&mut sim, &f);
     let p = &sim.particles;
     let sigma = p.thermo.stress[0][(0, 0)];
-    assert!(sigma > 0.0, "stretched: sigma_xx = {sigma:e} must be tensile");
+    assert!(
+        sigma > 0.0,
+        "stretched: sigma_xx = {sigma:e} must be tensile"
+    );
     for s in &p.thermo.stress {
-        assert!((s - p.thermo.stress[0]).amax() < 1e-12 * sigma, "stress not uniform");
+        assert!(
+            (s - p.thermo.stress[0]).amax() < 1e-12 * sigma,
+            "stress not uniform"
+        );
     }
     let unit = sigma * dx.powi(D as i32) / dx;
     let half = 0.5 * n as f64 * dx;
@@ -76,7 +82,10 @@ fn uniform_stress<const D: usize>() {
         if dist > 4.0 * sim.h {
             interior += 1;
             worst = worst.max(force);
-            assert!(force < 1e-12, "T6 D={D}: interior particle {i} feels {force:e} sigma V/dx");
+            assert!(
+                force < 1e-12,
+                "T6 D={D}: interior particle {i} feels {force:e} sigma V/dx"
+            );
         }
         if dist < dx {
             face_min = face_min.min(force);
@@ -142,15 +151,27 @@ fn stretched_bar_contracts<const D: usize>() {
     };
     let (left, right) = (ends(&sim, -1.0), ends(&sim, 1.0));
     let p = &sim.particles;
-    assert!(p.thermo.stress.iter().all(|s| s[(0, 0)] > 0.0), "sigma_xx must be tensile");
+    assert!(
+        p.thermo.stress.iter().all(|s| s[(0, 0)] > 0.0),
+        "sigma_xx must be tensile"
+    );
     for &i in &left {
-        assert!(p.motion.acc[i][0] > 0.0, "T9 D={D}: left end particle {i} is not pulled in");
+        assert!(
+            p.motion.acc[i][0] > 0.0,
+            "T9 D={D}: left end particle {i} is not pulled in"
+        );
     }
     for &i in &right {
-        assert!(p.motion.acc[i][0] < 0.0, "T9 D={D}: right end particle {i} is not pulled in");
+        assert!(
+            p.motion.acc[i][0] < 0.0,
+            "T9 D={D}: right end particle {i} is not pulled in"
+        );
     }
     let mean_x = |sim: &Simulation<D>, set: &[usize]| {
-        set.iter().map(|&i| sim.particles.motion.x[i][0]).sum::<f64>() / set.len() as f64
+        set.iter()
+            .map(|&i| sim.particles.motion.x[i][0])
+            .sum::<f64>()
+            / set.len() as f64
     };
     let length0 = mean_x(&sim, &right) - mean_x(&sim, &left);
     sim.numerics.hourglass = Numerics::default().hourglass;
@@ -160,9 +181,15 @@ fn stretched_bar_contracts<const D: usize>() {
     }
     let length = mean_x(&sim, &right) - mean_x(&sim, &left);
     let v = |set: &[usize]| {
-        set.iter().map(|&i| sim.particles.motion.v[i][0]).sum::<f64>() / set.len() as f64
+        set.iter()
+            .map(|&i| sim.particles.motion.v[i][0])
+            .sum::<f64>()
+            / set.len() as f64
     };
-    assert!(v(&left) > 0.0 && v(&right) < 0.0, "T9 D={D}: the ends must move inwards");
+    assert!(
+        v(&left) > 0.0 && v(&right) < 0.0,
+        "T9 D={D}: the ends must move inwards"
+    );
     assert!(length < length0, "T9 D={D}: the bar must get shorter");
 }
 

@@ -117,6 +117,7 @@ fn drive<const D: usize>(
     };
     let b = Vector::<D>::from_fn(|k, _| 2e-5 * (k as f64 - 0.5));
     let mut f_old = vec![f_start; n];
+    let planes = tlsph::planes::Planes::default();
     for step in 1..=steps {
         let fa = path(step);
         let x: Vec<Vector<D>> = l.x0.iter().map(|p| fa * p + b).collect();
@@ -127,12 +128,14 @@ fn drive<const D: usize>(
             x0: &l.x0,
             volume0: &l.v0,
             correction: &l.k,
+            force_correction: &l.k,
             material_of: &material_of,
             materials: &materials,
             f_old: &f_old,
             state_old: state,
             stress_old: stress,
             bonds: &l.bonds,
+            planes: &planes,
             kernel: KERNEL,
             h: l.h,
             dt: 1e-9,
