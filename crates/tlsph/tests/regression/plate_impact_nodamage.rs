@@ -137,7 +137,28 @@ pub fn run(overrides: &[&str]) -> Record {
 
 fn canonical() -> &'static Record {
     static R: OnceLock<Record> = OnceLock::new();
-    R.get_or_init(|| run(&[]))
+    R.get_or_init(|| {
+        let r = run(&[]);
+        // Printed with `--nocapture`, for the notes.
+        eprintln!(
+            "canonical 1D no-damage: sigma_xx {:.4} GPa, u_interface {:.2} m/s, Us {:.1} m/s, \
+             rho/rho0 {:.5}, e {:.0} J/kg, precursor {:.3} GPa at {:.0} m/s, odd-even Cu {:.4} \
+             PMMA {:.4} dx, energy error {:.2e}, broken {}; gauge {:?}",
+            r.cu_stress * 1e-9,
+            r.interface_velocity,
+            (r.shock_x[1] - r.shock_x[0]) / 0.4e-6,
+            r.cu_density_ratio,
+            r.cu_energy,
+            r.precursor_level * 1e-9,
+            (r.precursor_x[1] - r.precursor_x[0]) / 0.4e-6,
+            r.odd_even_cu,
+            r.odd_even_pmma,
+            r.energy_error,
+            r.broken_bonds,
+            r.gauge.features()
+        );
+        r
+    })
 }
 
 fn features() -> Features {
