@@ -23,6 +23,10 @@ pub struct Record {
     pub precursor_x: [f64; 2],
     /// Precursor level ahead of the shock at 0.8 us [Pa].
     pub precursor_level: f64,
+    /// sigma_xx of the two particles on either side of the flyer/target contact plane and the
+    /// mean over 0.2-0.5 mm either side of it, at 0.5 us (compression positive) (Pa).
+    pub contact_face_stress: [f64; 2],
+    pub contact_bulk_stress: f64,
     pub odd_even_cu: f64,
     pub odd_even_pmma: f64,
     pub energy_error: f64,
@@ -73,6 +77,8 @@ pub fn run(overrides: &[&str]) -> Record {
         shock_x: [0.0; 2],
         precursor_x: [0.0; 2],
         precursor_level: 0.0,
+        contact_face_stress: [0.0; 2],
+        contact_bulk_stress: 0.0,
         odd_even_cu: 0.0,
         odd_even_pmma: 0.0,
         energy_error: 0.0,
@@ -100,6 +106,13 @@ pub fn run(overrides: &[&str]) -> Record {
                 1 => {
                     rec.interface_velocity =
                         mean_over(&p, -0.3e-3, 0.3e-3, |i| sim.particles.motion.v[i][0]);
+                    let sxx = |i: usize| -sim.particles.thermo.stress[i][(0, 0)];
+                    let x0 = &sim.particles.reference.x0;
+                    let face = (0..sim.len()).find(|&i| x0[i][0] > 0.0).unwrap_or(0);
+                    rec.contact_face_stress = [sxx(face - 1), sxx(face)];
+                    rec.contact_bulk_stress = 0.5
+                        * (mean_over(&p, -0.5e-3, -0.2e-3, sxx)
+                            + mean_over(&p, 0.2e-3, 0.5e-3, sxx));
                 }
                 2 => {
                     rec.shock_x[1] = front(&p, 2.85e9);
@@ -319,4 +332,48 @@ fn odd_even_mode_is_suppressed_without_moving_the_plateau() {
         weak.release_us,
         0.01,
     );
+}
+
+#[test]
+fn no_stress_halving_at_the_contact_face() {
+    let r = canonical();
+    for s in r.contact_face_stress {
+        within("face particle stress [Pa]", s, r.contact_bulk_stress, 0.03);
+    }
+}
+
+/// RMS difference of two gauge traces over 0-5 us (the second interpolated onto the first's
+/// times) [GPa].
+fn rms(a: &Trace, b: &Trace) -> f64 {
+    let mut sum = 0.0;
+    let mut n = 0;
+    let mut k = 0;
+    for (t, va) in a.t.iter().zip(&a.gpa) {
+        if *t > 5e-6 {
+            break;
+        }
+        while k + 1 < b.t.len() && b.t[k + 1] < *t {
+            k += 1;
+        }
+        if k + 1 >= b.t.len() {
+            break;
+        }
+        let w = (t - b.t[k]) / (b.t[k + 1] - b.t[k]);
+        let vb = (1.0 - w) * b.gpa[k] + w * b.gpa[k + 1];
+        sum += (va - vb).powi(2);
+        n += 1;
+    }
+    (sum / n.max(1) as f64).sqrt()
+}
+
+/// validation.md section 2, convergence: halving dx (h/dx fixed) brings the gauge trace closer,
+/// RMS(10 um vs 5 um) < RMS(20 um vs 10 um).
+#[test]
+fn gauge_trace_converges_as_dx_is_halved() {
+    let coarse = run(&["discretisation.spacing=2e-5"]);
+    let fine = run(&["discretisation.spacing=5e-6"]);
+    let mid = &canonical().gauge;
+    let (d1, d2) = (rms(&coarse.gauge, mid), rms(mid, &fine.gauge));
+    eprintln!("RMS 20 vs 10 um: {d1:.4} GPa; 10 vs 5 um: {d2:.4} GPa");
+    assert!(d2 < d1, "not converging: {d1} then {d2} GPa");
 }
