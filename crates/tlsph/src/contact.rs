@@ -1,4 +1,5 @@
-//! The return map of the openable lattice planes: contact between bodies.
+//! The return map of the openable lattice planes: contact between bodies and Cochran-Banner
+//! spall planes.
 //!
 //! A plane of kind `Contact` carries no tension. After the trial stress update, each such
 //! plane with traction `T > 0` or opening `delta > 0` gets a Newton correction
@@ -20,6 +21,7 @@
 
 use crate::bonds::grad_w0;
 use crate::dim::{Tensor, Vector};
+use crate::planes::PlaneKind;
 use crate::simulation::Simulation;
 
 impl<const D: usize> Simulation<D> {
@@ -104,48 +106,106 @@ impl<const D: usize> Simulation<D> {
             .sum()
     }
 
-    /// Return map of the contact planes (see the module docs). The first correction of a
-    /// plane uses the tangent stiffness; later ones the secant through the last two
-    /// iterates, which converges in a few sweeps even where the tangent is off (plastic
-    /// stencils, nearly free faces).
+    /// Return map of the openable planes (see the module docs). Planes are swept in colours
+    /// (`k mod 2 reach`) so that planes sharing stencil particles are corrected one after the
+    /// other (Gauss-Seidel); a plane's first correction in a step uses the tangent stiffness,
+    /// later ones the secant through the last two iterates.
     pub(crate) fn resolve_openings(&mut self, dt: f64) {
         if self.planes.active.is_empty() {
             return;
         }
         let tol = 1e-10 * self.lattice.spacing;
+        let colours = 2 * self.layer_reach.max(1);
         let n_active = self.planes.active.len();
         let mut previous: Vec<Option<(f64, f64)>> = vec![None; n_active];
         for _ in 0..self.numerics.opening_iterations {
-            let mut changed = Vec::new();
-            for (idx, prev) in previous.iter_mut().enumerate() {
-                let k = self.planes.active[idx];
-                let area = self.planes.area[k];
-                let t = self.traction_from(k, &self.scratch.pk_new, None, area);
-                let d = self.planes.opening[k];
-                if !(d > 0.0 || t > 0.0) {
+            let mut any = false;
+            for colour in 0..colours {
+                let mut changed = Vec::new();
+                for idx in 0..n_active {
+                    let k = self.planes.active[idx];
+                    if k % colours != colour {
+                        continue;
+                    }
+                    if let Some(nd) = self.corrected_opening(k, &mut previous[idx]) {
+                        if (nd - self.planes.opening[k]).abs() > tol {
+                            self.planes.opening[k] = nd;
+                            changed.push(k);
+                        }
+                    }
+                }
+                if changed.is_empty() {
                     continue;
                 }
-                let secant = prev.and_then(|(d0, t0)| {
-                    let s = -(t - t0) / (d - d0);
-                    (d != d0 && s.is_finite() && s > 0.0).then_some(s)
-                });
-                let stiffness = secant.unwrap_or_else(|| self.plane_stiffness(k));
-                if !(stiffness > 0.0) {
-                    continue;
-                }
-                let nd = (d + t / stiffness).max(0.0);
-                if (nd - d).abs() > tol {
-                    *prev = Some((d, t));
-                    self.planes.opening[k] = nd;
-                    changed.push(k);
+                any = true;
+                for k in changed {
+                    let stencil = self.plane_stencil(k);
+                    self.compute_stress(dt, Some(stencil));
                 }
             }
-            if changed.is_empty() {
+            if !any {
                 break;
             }
-            for k in changed {
-                let stencil = self.plane_stencil(k);
-                self.compute_stress(dt, Some(stencil));
+        }
+        self.mark_cut_planes();
+    }
+
+    /// One Newton/secant correction of the opening of plane `k` from the trial traction, or
+    /// `None` when the plane stays as it is. `previous` holds the last (opening, residual) of
+    /// this step's iteration on the same branch.
+    fn corrected_opening(&self, k: usize, previous: &mut Option<(f64, f64)>) -> Option<f64> {
+        let area = self.planes.area[k];
+        let t = self.traction_from(k, &self.scratch.pk_new, None, area);
+        let d = self.planes.opening[k];
+        let limit = self.planes.tension_limit(k);
+        let softening = match self.planes.kind[k] {
+            PlaneKind::Cohesive {
+                spall_strength,
+                critical_opening,
+            } if !self.planes.cut[k] && critical_opening > 0.0 => spall_strength / critical_opening,
+            _ => 0.0,
+        };
+        // Opening branch: tension above the limit. Closure branch: compression on an open
+        // plane. Otherwise the plane is elastic (never closes in tension).
+        let (residual, slope_offset) = if t > limit {
+            (t - limit, softening)
+        } else if d > 0.0 && (t < 0.0 || limit == 0.0) {
+            (t, 0.0)
+        } else {
+            *previous = None;
+            return None;
+        };
+        let secant = previous.and_then(|(d0, r0)| {
+            let s = -(residual - r0) / (d - d0);
+            (d != d0 && s.is_finite() && s > 0.0).then_some(s)
+        });
+        let slope = secant.unwrap_or_else(|| self.plane_stiffness(k) - slope_offset);
+        *previous = Some((d, residual));
+        if !(slope > 0.0) {
+            // The softening outruns the elastic unloading: the plane snaps open.
+            return match self.planes.kind[k] {
+                PlaneKind::Cohesive {
+                    critical_opening, ..
+                } => Some(d.max(critical_opening)),
+                _ => None,
+            };
+        }
+        Some((d + residual / slope).max(0.0))
+    }
+
+    /// Cohesive planes whose opening reached `D_c` are cut from now on.
+    fn mark_cut_planes(&mut self) {
+        for idx in 0..self.planes.active.len() {
+            let k = self.planes.active[idx];
+            if let PlaneKind::Cohesive {
+                critical_opening, ..
+            } = self.planes.kind[k]
+            {
+                let d = self.planes.opening[k];
+                if !self.planes.cut[k] && d > 0.0 && d >= critical_opening {
+                    self.planes.cut[k] = true;
+                    self.planes.cut_time[k] = self.time;
+                }
             }
         }
     }

@@ -11,6 +11,7 @@
 pub mod bonds;
 pub mod case;
 pub mod contact;
+pub mod damage;
 pub mod dim;
 pub mod error;
 pub mod forces;

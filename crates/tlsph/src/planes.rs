@@ -1,4 +1,4 @@
-//! Lattice planes normal to x that can open: contact interfaces now, spall planes later.
+//! Lattice planes normal to x that can open: contact interfaces and spall planes.
 //!
 //! Plane `k` lies between lattice layers `k` and `k + 1` and spans the whole cross-section of
 //! the column. It carries an opening `delta_k >= 0` (m): a jump of the x displacement across the
@@ -10,15 +10,25 @@
 //!
 //! A plane of kind [`PlaneKind::Contact`] is cut from the start: it transmits compression
 //! through the ordinary bonds while closed and opens freely under tension, which is contact
-//! without switching any bond (physics.md 3.7 item 1). [`PlaneKind::Solid`] planes never open.
+//! without switching any bond (physics.md 3.7 item 1). A [`PlaneKind::Cohesive`] plane (inside a
+//! body whose material has Cochran-Banner damage) carries tension up to
+//! `sigma_s (1 - delta/D_c)` and is cut once `delta` reaches `D_c`. [`PlaneKind::Solid`] planes
+//! never open.
 
 /// What a lattice plane can do.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PlaneKind {
     /// Never opens (inside a body without damage, or a bonded interface).
     Solid,
     /// Cut from the start: compression only (an interface of kind `contact`).
     Contact,
+    /// Cochran-Banner spall plane inside a damageable body.
+    Cohesive {
+        /// Spall strength `sigma_s` (Pa).
+        spall_strength: f64,
+        /// Critical opening `D_c` (m).
+        critical_opening: f64,
+    },
 }
 
 /// The openable lattice planes of a simulation and their state.
@@ -36,6 +46,10 @@ pub struct Planes {
     pub area: Vec<f64>,
     /// Stiffness `-dT/d delta` of each plane (Pa/m), from the elastic tangents of its stencil.
     pub stiffness: Vec<f64>,
+    /// Cohesive planes that have been cut by damage.
+    pub cut: Vec<bool>,
+    /// Time at which each plane was cut (s), NaN while intact.
+    pub cut_time: Vec<f64>,
     /// Planes that can open (kind other than Solid), in increasing order.
     pub active: Vec<usize>,
 }
@@ -52,6 +66,8 @@ impl Planes {
             traction: vec![0.0; n],
             area,
             stiffness: vec![0.0; n],
+            cut: vec![false; n],
+            cut_time: vec![f64::NAN; n],
             active,
         }
     }
@@ -68,9 +84,49 @@ impl Planes {
         }
     }
 
-    /// Whether the plane is cut (carries no tension).
+    /// Whether the plane is cut (carries no tension): a contact plane, or a spall plane whose
+    /// opening has reached `D_c`.
     pub fn is_cut(&self, k: usize) -> bool {
-        self.kind[k] == PlaneKind::Contact
+        self.kind[k] == PlaneKind::Contact || self.cut[k]
+    }
+
+    /// Tension the plane can carry at its current opening (Pa): 0 once cut, infinite for a
+    /// solid plane.
+    pub fn tension_limit(&self, k: usize) -> f64 {
+        match self.kind[k] {
+            PlaneKind::Solid => f64::INFINITY,
+            PlaneKind::Contact => 0.0,
+            PlaneKind::Cohesive {
+                spall_strength,
+                critical_opening,
+            } => {
+                if self.cut[k] || critical_opening <= 0.0 && self.opening[k] > 0.0 {
+                    0.0
+                } else if critical_opening <= 0.0 {
+                    spall_strength
+                } else {
+                    spall_strength * (1.0 - self.opening[k] / critical_opening).max(0.0)
+                }
+            }
+        }
+    }
+
+    /// Damage of a plane in [0, 1]: `delta / D_c`, 1 once cut (0 for solid and contact planes).
+    pub fn damage(&self, k: usize) -> f64 {
+        match self.kind[k] {
+            PlaneKind::Cohesive {
+                critical_opening, ..
+            } => {
+                if self.cut[k] {
+                    1.0
+                } else if critical_opening > 0.0 {
+                    (self.opening[k] / critical_opening).min(1.0)
+                } else {
+                    0.0
+                }
+            }
+            _ => 0.0,
+        }
     }
 
     /// Whether any plane between layers `a` and `b` (in either order) is cut.

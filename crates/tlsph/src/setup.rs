@@ -3,6 +3,7 @@
 //! The builder is dimension-generic; the case loader (`case`) is the one place that picks `D`.
 
 use crate::bonds;
+use crate::damage::DamageModel;
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
 use crate::kinematics::{compute_correction, compute_correction_where};
@@ -210,6 +211,31 @@ impl<const D: usize> Simulation<D> {
             }
         }
 
+        // Planes inside a body whose material has Cochran-Banner damage can open and be cut.
+        for (bi, b) in setup.bodies.iter().enumerate() {
+            let Some(DamageModel::CochranBanner {
+                spall_strength,
+                critical_opening,
+            }) = setup.materials[b.material].damage
+            else {
+                continue;
+            };
+            let layers_of_body: Vec<u32> = (0..x0.len())
+                .filter(|&i| body_of[i] as usize == bi)
+                .map(|i| layer[i])
+                .collect();
+            let (Some(&first), Some(&last)) =
+                (layers_of_body.iter().min(), layers_of_body.iter().max())
+            else {
+                continue;
+            };
+            for k in first as usize..last as usize {
+                plane_kind[k] = PlaneKind::Cohesive {
+                    spall_strength,
+                    critical_opening,
+                };
+            }
+        }
         let n = x0.len();
         let numerics = setup.numerics;
         let h = numerics.smoothing_ratio * dx;

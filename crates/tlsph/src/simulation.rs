@@ -221,20 +221,33 @@ impl<const D: usize> Simulation<D> {
             dt,
             viscosity: self.viscosity(),
         };
+        let parallel = only.is_none();
         let range = only.unwrap_or(0..p.len());
         let s = &mut self.scratch;
         let start = range.start;
-        s.f_new[range.clone()]
-            .par_iter_mut()
-            .zip(s.trial[range.clone()].par_iter_mut())
-            .zip(s.pk_new[range].par_iter_mut())
-            .enumerate()
-            .for_each(|(k, ((f, t), pk))| {
+        let work =
+            |(k, ((f, t), pk)): (usize, ((&mut Tensor<D>, &mut PointUpdate), &mut Tensor<D>))| {
                 let (f_new, out, pk_new) = update_particle(&inp, start + k);
                 *f = f_new;
                 *t = out;
                 *pk = pk_new;
-            });
+            };
+        if parallel {
+            s.f_new[range.clone()]
+                .par_iter_mut()
+                .zip(s.trial[range.clone()].par_iter_mut())
+                .zip(s.pk_new[range].par_iter_mut())
+                .enumerate()
+                .for_each(work);
+        } else {
+            // A plane's stencil is a handful of layers: not worth a parallel dispatch.
+            s.f_new[range.clone()]
+                .iter_mut()
+                .zip(s.trial[range.clone()].iter_mut())
+                .zip(s.pk_new[range].iter_mut())
+                .enumerate()
+                .for_each(work);
+        }
         self.scratch.offsets = offsets;
     }
 

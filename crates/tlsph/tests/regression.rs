@@ -3,5 +3,6 @@
 
 mod regression {
     pub mod features;
+    pub mod plate_impact_damage;
     pub mod plate_impact_nodamage;
 }

@@ -24,6 +24,9 @@ pub struct Material {
     pub eos: Eos,
     /// Deviatoric strength model.
     pub strength: Strength,
+    /// Damage model; none = never damaged.
+    #[serde(default)]
+    pub damage: Option<crate::damage::DamageModel>,
 }
 
 impl Material {
@@ -53,6 +56,9 @@ impl Material {
         self.strength
             .validate()
             .map_err(|(k, r)| (format!("strength.{k}"), r))?;
+        if let Some(d) = &self.damage {
+            d.validate().map_err(|(k, r)| (format!("damage.{k}"), r))?;
+        }
         Ok(())
     }
 }

@@ -165,6 +165,7 @@ mod tests {
                 shear_modulus: 47.7e9,
                 yield_stress: 0.12e9,
             },
+            damage: None,
         }
     }
 

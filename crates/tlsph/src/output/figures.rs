@@ -141,6 +141,33 @@ pub fn draw_overlay(runs: &[PathBuf], into: &Path) -> Result<Vec<PathBuf>> {
             written.push(path);
         }
     }
+    let xt = first.join("xt_damage.csv");
+    if xt.exists() {
+        let (header, rows) = read_csv(&xt)?;
+        let damaged = rows.iter().any(|r| r[1..].iter().any(|v| *v > 0.0));
+        if damaged && header.len() > 1 {
+            let x: Vec<f64> = header[1..]
+                .iter()
+                .map(|s| s.parse::<f64>().unwrap_or(f64::NAN) * 1e3)
+                .collect();
+            let t: Vec<f64> = rows.iter().map(|r| r[0] * 1e6).collect();
+            let values: Vec<f64> = rows.iter().flat_map(|r| r[1..].iter().copied()).collect();
+            let path = into.join("xt_damage.png");
+            plot_map(
+                &path,
+                "Damage of the lattice planes (1 = cut)",
+                "reference position X [mm]",
+                "time [us]",
+                "damage [-]",
+                &x,
+                &t,
+                &values,
+                ColourMap::Sequential,
+            )
+            .map_err(plot_err(&path))?;
+            written.push(path);
+        }
+    }
     let energy = first.join("energy.csv");
     if energy.exists() {
         let (header, rows) = read_csv(&energy)?;

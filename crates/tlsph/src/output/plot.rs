@@ -276,7 +276,7 @@ pub fn plot_lines(
     root.present().map_err(&err)
 }
 
-/// Colour of `t` in `(0, 1)` on a piecewise-linear scale through `stops`.
+/// Colour of `t` in `[0, 1]` on a piecewise-linear scale through `stops`.
 fn interpolate(stops: &[(u8, u8, u8)], t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
     let i = (t.floor() as usize).min(stops.len() - 2);

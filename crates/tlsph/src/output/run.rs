@@ -7,7 +7,7 @@
 
 use super::figures::draw_run;
 use super::files::{peak_memory_bytes, write_atomic, CsvTable};
-use super::snapshot::{write_final, write_snapshot};
+use super::snapshot::{write_cracks, write_final, write_snapshot};
 use super::vtk::PvdSeries;
 use crate::case::PreparedCase;
 use crate::error::{Error, Result};
@@ -86,6 +86,7 @@ struct Recorder {
     gauges: CsvTable,
     energy: CsvTable,
     xt: CsvTable,
+    xt_damage: CsvTable,
     xt_bins: Vec<std::ops::Range<usize>>,
     snapshots: Option<PvdSeries>,
     initial_energy: f64,
@@ -125,6 +126,7 @@ impl Recorder {
             format!("{:e}", sim.lattice.origin[0] + centre * sim.lattice.spacing)
         }));
         let xt = CsvTable::create(&dir.join("xt_stress.csv"), &xt_header)?;
+        let xt_damage = CsvTable::create(&dir.join("xt_damage.csv"), &xt_header)?;
         let snapshots = if p.output.snapshot_interval > 0.0 {
             Some(
                 PvdSeries::new(dir, "particles.pvd", "snapshots")
@@ -137,6 +139,7 @@ impl Recorder {
             gauges,
             energy,
             xt,
+            xt_damage,
             xt_bins: bins,
             snapshots,
             initial_energy: sim.kinetic_energy() + sim.internal_energy(),
@@ -156,7 +159,15 @@ impl Recorder {
                 .iter()
                 .map(|b| layer_mean_stress(sim, b.clone())),
         );
-        self.xt.row(&xt)
+        self.xt.row(&xt)?;
+        let planes = sim.planes.kind.len();
+        let mut damage = vec![sim.time];
+        damage.extend(self.xt_bins.iter().map(|b| {
+            (b.start..b.end.min(planes))
+                .map(|k| sim.planes.damage(k))
+                .fold(0.0, f64::max)
+        }));
+        self.xt_damage.row(&damage)
     }
 
     fn snapshot<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<()> {
@@ -266,6 +277,7 @@ pub fn run<const D: usize>(
         rec.snapshot(sim)?;
     }
     write_final(&dir.join("final.csv"), sim)?;
+    write_cracks(&dir.join("cracks.csv"), sim)?;
     let json = serde_json::to_string_pretty(&summary).unwrap_or_default();
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     drop(rec);

@@ -9,21 +9,58 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 impl<const D: usize> Simulation<D> {
-    /// Largest bond damage of every particle, in (0, 1).
+    /// Damage of every particle in \[0, 1\]: the largest damage of its bonds and of the two
+    /// lattice planes that bound it (1 next to a cut plane, `delta / D_c` next to a partly open
+    /// one).
     pub fn particle_damage(&self) -> Vec<f64> {
+        let planes = self.planes.kind.len();
         (0..self.len())
             .map(|i| {
-                self.bonds
+                let bonds = self
+                    .bonds
                     .row(i)
                     .map(|k| self.pairs.damage[self.bonds.pair[k] as usize])
-                    .fold(0.0, f64::max)
+                    .fold(0.0, f64::max);
+                let l = self.particles.reference.layer[i] as usize;
+                let before = if l > 0 {
+                    self.planes.damage(l - 1)
+                } else {
+                    0.0
+                };
+                let after = if l < planes {
+                    self.planes.damage(l)
+                } else {
+                    0.0
+                };
+                bonds.max(before).max(after)
             })
             .collect()
     }
 
-    /// Undirected pairs whose damage has reached 1.
+    /// Undirected pairs fully broken: bond damage 1, or crossing a plane cut by damage.
     pub fn broken_bonds(&self) -> usize {
-        self.pairs.damage.iter().filter(|&&d| d >= 1.0).count()
+        let layer = &self.particles.reference.layer;
+        let cut_by_damage = |a: u32, b: u32| {
+            let (lo, hi) = (a.min(b) as usize, a.max(b) as usize);
+            (lo..hi).any(|k| self.planes.cut[k])
+        };
+        (0..self.pairs.i.len())
+            .filter(|&p| {
+                self.pairs.damage[p] >= 1.0
+                    || cut_by_damage(
+                        layer[self.pairs.i[p] as usize],
+                        layer[self.pairs.j[p] as usize],
+                    )
+            })
+            .count()
+    }
+
+    /// Planes cut by damage: (plane index, reference position X (m), time of the cut (s)).
+    pub fn cut_planes(&self) -> Vec<(usize, f64, f64)> {
+        (0..self.planes.kind.len())
+            .filter(|&k| self.planes.cut[k])
+            .map(|k| (k, self.lattice.plane_position(k), self.planes.cut_time[k]))
+            .collect()
     }
 }
 
@@ -93,6 +130,27 @@ pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D
         .add(sim.time, &points, &fields)
         .map(|_| ())
         .map_err(|e| Error::io(series.pvd_path(), e))
+}
+
+/// Writes `cracks.csv` atomically: every spall plane that has opened,
+/// `plane,X,opening,damage,cut,cut_time` (m, m, -, 0/1, s).
+pub fn write_cracks<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<()> {
+    let mut out = String::from("plane,X,opening,damage,cut,cut_time\n");
+    for k in 0..sim.planes.kind.len() {
+        let d = sim.planes.damage(k);
+        if d > 0.0 {
+            let _ = writeln!(
+                out,
+                "{k},{:e},{:e},{:e},{},{:e}",
+                sim.lattice.plane_position(k),
+                sim.planes.opening[k],
+                d,
+                u8::from(sim.planes.cut[k]),
+                sim.planes.cut_time[k]
+            );
+        }
+    }
+    write_atomic(path, out.as_bytes())
 }
 
 /// Writes `final.csv` atomically: one row per particle,

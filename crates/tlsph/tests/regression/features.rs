@@ -11,10 +11,8 @@ pub struct Trace {
     pub gpa: Vec<f64>,
 }
 
-/// Features of a gauge trace (times in us, stresses in GPa). The pullback features are
-/// computed as validation.md defines them; only the damage cases have a pullback to assert.
+/// Features of a gauge trace (times in us, stresses in GPa), as validation.md defines them.
 #[derive(Debug, Clone, Copy)]
-#[allow(dead_code)]
 pub struct Features {
     pub arrival_us: f64,
     pub plateau: f64,

@@ -16,6 +16,7 @@ pub fn copper_elastic() -> Material {
         strength: Strength::Elastic {
             shear_modulus: 47.7e9,
         },
+        damage: None,
     }
 }
 
@@ -29,6 +30,7 @@ pub fn pmma() -> Material {
             gamma0: 0.97,
         },
         strength: Strength::Hydrodynamic,
+        damage: None,
     }
 }
 
@@ -45,6 +47,7 @@ pub fn aluminium_elastic() -> Material {
         strength: Strength::Elastic {
             shear_modulus: 26.0e9,
         },
+        damage: None,
     }
 }
 

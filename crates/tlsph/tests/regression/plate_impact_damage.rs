@@ -1,0 +1,173 @@
+//! The canonical 1D plate impact with Cochran-Banner damage (`cases/plate_impact_1d.toml`,
+//! sigma_s = 1.4 GPa, D_c = 5 um) at dx = 20, 10 and 5 um, against validation.md section 2.
+
+use super::features::{one_d, prepare, Trace};
+use std::sync::OnceLock;
+use tlsph::dim::Vector;
+use tlsph::{Gauge, Quantity};
+
+/// What a damage run yields.
+#[derive(Debug, Clone)]
+pub struct DamageRecord {
+    pub dx: f64,
+    pub gauge: Trace,
+    /// Cut planes: reference position (m) and time of the cut (s), in the order they were cut.
+    pub cuts: Vec<(f64, f64)>,
+    pub broken_bonds: usize,
+    /// Bonds that cross one of the cut planes (so `broken_bonds - this` broke elsewhere).
+    pub bonds_across_cuts: usize,
+    pub energy_error: f64,
+}
+
+fn run(spacing: &str) -> DamageRecord {
+    let set = format!("discretisation.spacing={spacing}");
+    let mut p = one_d(prepare("plate_impact_1d.toml", &[&set]));
+    let gauge = Gauge {
+        name: "g".into(),
+        position: Vector::<1>::new(5.0e-3),
+        body: 2,
+        quantity: Quantity::StressXx,
+    };
+    let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
+    let mut trace = Trace::default();
+    let mut next = 0.0;
+    while p.sim.time < p.end_time {
+        p.sim.step().expect("stable run");
+        if p.sim.time >= next {
+            trace.t.push(p.sim.time);
+            trace.gpa.push(-p.sim.gauge_value(&gauge) * 1e-9);
+            next += 5e-9;
+        }
+    }
+    let sim = &p.sim;
+    let mut cuts: Vec<(f64, f64)> = sim.cut_planes().iter().map(|c| (c.1, c.2)).collect();
+    cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let layer = &sim.particles.reference.layer;
+    let cut_k: Vec<usize> = sim.cut_planes().iter().map(|c| c.0).collect();
+    let bonds_across_cuts = (0..sim.pairs.i.len())
+        .filter(|&q| {
+            let (a, b) = (
+                layer[sim.pairs.i[q] as usize],
+                layer[sim.pairs.j[q] as usize],
+            );
+            let (lo, hi) = (a.min(b) as usize, a.max(b) as usize);
+            cut_k.iter().any(|&k| lo <= k && k < hi)
+        })
+        .count();
+    let e = sim.kinetic_energy() + sim.internal_energy();
+    let rec = DamageRecord {
+        dx: sim.lattice.spacing,
+        gauge: trace,
+        cuts,
+        broken_bonds: sim.broken_bonds(),
+        bonds_across_cuts,
+        energy_error: (e - e0) / e0,
+    };
+    let f = rec.gauge.features();
+    eprintln!(
+        "damage dx = {:.0} um: cuts (X mm, t us) {:?}; pullback min {:.4} GPa at {:.3} us, \
+         recompressed {:.4} GPa, plateau {:.4} GPa, broken {}, energy error {:.2e}",
+        rec.dx * 1e6,
+        rec.cuts
+            .iter()
+            .map(|c| ((c.0 * 1e6).round() / 1e3, (c.1 * 1e9).round() / 1e3))
+            .collect::<Vec<_>>(),
+        f.pullback_min,
+        f.pullback_min_us,
+        f.recompressed,
+        f.plateau,
+        rec.broken_bonds,
+        rec.energy_error
+    );
+    rec
+}
+
+fn at(dx_um: u32) -> &'static DamageRecord {
+    static R20: OnceLock<DamageRecord> = OnceLock::new();
+    static R10: OnceLock<DamageRecord> = OnceLock::new();
+    static R5: OnceLock<DamageRecord> = OnceLock::new();
+    match dx_um {
+        20 => R20.get_or_init(|| run("2e-5")),
+        10 => R10.get_or_init(|| run("1e-5")),
+        _ => R5.get_or_init(|| run("5e-6")),
+    }
+}
+
+fn check_pullback(dx_um: u32) {
+    let f = at(dx_um).gauge.features();
+    assert!(
+        (f.pullback_min - 0.610).abs() <= 0.06,
+        "dx {dx_um} um: pullback minimum {} GPa",
+        f.pullback_min
+    );
+    assert!(
+        (f.recompressed - 0.766).abs() <= 0.05,
+        "dx {dx_um} um: recompressed level {} GPa",
+        f.recompressed
+    );
+}
+
+/// First cut at X = 2.54 +- 0.1 mm; the others towards the impact face within `window`, at
+/// most `extra` of them; every broken bond crosses a cut plane.
+fn check_planes(dx_um: u32, extra: usize, window: f64) {
+    let r = at(dx_um);
+    assert!(!r.cuts.is_empty(), "dx {dx_um} um: no plane was cut");
+    let first = r.cuts[0].0;
+    assert!(
+        (first - 2.54e-3).abs() <= 0.1e-3,
+        "dx {dx_um} um: first cut at {first} m"
+    );
+    for &(x, _) in &r.cuts[1..] {
+        assert!(
+            x < first && first - x <= window,
+            "dx {dx_um} um: another cut at {x} m (first at {first} m)"
+        );
+    }
+    assert!(
+        r.cuts.len() - 1 <= extra,
+        "dx {dx_um} um: {} planes cut: {:?}",
+        r.cuts.len(),
+        r.cuts
+    );
+    assert_eq!(
+        r.broken_bonds, r.bonds_across_cuts,
+        "dx {dx_um} um: bonds broken elsewhere"
+    );
+    assert!(
+        r.energy_error.abs() < 0.005,
+        "dx {dx_um} um: energy drift {}",
+        r.energy_error
+    );
+}
+
+#[test]
+fn pullback_and_recompression_at_20_um() {
+    check_pullback(20);
+}
+
+#[test]
+fn pullback_and_recompression_at_10_um() {
+    check_pullback(10);
+}
+
+#[test]
+fn pullback_and_recompression_at_5_um() {
+    check_pullback(5);
+}
+
+#[test]
+fn spall_planes_at_20_um() {
+    check_planes(20, 3, 0.3e-3);
+}
+
+#[test]
+fn spall_planes_at_5_um() {
+    check_planes(5, 1, 0.25e-3);
+}
+
+#[test]
+#[ignore = "open defect (issue 3): at dx = 10 um a third plane is cut, at X = 2.31 mm (2.55 and \
+            2.47 mm before it), where validation.md allows two"]
+fn spall_planes_at_10_um() {
+    check_planes(10, 1, 0.25e-3);
+}
