@@ -13,8 +13,9 @@
 //! takes `warmup` steps, then times `steps` calls of `Simulation::step` inside a rayon pool of
 //! `threads` threads, each step on its own clock. Thread counts are run alternately, `reps`
 //! times; the table gives the median run. Besides the plain rate (steps / wall time of the
-//! run), it gives a *quiet* rate from the 10th percentile of the per-step times, which is
-//! what the code does when no other process takes the cores (the machine is shared).
+//! run), it gives a *quiet* rate from the 10th percentile of the step time over blocks of 10
+//! steps, which is close to what the code does when no other process takes the cores (the
+//! machine is shared).
 //!
 //! Environment (all optional):
 //! - `TLSPH_BENCH_STEPS` timed steps of the headline column (default 100), `TLSPH_BENCH_WARMUP`
@@ -45,6 +46,8 @@ use tlsph::Simulation;
 
 /// dx of the column (m); must match `cases/bench_column_3d.toml`.
 const DX: f64 = 2.0e-5;
+/// Steps per block of the per-step statistics.
+const BLOCK: usize = 10;
 
 /// One column: flyer and target lengths in lattice layers, particles across (y and z).
 #[derive(Debug, Clone, Copy)]
@@ -92,7 +95,7 @@ struct Measurement {
     build_s: f64,
     wall_s: f64,
     cpu_s: f64,
-    /// 10th percentile and median of the per-step times (s).
+    /// 10th percentile and median of the step time over blocks of `BLOCK` steps (s).
     step_p10: f64,
     step_med: f64,
     /// Stage split (medians of interleaved timings, s): whole step, stress, forces.
@@ -284,6 +287,12 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
         }
         let wall_s = t0.elapsed().as_secs_f64();
         let cpu_s = cpu_time_s() - c0;
+        // Mean step time of each block of `BLOCK` consecutive steps (LAMMPS's thermo
+        // interval in the timing runs of docs/performance.md, so the quantiles compare).
+        let blocks: Vec<f64> = per_step
+            .chunks(BLOCK.min(per_step.len().max(1)))
+            .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+            .collect();
         // Stage split: a whole step, the stress stage alone and the force stage alone,
         // interleaved so that a change of the machine's load hits all three alike.
         let (mut whole, mut stress, mut forces) = (Vec::new(), Vec::new(), Vec::new());
@@ -308,8 +317,8 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
             build_s,
             wall_s,
             cpu_s,
-            quantile(per_step.clone(), 0.1),
-            median(per_step),
+            quantile(blocks.clone(), 0.1),
+            median(blocks),
             median(whole),
             median(stress),
             median(forces),
@@ -466,7 +475,7 @@ fn headline(threads: &[usize], reps: usize, warmup: usize, steps: usize, stages:
         );
     }
     println!(
-        "(median run of {reps}; quiet = from the 10th percentile of the per-step times; CPU% = \
+        "(median run of {reps}; quiet = from the 10th percentile of the step time over blocks of 10 steps; CPU% = \
          CPU time / (wall time x threads); HWM_B/p = peak resident memory (VmHWM) of the \
          process / particles ({:.0} B/p of it reached by the end of the build), RSS_B/p = \
          resident at the end; both include the fixed size of the process)",
@@ -504,20 +513,20 @@ fn sweep(kind: &str, threads: usize, warmup: usize, steps: Option<usize>) {
         return;
     }
     // Longer columns at 10 x 10 (flyer : target = 1 : 2): bonds per particle fixed.
-    points.push((col(33, 67, 10), 40));
-    points.push((Column::BENCH, 20));
-    points.push((col(333, 667, 10), 10));
+    points.push((col(33, 67, 10), 100));
+    points.push((Column::BENCH, 50));
+    points.push((col(333, 667, 10), 30));
     if kind == "full" {
-        points.push((col(3333, 6667, 10), 3));
+        points.push((col(3333, 6667, 10), 10));
         // Wider cross-sections at 300 layers: more bulk, more bonds per particle.
-        for (w, st) in [(6, 40), (18, 10), (32, 5), (58, 3)] {
+        for (w, st) in [(6, 100), (18, 30), (32, 20), (58, 10)] {
             points.push((col(100, 200, w), st));
         }
     }
     println!();
     println!("size sweep, {threads} thread(s), {warmup} warm-up steps:");
     println!(
-        "{:>9} {:>6} {:>6} {:>7} {:>5} {:>7} {:>8} {:>13} {:>9} {:>9} {:>9} {:>9} {:>8} {:>7} {:>5}",
+        "{:>9} {:>6} {:>6} {:>7} {:>5} {:>7} {:>8} {:>13} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7} {:>5}",
         "particles",
         "layers",
         "width",
@@ -531,12 +540,13 @@ fn sweep(kind: &str, threads: usize, warmup: usize, steps: Option<usize>) {
         "quiet",
         "quiet",
         "HWM_B/p",
+        "RSS_B/p",
         "HWM_GiB",
         "CPU%"
     );
     println!(
-        "{:>9} {:>6} {:>6} {:>7} {:>5} {:>7} {:>8} {:>13} {:>9} {:>9} {:>9} {:>9} {:>8} {:>7} {:>5}",
-        "", "", "", "", "", "", "", "", "", "", "ns/p-st", "ns/b-st", "", "", ""
+        "{:>9} {:>6} {:>6} {:>7} {:>5} {:>7} {:>8} {:>13} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7} {:>5}",
+        "", "", "", "", "", "", "", "", "", "", "ns/p-st", "ns/b-st", "", "", "", ""
     );
     for (c, st) in points {
         let st = steps.unwrap_or(st);
@@ -545,7 +555,7 @@ fn sweep(kind: &str, threads: usize, warmup: usize, steps: Option<usize>) {
         let quiet_core_s = m.step_p10 * m.threads as f64;
         println!(
             "{:>9} {:>6} {:>6} {:>7.2} {:>5} {:>7.2} {:>8.3} {:>13.4e} {:>9.1} {:>9.1} {:>9.1} \
-             {:>9.1} {:>8.0} {:>7.3} {:>5.0}",
+             {:>9.1} {:>8.0} {:>8.0} {:>7.3} {:>5.0}",
             m.particles,
             c.flyer + c.target,
             format!("{}x{}", c.width, c.width),
@@ -559,13 +569,14 @@ fn sweep(kind: &str, threads: usize, warmup: usize, steps: Option<usize>) {
             1e9 * quiet_core_s / m.particles as f64,
             1e9 * quiet_core_s / m.bonds as f64,
             m.hwm as f64 / m.particles as f64,
+            m.rss as f64 / m.particles as f64,
             m.hwm as f64 / (1u64 << 30) as f64,
             100.0 * m.cpu_share(),
         );
     }
     println!(
         "(ns/p-st, ns/b-st: core-nanoseconds per particle-step and per bond-step of the whole \
-         run; quiet: the same from the 10th percentile of the per-step times)"
+         run; quiet: the same from the 10th percentile of the step time over blocks of 10 steps)"
     );
 }
 
