@@ -25,9 +25,11 @@
 //!   at 10 x 10), `full` (also 1e6 particles, and a sweep over the cross-section at 300
 //!   layers up to 58 x 58 = 1e6); `TLSPH_BENCH_SWEEP_THREADS` (default 1);
 //!   `TLSPH_BENCH_SWEEP_STEPS` overrides the steps of every sweep point;
-//! - `TLSPH_BENCH_STAGES=1`: also time the stress stage and the force stage alone (through
-//!   `tlsph::stress::update_particle` and `tlsph::forces::compute_forces`, on the current
-//!   state), interleaved with whole steps; the rest of a step is the difference;
+//! - `TLSPH_BENCH_STAGES=1`: also time, interleaved with whole steps and on the current state,
+//!   the stress stage (`tlsph::stress::update_particle` over all particles), its `F` loop
+//!   alone (`tlsph::kinematics::deformation_gradient_where`), the force stage
+//!   (`tlsph::forces::compute_forces`) and the force stage with the hourglass coefficient 0;
+//!   the rest of a step is the difference;
 //! - `TLSPH_BENCH_SET`: extra `--set` overrides of the case, `;`-separated, for experiments
 //!   (`TLSPH_BENCH_SET=numerics.hourglass=0.0` times a step without the hourglass control).
 //!
@@ -41,7 +43,8 @@ use std::process::Command;
 use std::time::Instant;
 use tlsph::case::{self, Prepared};
 use tlsph::forces::{compute_forces, ForceInputs};
-use tlsph::stress::{update_particle, StressInputs};
+use tlsph::kinematics::deformation_gradient_where;
+use tlsph::stress::{solid_position, update_particle, StressInputs};
 use tlsph::Simulation;
 
 /// dx of the column (m); must match `cases/bench_column_3d.toml`.
@@ -100,8 +103,7 @@ struct Measurement {
     step_med: f64,
     /// Stage split (medians of interleaved timings, s): whole step, stress, forces.
     split_step: f64,
-    split_stress: f64,
-    split_forces: f64,
+    split: Split,
     hwm_build: u64,
     hwm: u64,
     rss: u64,
@@ -171,10 +173,23 @@ fn build(col: Column) -> Simulation<3> {
     }
 }
 
-/// Times the stress stage (all particles) and the force stage alone on the current state
-/// (the inputs of the step before are approximated by the current ones: same arithmetic and
-/// the same memory traffic).
-fn time_stages(sim: &Simulation<3>) -> (f64, f64) {
+/// Stage timings of one step (s).
+#[derive(Debug, Clone, Copy, Default)]
+struct Split {
+    /// The stress stage (all particles): `F` loop and constitutive update.
+    stress: f64,
+    /// The `F` loop alone (`tlsph::kinematics::deformation_gradient_where`).
+    fgrad: f64,
+    /// The force stage (stress pair forces and hourglass control).
+    forces: f64,
+    /// The force stage with the hourglass coefficient set to 0 (stress pair forces only).
+    forces_no_hg: f64,
+}
+
+/// Times the stress stage (all particles), the `F` loop alone, the force stage, and the force
+/// stage without hourglass control, on the current state (the inputs of the step before are
+/// approximated by the current ones: same arithmetic, same memory traffic).
+fn time_stages(sim: &Simulation<3>) -> Split {
     let p = &sim.particles;
     let n = sim.len();
     let dt = sim.last_dt.max(1e-12);
@@ -207,6 +222,31 @@ fn time_stages(sim: &Simulation<3>) -> (f64, f64) {
         .for_each(|(i, o)| *o = update_particle(&sinp, i));
     let stress = t0.elapsed().as_secs_f64();
     std::hint::black_box(&out);
+
+    // The `F` loop alone: the same bond sum as the stress stage (same-material bonds and
+    // bonds across a cut plane), without the constitutive update.
+    let mut fs = vec![p.deformation.f[0]; n];
+    let t0 = Instant::now();
+    fs.par_iter_mut().enumerate().for_each(|(i, f)| {
+        *f = deformation_gradient_where(
+            i,
+            |j| {
+                (p.reference.material[j] == p.reference.material[i]
+                    || sim
+                        .planes
+                        .crosses_cut(p.reference.layer[i], p.reference.layer[j]))
+                .then(|| solid_position(&p.motion.x, &p.reference.layer, &offsets, j))
+            },
+            &p.reference.x0,
+            &p.reference.volume0,
+            &p.reference.correction,
+            &sim.bonds,
+            sim.numerics.kernel,
+            sim.h,
+        )
+    });
+    let fgrad = t0.elapsed().as_secs_f64();
+    std::hint::black_box(&fs);
 
     let xi: Vec<_> = (0..n)
         .map(|i| {
@@ -248,7 +288,20 @@ fn time_stages(sim: &Simulation<3>) -> (f64, f64) {
     compute_forces(&finp, &mut acc, &mut heating);
     let forces = t0.elapsed().as_secs_f64();
     std::hint::black_box((&acc, &heating));
-    (stress, forces)
+    let no_hg = ForceInputs {
+        hourglass: 0.0,
+        ..finp
+    };
+    let t0 = Instant::now();
+    compute_forces(&no_hg, &mut acc, &mut heating);
+    let forces_no_hg = t0.elapsed().as_secs_f64();
+    std::hint::black_box((&acc, &heating));
+    Split {
+        stress,
+        fgrad,
+        forces,
+        forces_no_hg,
+    }
 }
 
 fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
@@ -295,21 +348,22 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
             .collect();
         // Stage split: a whole step, the stress stage alone and the force stage alone,
         // interleaved so that a change of the machine's load hits all three alike.
-        let (mut whole, mut stress, mut forces) = (Vec::new(), Vec::new(), Vec::new());
+        let mut whole = Vec::new();
+        let mut splits = Vec::new();
         if stages {
             for _ in 0..9 {
                 let t = Instant::now();
                 sim.step().expect("stage step");
                 whole.push(t.elapsed().as_secs_f64());
-                let (s, f) = time_stages(&sim);
-                stress.push(s);
-                forces.push(f);
+                splits.push(time_stages(&sim));
             }
         }
+        let med_of = |f: fn(&Split) -> f64| median(splits.iter().map(f).collect());
         println!(
             "RESULT particles={} bonds={} threads={} steps={} build_s={:.6} wall_s={:.6} \
              cpu_s={:.3} step_p10={:.6} step_med={:.6} split_step={:.6} split_stress={:.6} \
-             split_forces={:.6} hwm_build_kb={} hwm_kb={} rss_kb={}",
+             split_fgrad={:.6} split_forces={:.6} split_forces_no_hg={:.6} hwm_build_kb={} \
+             hwm_kb={} rss_kb={}",
             sim.len(),
             sim.bonds.len(),
             threads,
@@ -320,8 +374,10 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
             quantile(blocks.clone(), 0.1),
             median(blocks),
             median(whole),
-            median(stress),
-            median(forces),
+            med_of(|s| s.stress),
+            med_of(|s| s.fgrad),
+            med_of(|s| s.forces),
+            med_of(|s| s.forces_no_hg),
             hwm_build,
             status_kb("VmHWM:"),
             status_kb("VmRSS:"),
@@ -377,8 +433,10 @@ fn run_child(
             "step_p10" => m.step_p10 = f(),
             "step_med" => m.step_med = f(),
             "split_step" => m.split_step = f(),
-            "split_stress" => m.split_stress = f(),
-            "split_forces" => m.split_forces = f(),
+            "split_stress" => m.split.stress = f(),
+            "split_fgrad" => m.split.fgrad = f(),
+            "split_forces" => m.split.forces = f(),
+            "split_forces_no_hg" => m.split.forces_no_hg = f(),
             "hwm_build_kb" => m.hwm_build = kib(),
             "hwm_kb" => m.hwm = kib(),
             "rss_kb" => m.rss = kib(),
@@ -482,20 +540,39 @@ fn headline(threads: &[usize], reps: usize, warmup: usize, steps: usize, stages:
         m0.hwm_build as f64 / m0.particles as f64
     );
     if stages {
+        println!();
+        println!("stage split (medians of 9 interleaved timings; percentages of a whole step):");
         for m in &med {
             let step = m.split_step;
-            let rest = step - m.split_stress - m.split_forces;
+            let sp = m.split;
+            let pct = |x: f64| 100.0 * x / step;
+            let rest = step - sp.stress - sp.forces;
+            let hg = sp.forces - sp.forces_no_hg;
+            let point = sp.stress - sp.fgrad;
             println!(
-                "stages, {} thread(s) (medians of 9 interleaved): step {:.2} ms = stress {:.2} \
-                 ms ({:.0} %) + forces {:.2} ms ({:.0} %) + rest {:.2} ms ({:.0} %)",
+                "  {} thread(s): step {:.1} ms = stress stage {:.1} ms ({:.0} %: F loop {:.0} %, \
+                 point update {:.0} %) + force stage {:.1} ms ({:.0} %: stress pair forces \
+                 {:.0} %, hourglass control {:.0} %) + rest {:.1} ms ({:.0} %)",
                 m.threads,
                 1e3 * step,
-                1e3 * m.split_stress,
-                100.0 * m.split_stress / step,
-                1e3 * m.split_forces,
-                100.0 * m.split_forces / step,
+                1e3 * sp.stress,
+                pct(sp.stress),
+                pct(sp.fgrad),
+                pct(point),
+                1e3 * sp.forces,
+                pct(sp.forces),
+                pct(sp.forces_no_hg),
+                pct(hg),
                 1e3 * rest,
-                100.0 * rest / step
+                pct(rest),
+            );
+            println!(
+                "    per bond-step: F loop {:.1} ns, stress pair force {:.1} ns, hourglass {:.1} \
+                 ns; point update {:.0} ns per particle",
+                1e9 * sp.fgrad * m.threads as f64 / m.bonds as f64,
+                1e9 * sp.forces_no_hg * m.threads as f64 / m.bonds as f64,
+                1e9 * hg * m.threads as f64 / m.bonds as f64,
+                1e9 * point * m.threads as f64 / m.particles as f64,
             );
         }
     }
