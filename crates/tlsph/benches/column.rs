@@ -107,6 +107,11 @@ struct Measurement {
     hwm_build: u64,
     hwm: u64,
     rss: u64,
+    /// Bytes allocated (capacity) and used (length) by the CSR bonds and by the pairs.
+    bonds_cap: u64,
+    bonds_len: u64,
+    pairs_cap: u64,
+    pairs_len: u64,
 }
 
 impl Measurement {
@@ -316,6 +321,11 @@ fn median(v: Vec<f64>) -> f64 {
     quantile(v, 0.5)
 }
 
+/// Bytes of a vector's allocation (`capacity`) or of its elements (`len`).
+fn bytes<T>(v: &Vec<T>, capacity: bool) -> u64 {
+    ((if capacity { v.capacity() } else { v.len() }) * std::mem::size_of::<T>()) as u64
+}
+
 /// The child: build, warm up, time; prints one `RESULT` line.
 fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool) {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -363,7 +373,7 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
             "RESULT particles={} bonds={} threads={} steps={} build_s={:.6} wall_s={:.6} \
              cpu_s={:.3} step_p10={:.6} step_med={:.6} split_step={:.6} split_stress={:.6} \
              split_fgrad={:.6} split_forces={:.6} split_forces_no_hg={:.6} hwm_build_kb={} \
-             hwm_kb={} rss_kb={}",
+             hwm_kb={} rss_kb={} bonds_cap={} bonds_len={} pairs_cap={} pairs_len={}",
             sim.len(),
             sim.bonds.len(),
             threads,
@@ -381,6 +391,20 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
             hwm_build,
             status_kb("VmHWM:"),
             status_kb("VmRSS:"),
+            bytes(&sim.bonds.offsets, true)
+                + bytes(&sim.bonds.neighbour, true)
+                + bytes(&sim.bonds.pair, true),
+            bytes(&sim.bonds.offsets, false)
+                + bytes(&sim.bonds.neighbour, false)
+                + bytes(&sim.bonds.pair, false),
+            bytes(&sim.pairs.i, true)
+                + bytes(&sim.pairs.j, true)
+                + bytes(&sim.pairs.area, true)
+                + bytes(&sim.pairs.damage, true),
+            bytes(&sim.pairs.i, false)
+                + bytes(&sim.pairs.j, false)
+                + bytes(&sim.pairs.area, false)
+                + bytes(&sim.pairs.damage, false),
         );
     });
 }
@@ -440,6 +464,10 @@ fn run_child(
             "hwm_build_kb" => m.hwm_build = kib(),
             "hwm_kb" => m.hwm = kib(),
             "rss_kb" => m.rss = kib(),
+            "bonds_cap" => m.bonds_cap = f() as u64,
+            "bonds_len" => m.bonds_len = f() as u64,
+            "pairs_cap" => m.pairs_cap = f() as u64,
+            "pairs_len" => m.pairs_len = f() as u64,
             _ => {}
         }
     }
@@ -539,6 +567,14 @@ fn headline(threads: &[usize], reps: usize, warmup: usize, steps: usize, stages:
          resident at the end; both include the fixed size of the process)",
         m0.hwm_build as f64 / m0.particles as f64
     );
+    let per = |b: u64| b as f64 / m0.particles as f64;
+    println!(
+        "allocated per particle: CSR bonds {:.0} B ({:.0} B used), pairs {:.0} B ({:.0} B used)",
+        per(m0.bonds_cap),
+        per(m0.bonds_len),
+        per(m0.pairs_cap),
+        per(m0.pairs_len)
+    );
     if stages {
         println!();
         println!("stage split (medians of 9 interleaved timings; percentages of a whole step):");
@@ -603,7 +639,7 @@ fn sweep(kind: &str, threads: usize, warmup: usize, steps: Option<usize>) {
     println!();
     println!("size sweep, {threads} thread(s), {warmup} warm-up steps:");
     println!(
-        "{:>9} {:>6} {:>6} {:>7} {:>5} {:>7} {:>8} {:>13} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7} {:>5}",
+        "{:>9} {:>6} {:>6} {:>7} {:>5} {:>7} {:>8} {:>13} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7} {:>5} {:>9}",
         "particles",
         "layers",
         "width",
@@ -619,11 +655,12 @@ fn sweep(kind: &str, threads: usize, warmup: usize, steps: Option<usize>) {
         "HWM_B/p",
         "RSS_B/p",
         "HWM_GiB",
-        "CPU%"
+        "CPU%",
+        "slack_B/p"
     );
     println!(
-        "{:>9} {:>6} {:>6} {:>7} {:>5} {:>7} {:>8} {:>13} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7} {:>5}",
-        "", "", "", "", "", "", "", "", "", "", "ns/p-st", "ns/b-st", "", "", "", ""
+        "{:>9} {:>6} {:>6} {:>7} {:>5} {:>7} {:>8} {:>13} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7} {:>5} {:>9}",
+        "", "", "", "", "", "", "", "", "", "", "ns/p-st", "ns/b-st", "", "", "", "", ""
     );
     for (c, st) in points {
         let st = steps.unwrap_or(st);
@@ -632,7 +669,7 @@ fn sweep(kind: &str, threads: usize, warmup: usize, steps: Option<usize>) {
         let quiet_core_s = m.step_p10 * m.threads as f64;
         println!(
             "{:>9} {:>6} {:>6} {:>7.2} {:>5} {:>7.2} {:>8.3} {:>13.4e} {:>9.1} {:>9.1} {:>9.1} \
-             {:>9.1} {:>8.0} {:>8.0} {:>7.3} {:>5.0}",
+             {:>9.1} {:>8.0} {:>8.0} {:>7.3} {:>5.0} {:>9.0}",
             m.particles,
             c.flyer + c.target,
             format!("{}x{}", c.width, c.width),
@@ -649,11 +686,13 @@ fn sweep(kind: &str, threads: usize, warmup: usize, steps: Option<usize>) {
             m.rss as f64 / m.particles as f64,
             m.hwm as f64 / (1u64 << 30) as f64,
             100.0 * m.cpu_share(),
+            (m.bonds_cap + m.pairs_cap - m.bonds_len - m.pairs_len) as f64 / m.particles as f64,
         );
     }
     println!(
         "(ns/p-st, ns/b-st: core-nanoseconds per particle-step and per bond-step of the whole \
-         run; quiet: the same from the 10th percentile of the step time over blocks of 10 steps)"
+         run; quiet: the same from the 10th percentile of the step time over blocks of 10 steps; \
+         slack_B/p: allocated but unused capacity of the bond and pair vectors per particle)"
     );
 }
 
