@@ -95,6 +95,44 @@ fn unknown_missing_and_mistyped_keys_are_named() {
 }
 
 #[test]
+fn unknown_keys_and_values_get_a_suggestion_from_the_schema() {
+    let good = canonical_text();
+    let message = |text: &str| case::load_str(text, "t", &[]).unwrap_err().to_string();
+    let m = message(&good.replace("spacing = 1.0e-5", "spacng = 1.0e-5"));
+    assert!(
+        m.contains("`discretisation.spacng`") && m.contains("did you mean `spacing`?"),
+        "{m}"
+    );
+    // Inside an internally tagged table the key is still named.
+    let m = message(&good.replace("c0 = 3940.0", "c00 = 3940.0"));
+    assert!(
+        m.contains("`material.copper.eos.c00`") && m.contains("did you mean `c0`?"),
+        "{m}"
+    );
+    let m = message(&good.replace("c0 = 3940.0", "c0 = \"fast\""));
+    assert!(m.contains("`material.copper.eos.c0`: invalid type"), "{m}");
+    let m = message(&good.replace("c0 = 3940.0, ", ""));
+    assert!(
+        m.contains("`material.copper.eos.c0`: required key is missing"),
+        "{m}"
+    );
+    let m = message(&good.replace("\"von_mises\"", "\"von_mise\""));
+    assert!(
+        m.contains("`material.copper.strength.model`") && m.contains("did you mean `von_mises`?"),
+        "{m}"
+    );
+    let m = message(&good.replace("[time]", "[tmie]"));
+    assert!(m.contains("did you mean `time`?"), "{m}");
+    let far = case::load_str(&good, "t", &["output.zzzzzzzz=1".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        !far.contains("did you mean") && far.contains("allowed: `directory`"),
+        "{far}"
+    );
+}
+
+#[test]
 fn non_physical_values_are_rejected() {
     let good = canonical_text();
     reject(

@@ -11,6 +11,7 @@
 mod build;
 mod overrides;
 mod schema;
+pub mod suggest;
 mod validate;
 
 pub use build::{build, Prepared, PreparedCase};
@@ -60,45 +61,140 @@ pub fn load_str(text: &str, origin: &str, overrides: &[String]) -> Result<Loaded
     Ok(LoadedCase { case, table })
 }
 
-fn deserialize(table: &Table) -> Result<CaseFile> {
-    let value = Value::Table(table.clone());
-    serde_path_to_error::deserialize::<_, CaseFile>(value).map_err(|e| {
-        let key = named_path(table, &e.path().to_string());
+/// A position in the raw table: a key, or an index into an array.
+#[derive(Debug, Clone, PartialEq)]
+enum Segment {
+    Key(String),
+    Index(usize),
+}
+
+/// Splits serde_path_to_error's `body[1].box` into segments (`.` is the root).
+fn segments(path: &str) -> Vec<Segment> {
+    let mut out = Vec::new();
+    for part in path.split('.').filter(|p| !p.is_empty()) {
+        let mut pieces = part.split('[');
+        if let Some(key) = pieces.next().filter(|k| !k.is_empty()) {
+            out.push(Segment::Key(key.to_string()));
+        }
+        for index in pieces {
+            match index.trim_end_matches(']').parse() {
+                Ok(i) => out.push(Segment::Index(i)),
+                Err(_) => out.push(Segment::Key(index.to_string())),
+            }
+        }
+    }
+    out
+}
+
+fn value_at_mut<'a>(table: &'a mut Table, at: &[Segment]) -> Option<&'a mut Value> {
+    let (first, rest) = at.split_first()?;
+    let Segment::Key(k) = first else {
+        return None;
+    };
+    let mut current = table.get_mut(k)?;
+    for s in rest {
+        current = match s {
+            Segment::Key(k) => current.as_table_mut()?.get_mut(k)?,
+            Segment::Index(i) => current.as_array_mut()?.get_mut(*i)?,
+        };
+    }
+    Some(current)
+}
+
+/// Deserializes, returning serde's path and the first line of its message on failure.
+fn try_deserialize(table: &Table) -> std::result::Result<CaseFile, (String, String)> {
+    serde_path_to_error::deserialize::<_, CaseFile>(Value::Table(table.clone())).map_err(|e| {
+        let path = e.path().to_string();
         let inner = e.into_inner().to_string();
-        let reason = inner.lines().next().unwrap_or("invalid value").to_string();
-        Error::invalid(
-            if key == "." {
-                String::from("(top level)")
-            } else {
-                key
-            },
-            reason,
-        )
+        let message = inner.lines().next().unwrap_or("invalid value").to_string();
+        (path, message)
     })
 }
 
-/// Rewrites `body(1).box` as `body.target.box` where the element has a `name`.
-fn named_path(table: &Table, path: &str) -> String {
-    let mut out = Vec::new();
-    for segment in path.split('.') {
-        if let Some((array, rest)) = segment.split_once('[') {
-            let index: Option<usize> = rest.trim_end_matches(']').parse().ok();
-            let name = index.and_then(|i| {
-                table
-                    .get(array)?
-                    .as_array()?
-                    .get(i)?
-                    .get("name")?
-                    .as_str()
-                    .map(String::from)
-            });
-            out.push(array.to_string());
-            out.push(name.unwrap_or_else(|| index.map_or_else(String::new, |i| i.to_string())));
-        } else {
-            out.push(segment.to_string());
+/// The key of the table at `at` whose value serde rejected: removing the culprit changes the
+/// error. Needed inside internally tagged tables (`eos = { model = ... }`), which serde reads
+/// as a whole and so reports at the table, not at the key.
+fn culprit(table: &Table, at: &[Segment], error: &(String, String)) -> Option<String> {
+    let mut probe = table.clone();
+    let keys: Vec<String> = value_at_mut(&mut probe, at)?
+        .as_table()?
+        .keys()
+        .cloned()
+        .collect();
+    keys.into_iter().find(|k| {
+        let mut trial = table.clone();
+        if let Some(t) = value_at_mut(&mut trial, at).and_then(Value::as_table_mut) {
+            t.remove(k);
+        }
+        try_deserialize(&trial).err().as_ref() != Some(error)
+    })
+}
+
+fn deserialize(table: &Table) -> Result<CaseFile> {
+    let error = match try_deserialize(table) {
+        Ok(case) => return Ok(case),
+        Err(e) => e,
+    };
+    let (path, message) = &error;
+    let mut at = segments(path);
+    let ends_with = |at: &[Segment], name: &str| at.last() == Some(&Segment::Key(name.to_string()));
+    let mut reason = suggest::explain(message);
+    if let Some(u) = suggest::parse_unknown(message).filter(|u| u.is_key) {
+        if !ends_with(&at, &u.given) {
+            at.push(Segment::Key(u.given));
+        }
+    } else if let Some(field) = message
+        .strip_prefix("missing field `")
+        .and_then(|r| r.strip_suffix('`'))
+    {
+        at.push(Segment::Key(field.to_string()));
+        reason = String::from("required key is missing");
+    } else if message.starts_with("invalid ") {
+        if let Some(key) = culprit(table, &at, &error) {
+            at.push(Segment::Key(key));
         }
     }
-    out.join(".")
+    let key = named_path(table, &at);
+    Err(Error::invalid(
+        if key.is_empty() {
+            String::from("(top level)")
+        } else {
+            key
+        },
+        reason,
+    ))
+}
+
+/// Writes segments as a dotted key, elements of arrays of tables by their `name` where they
+/// have one (`body.target.box`), by their index otherwise (`interface.0.kind`), elements of
+/// value arrays as `velocity[1]`.
+fn named_path(table: &Table, at: &[Segment]) -> String {
+    let mut out = String::new();
+    let mut probe = table.clone();
+    for (n, s) in at.iter().enumerate() {
+        match s {
+            Segment::Key(k) => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(k);
+            }
+            Segment::Index(i) => {
+                let element = value_at_mut(&mut probe, &at[..=n]);
+                match element {
+                    Some(Value::Table(t)) => {
+                        out.push('.');
+                        match t.get("name").and_then(Value::as_str) {
+                            Some(name) => out.push_str(name),
+                            None => out.push_str(&i.to_string()),
+                        }
+                    }
+                    _ => out.push_str(&format!("[{i}]")),
+                }
+            }
+        }
+    }
+    out
 }
 
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
