@@ -19,5 +19,7 @@ mod kernel_moments;
 mod objectivity;
 #[path = "verification/patch.rs"]
 mod patch;
+#[path = "verification/threads.rs"]
+mod threads;
 #[path = "verification/waves.rs"]
 mod waves;

@@ -1,0 +1,126 @@
+//! Thread-count determinism (architecture.md): row loops write only their own particle, pair
+//! loops only their own pair, and reductions do not depend on how the work is split, so a run
+//! on 1 thread and on 2 threads gives the same bits.
+//!
+//! The run: a small 3D column (PMMA backing 3 + Cu flyer 3 + Cu target 12 layers, 5 x 5
+//! across, 450 particles, 138 steps) with a bonded Cu/PMMA interface (one-sided kinematics and
+//! the gap control), a contact plane (flyer/target) and Cochran-Banner spall planes in the
+//! target with a low spall strength, so that the release waves open some of them (damage up to
+//! 0.6); every particle's position, velocity, stress and energy, every plane's opening and the
+//! total energy are compared bit for bit.
+
+use tlsph::case::{self, Prepared};
+use tlsph::Simulation;
+
+const CASE: &str = r#"
+title = "thread-count determinism column"
+dimension = 3
+[time]
+end = 1.5e-7
+[discretisation]
+spacing = 2.0e-5
+smoothing_ratio = 1.2
+kernel = "cubic_spline"
+[material.copper]
+density = 8930.0
+eos = { model = "mie_gruneisen", c0 = 3940.0, s = 1.49, gamma0 = 2.0 }
+strength = { model = "von_mises", shear_modulus = 47.7e9, yield_stress = 0.12e9 }
+[material.copper_spall]
+density = 8930.0
+eos = { model = "mie_gruneisen", c0 = 3940.0, s = 1.49, gamma0 = 2.0 }
+strength = { model = "von_mises", shear_modulus = 47.7e9, yield_stress = 0.12e9 }
+damage = { model = "cochran_banner", spall_strength = 0.1e9, critical_opening = 2.0e-6 }
+[material.pmma]
+density = 1186.0
+eos = { model = "mie_gruneisen", c0 = 2598.0, s = 1.516, gamma0 = 0.97 }
+strength = { model = "hydrodynamic" }
+[[body]]
+name = "window"
+material = "pmma"
+box = { min = [-1.2e-4, 0.0, 0.0], max = [-6.0e-5, 1.0e-4, 1.0e-4] }
+velocity = [400.0, 0.0, 0.0]
+[[body]]
+name = "flyer"
+material = "copper"
+box = { min = [-6.0e-5, 0.0, 0.0], max = [0.0, 1.0e-4, 1.0e-4] }
+velocity = [400.0, 0.0, 0.0]
+[[body]]
+name = "target"
+material = "copper_spall"
+box = { min = [0.0, 0.0, 0.0], max = [2.4e-4, 1.0e-4, 1.0e-4] }
+[[interface]]
+bodies = ["window", "flyer"]
+kind = "bonded"
+[[interface]]
+bodies = ["flyer", "target"]
+kind = "contact"
+[output]
+directory = "out/threads"
+history_interval = 1.0e-8
+snapshot_interval = 0.0
+"#;
+
+/// The state at the end and the largest plane damage seen during the run.
+fn run(threads: usize) -> (Simulation<3>, f64) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    pool.install(|| {
+        let loaded = case::load_str(CASE, "threads", &[]).expect("case loads");
+        let Prepared::Three(mut p) = case::build(&loaded).expect("case builds") else {
+            panic!("expected a 3D case");
+        };
+        let end = p.end_time;
+        let mut damage: f64 = 0.0;
+        p.sim
+            .run_until(end, |s| {
+                for &k in &s.planes.active {
+                    damage = damage.max(s.planes.damage(k));
+                }
+                true
+            })
+            .expect("stable run");
+        (p.sim, damage)
+    })
+}
+
+#[test]
+fn one_and_two_threads_give_identical_bits() {
+    let (a, damage_a) = run(1);
+    let (b, damage_b) = run(2);
+    assert_eq!(a.steps, b.steps);
+    assert!(a.steps >= 100, "{} steps", a.steps);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    // The run must exercise the spall planes: some plane in the target opened.
+    assert!(damage_a > 0.1, "largest plane damage {damage_a}");
+    assert_eq!(damage_a.to_bits(), damage_b.to_bits());
+    let (pa, pb) = (&a.particles, &b.particles);
+    for i in 0..a.len() {
+        assert_eq!(
+            bits(pa.motion.x[i].as_slice()),
+            bits(pb.motion.x[i].as_slice()),
+            "x of {i}"
+        );
+        assert_eq!(
+            bits(pa.motion.v[i].as_slice()),
+            bits(pb.motion.v[i].as_slice()),
+            "v of {i}"
+        );
+        assert_eq!(
+            bits(pa.thermo.stress[i].as_slice()),
+            bits(pb.thermo.stress[i].as_slice()),
+            "stress of {i}"
+        );
+        assert_eq!(
+            pa.thermo.state[i].energy.to_bits(),
+            pb.thermo.state[i].energy.to_bits(),
+            "energy of {i}"
+        );
+    }
+    assert_eq!(bits(&a.planes.opening), bits(&b.planes.opening));
+    assert_eq!(
+        (a.kinetic_energy() + a.internal_energy()).to_bits(),
+        (b.kinetic_energy() + b.internal_energy()).to_bits()
+    );
+}
