@@ -60,15 +60,34 @@ enum Command {
         /// Where to write the overlay (default: the first run's directory).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// A measured trace to overlay on gauges.png: two columns, time (us) and stress (GPa,
+        /// compression positive); may be given more than once.
+        #[arg(long, value_name = "FILE.csv")]
+        reference: Vec<PathBuf>,
     },
 }
 
 fn main() {
     let cli = Cli::parse();
     if let Err(e) = execute(cli) {
-        eprintln!("tlsph: {e:#}");
+        eprintln!("tlsph: {}", one_line(&e));
         std::process::exit(1);
     }
+}
+
+/// The error and its causes on one line, leaving out a cause its parent already quotes.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !out.contains(&text) {
+            if !out.is_empty() {
+                out.push_str(": ");
+            }
+            out.push_str(&text);
+        }
+    }
+    out
 }
 
 fn execute(cli: Cli) -> Result<()> {
@@ -80,10 +99,18 @@ fn execute(cli: Cli) -> Result<()> {
             println!("  outputs would go to {}", prepared.output_directory());
             Ok(())
         }
-        Command::Plot { runs, out } => {
+        Command::Plot {
+            runs,
+            out,
+            reference,
+        } => {
+            let references = reference
+                .iter()
+                .map(|r| tlsph::output::reference::read_reference(r))
+                .collect::<tlsph::Result<Vec<_>>>()?;
             let into = out.unwrap_or_else(|| runs[0].clone());
             std::fs::create_dir_all(&into).with_context(|| into.display().to_string())?;
-            let written = figures::draw_overlay(&runs, &into)?;
+            let written = figures::draw_overlay(&runs, &into, &references)?;
             for w in written {
                 println!("{}", w.display());
             }
@@ -136,7 +163,7 @@ fn run(
         let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::stderr());
         bar.set_style(
             ProgressStyle::with_template(
-                "{bar:40} {percent:>3}%  t = {msg}  [{elapsed_precise} < {eta_precise}]",
+                "{bar:40} {percent:>3}%  t = {msg}  [{elapsed_precise} elapsed, ETA {eta_precise}]",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );

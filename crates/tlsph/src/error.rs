@@ -64,6 +64,16 @@ pub enum Error {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// A measured trace given to `tlsph plot --reference` is not two columns of numbers.
+    #[error("reference trace {path}, line {line}: {reason}")]
+    Reference {
+        /// The file concerned.
+        path: PathBuf,
+        /// 1-based line of the problem (0: the whole file).
+        line: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// Drawing a figure failed.
     #[error("figure {path}: {reason}")]
     Plot {

@@ -281,4 +281,22 @@ fn a_short_run_writes_every_output() {
     let final_csv = std::fs::read_to_string(dir.join("final.csv")).unwrap();
     assert!(final_csv.starts_with("id,body,X,x,vx,stress_xx,pressure,plastic_strain,damage\n"));
     assert_eq!(final_csv.lines().count(), summary.particles + 1);
+    // `tlsph plot DIR --reference FILE.csv`: the measured trace joins the gauge figure.
+    let reference = dir.join("measured.csv");
+    std::fs::write(&reference, "time_us,stress_GPa\n0.0,0.0\n0.2,1.0\n").unwrap();
+    let trace = tlsph::output::reference::read_reference(&reference).unwrap();
+    let overlay = dir.join("overlay");
+    std::fs::create_dir_all(&overlay).unwrap();
+    let written = tlsph::output::figures::draw_overlay(&[dir.clone()], &overlay, &[trace]).unwrap();
+    for f in [
+        "gauges.png",
+        "gauges_velocity.png",
+        "xt_stress.png",
+        "energy.png",
+    ] {
+        assert!(
+            written.contains(&overlay.join(f)),
+            "{f} not drawn: {written:?}"
+        );
+    }
 }

@@ -2,14 +2,17 @@
 //! redraw a finished or running run, and overlay several).
 //!
 //! * `gauges.png`: the stress gauges in GPa against time in us, compression plotted positive
-//!   as experimenters do; several runs overlaid with a legend;
+//!   as experimenters do; several runs overlaid with a legend, and measured traces
+//!   ([`ReferenceTrace`], `tlsph plot --reference FILE.csv`) drawn with them;
 //! * `gauges_velocity.png`: velocity gauges in m/s, if any;
 //! * `xt_stress.png`: x-t diagram, reference position (mm) against time (us), colour =
 //!   longitudinal stress (GPa, compression positive);
+//! * `xt_damage.png`: x-t diagram of the damage of the lattice planes, if any plane is damaged;
 //! * `energy.png`: kinetic, internal and total energy against time.
 
 use super::files::read_csv;
 use super::plot::{plot_lines, plot_map, ColourMap, Series};
+use super::reference::ReferenceTrace;
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
@@ -44,12 +47,27 @@ fn gauge_quantities(run: &Path) -> Vec<(String, String)> {
 
 /// Draws every figure of one run into its directory; returns the files written.
 pub fn draw_run(dir: &Path) -> Result<Vec<PathBuf>> {
-    draw_overlay(&[dir.to_path_buf()], dir)
+    draw_overlay(&[dir.to_path_buf()], dir, &[])
 }
 
-/// Draws the gauge traces of several runs overlaid (legend: run directory and gauge) into
-/// `into`, plus the x-t and energy figures of the first run.
-pub fn draw_overlay(runs: &[PathBuf], into: &Path) -> Result<Vec<PathBuf>> {
+/// The unit of the energies of `energy.csv`, from the dimension of the case copy in `run`.
+fn energy_unit(run: &Path) -> &'static str {
+    let text = std::fs::read_to_string(run.join(super::run::CASE_COPY)).unwrap_or_default();
+    let table: toml::Table = text.parse().unwrap_or_default();
+    match table.get("dimension").and_then(toml::Value::as_integer) {
+        Some(1) => "energy [J/m^2, per unit area]",
+        Some(2) => "energy [J/m, per unit length]",
+        _ => "energy [J]",
+    }
+}
+
+/// Draws the gauge traces of several runs overlaid (legend: run directory and gauge) with the
+/// measured `references` into `into`, plus the x-t and energy figures of the first run.
+pub fn draw_overlay(
+    runs: &[PathBuf],
+    into: &Path,
+    references: &[ReferenceTrace],
+) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let mut stress = Vec::new();
     let mut velocity = Vec::new();
@@ -87,6 +105,11 @@ pub fn draw_overlay(runs: &[PathBuf], into: &Path) -> Result<Vec<PathBuf>> {
             }
         }
     }
+    stress.extend(references.iter().map(|r| Series {
+        label: format!("measured: {}", r.label),
+        x: r.time_us.clone(),
+        y: r.stress_gpa.clone(),
+    }));
     if !stress.is_empty() {
         let path = into.join("gauges.png");
         plot_lines(
@@ -183,14 +206,8 @@ pub fn draw_overlay(runs: &[PathBuf], into: &Path) -> Result<Vec<PathBuf>> {
             })
             .collect();
         let path = into.join("energy.png");
-        plot_lines(
-            &path,
-            "Energy",
-            "time [us]",
-            "energy [J, per unit area in 1D]",
-            &series,
-        )
-        .map_err(plot_err(&path))?;
+        plot_lines(&path, "Energy", "time [us]", energy_unit(first), &series)
+            .map_err(plot_err(&path))?;
         written.push(path);
     }
     Ok(written)

@@ -3,6 +3,7 @@
 pub mod figures;
 pub mod files;
 pub mod plot;
+pub mod reference;
 pub mod run;
 pub mod snapshot;
 pub mod vtk;

@@ -1,0 +1,124 @@
+//! A measured gauge trace to overlay on `gauges.png` (`tlsph plot OUT --reference FILE.csv`).
+//!
+//! Format: two columns, time in microseconds and stress in GPa with compression positive (as
+//! gauge records are published), one sample per line. Columns are separated by a comma, a
+//! semicolon, a tab or spaces. Lines that are empty or start with `#` are skipped, and so is a
+//! first line that is not two numbers (a header such as `time_us,stress_GPa`). At least two
+//! samples are needed; every value must be a finite number.
+
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// A measured trace, in the units of the figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceTrace {
+    /// Legend entry: the file's name without its extension.
+    pub label: String,
+    /// Time (us).
+    pub time_us: Vec<f64>,
+    /// Stress (GPa), compression positive.
+    pub stress_gpa: Vec<f64>,
+}
+
+fn fields(line: &str) -> Vec<&str> {
+    line.split([',', ';', '\t', ' '])
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect()
+}
+
+/// Parses the text of a reference trace; `path` names it in errors.
+pub fn parse_reference(text: &str, path: &Path) -> Result<ReferenceTrace> {
+    let bad = |line: usize, reason: String| Error::Reference {
+        path: path.to_path_buf(),
+        line,
+        reason,
+    };
+    let mut trace = ReferenceTrace {
+        label: path
+            .file_stem()
+            .map_or_else(|| String::from("measured"), |s| s.to_string_lossy().into()),
+        time_us: Vec::new(),
+        stress_gpa: Vec::new(),
+    };
+    let mut first = true;
+    for (n, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let f = fields(line);
+        let numbers: Option<Vec<f64>> = f.iter().map(|s| s.parse::<f64>().ok()).collect();
+        let is_header = first && numbers.is_none();
+        first = false;
+        if is_header {
+            continue;
+        }
+        match numbers.as_deref() {
+            Some([t, s]) if t.is_finite() && s.is_finite() => {
+                trace.time_us.push(*t);
+                trace.stress_gpa.push(*s);
+            }
+            Some([_, _]) => return Err(bad(n + 1, "values must be finite numbers".into())),
+            _ => {
+                return Err(bad(
+                    n + 1,
+                    format!(
+                        "expected two numbers (time in us, stress in GPa), got `{}`",
+                        line.chars().take(60).collect::<String>()
+                    ),
+                ))
+            }
+        }
+    }
+    if trace.time_us.len() < 2 {
+        return Err(bad(
+            text.lines().count(),
+            format!(
+                "needs at least two samples (time in us, stress in GPa), found {}",
+                trace.time_us.len()
+            ),
+        ));
+    }
+    Ok(trace)
+}
+
+/// Reads a reference trace file (format in the module documentation).
+pub fn read_reference(path: &Path) -> Result<ReferenceTrace> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let text = String::from_utf8(bytes).map_err(|_| Error::Reference {
+        path: path.to_path_buf(),
+        line: 0,
+        reason: "not a text file (UTF-8 expected)".into(),
+    })?;
+    parse_reference(&text, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_headers_comments_and_separators() {
+        let text = "# VISAR, shot 12\ntime_us,stress_GPa\n0.0, 0.0\n1.5;0.98\n2.0\t0.5\n3 0.1\n";
+        let t = parse_reference(text, Path::new("data/shot12.csv")).unwrap();
+        assert_eq!(t.label, "shot12");
+        assert_eq!(t.time_us, [0.0, 1.5, 2.0, 3.0]);
+        assert_eq!(t.stress_gpa, [0.0, 0.98, 0.5, 0.1]);
+    }
+
+    #[test]
+    fn bad_files_name_the_line() {
+        let p = Path::new("m.csv");
+        let e = parse_reference("t,s\n0,1\n1,2,3\n", p)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("m.csv") && e.contains("line 3"), "{e}");
+        let e = parse_reference("0,1\nx,y\n", p).unwrap_err().to_string();
+        assert!(e.contains("line 2"), "{e}");
+        let e = parse_reference("0,nan\n1,2\n", p).unwrap_err().to_string();
+        assert!(e.contains("finite"), "{e}");
+        let e = parse_reference("t,s\n0,1\n", p).unwrap_err().to_string();
+        assert!(e.contains("at least two samples"), "{e}");
+    }
+}
