@@ -287,7 +287,9 @@ fn a_short_run_writes_every_output() {
     let trace = tlsph::output::reference::read_reference(&reference).unwrap();
     let overlay = dir.join("overlay");
     std::fs::create_dir_all(&overlay).unwrap();
-    let written = tlsph::output::figures::draw_overlay(&[dir.clone()], &overlay, &[trace]).unwrap();
+    let written =
+        tlsph::output::figures::draw_overlay(std::slice::from_ref(&dir), &overlay, &[trace])
+            .unwrap();
     for f in [
         "gauges.png",
         "gauges_velocity.png",
