@@ -9,6 +9,7 @@
 //! [`build`] then makes the simulation; it holds the one `match dimension` of the code base.
 
 mod build;
+pub mod keys;
 mod overrides;
 mod schema;
 pub mod suggest;

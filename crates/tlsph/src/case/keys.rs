@@ -1,0 +1,249 @@
+//! Every key a case file may hold, read from the schema itself (for docs/case-format.md and
+//! its test, so the reference cannot drift from the code).
+//!
+//! The schema is explored by asking serde: a probe value is put at a place in an otherwise
+//! empty case and deserialized, and the error says what the place is. A table with the key
+//! `__probe__` gives `unknown field `__probe__`, expected one of ...` (a struct: its keys);
+//! `missing field `model`` marks a table tagged by `model`, whose variants come from
+//! `model = "__probe__"`; the string `"__probe__"` gives `unknown variant` (a value from a
+//! list), `expected a map` (a table of named tables), `expected a sequence` (an array, whose
+//! element is probed in turn), `expected f64` and the like (a number), or no error at that
+//! place (a string). Nothing here names a key: a key added to any schema type is found.
+
+use super::schema::CaseFile;
+use super::suggest::parse_unknown;
+use serde::Deserialize;
+use toml::{Table, Value};
+
+/// What a key holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum KeyKind {
+    /// A floating-point number.
+    Float,
+    /// A non-negative integer.
+    Integer,
+    /// Free text (or a name).
+    Text,
+    /// One of the listed strings.
+    Choice(Vec<String>),
+    /// An array of the given kind.
+    Array(Box<KeyKind>),
+    /// Something else, as serde describes it (e.g. `an array of length 2`).
+    Other(String),
+}
+
+/// One key of the case format.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KeyInfo {
+    /// Dotted key as `--set` and error messages write it: `NAME` for a key of a table of
+    /// named tables (`material.NAME.density`, `body.NAME.box.min`), `N` for an element of an
+    /// array of tables without a name (`interface.N.kind`).
+    pub key: String,
+    /// What it holds.
+    pub kind: KeyKind,
+    /// For a key inside a table tagged by `model`: the models that have it.
+    pub models: Vec<String>,
+}
+
+const PROBE: &str = "__probe__";
+
+#[derive(Debug, Clone)]
+enum Step {
+    Field(String),
+    Named,
+    Element { named: bool },
+    Tag(String),
+}
+
+/// The root table with `leaf` at the place `steps` lead to.
+fn embed(steps: &[Step], leaf: Value) -> Value {
+    steps.iter().rev().fold(leaf, |inner, step| match step {
+        Step::Field(k) => Value::Table(Table::from_iter([(k.clone(), inner)])),
+        Step::Named => Value::Table(Table::from_iter([("NAME".to_string(), inner)])),
+        Step::Element { .. } => Value::Array(vec![inner]),
+        Step::Tag(model) => {
+            let mut t = match inner {
+                Value::Table(t) => t,
+                _ => Table::new(),
+            };
+            t.insert("model".into(), Value::String(model.clone()));
+            Value::Table(t)
+        }
+    })
+}
+
+/// serde's message for the case with `leaf` at `steps`, if it fails.
+fn ask(steps: &[Step], leaf: Value) -> Option<String> {
+    CaseFile::deserialize(embed(steps, leaf))
+        .err()
+        .map(|e| e.message().to_string())
+}
+
+fn dotted(steps: &[Step]) -> String {
+    steps
+        .iter()
+        .filter_map(|s| match s {
+            Step::Field(k) => Some(k.clone()),
+            Step::Named => Some("NAME".into()),
+            Step::Element { named: true } => Some("NAME".into()),
+            Step::Element { named: false } => Some("N".into()),
+            Step::Tag(_) => None,
+        })
+        .collect::<Vec<_>>()
+        .join(".")
+}
+
+fn models(steps: &[Step]) -> Vec<String> {
+    steps
+        .iter()
+        .rev()
+        .find_map(|s| match s {
+            Step::Tag(m) => Some(vec![m.clone()]),
+            _ => None,
+        })
+        .unwrap_or_default()
+}
+
+/// The keys of the struct at `steps`, if it is one.
+fn struct_keys(steps: &[Step]) -> Option<Vec<String>> {
+    let probe = Value::Table(Table::from_iter([(PROBE.to_string(), Value::Integer(0))]));
+    let message = ask(steps, probe)?;
+    parse_unknown(&message)
+        .filter(|u| u.is_key && u.given == PROBE)
+        .map(|u| u.allowed)
+}
+
+/// The kind of a scalar or array place, from serde's answer to the string probe.
+fn scalar_kind(message: Option<&str>) -> KeyKind {
+    let Some(m) = message.filter(|m| m.contains(PROBE)) else {
+        return KeyKind::Text;
+    };
+    if let Some(u) = parse_unknown(m).filter(|u| !u.is_key) {
+        return KeyKind::Choice(u.allowed);
+    }
+    let expected = m.rsplit("expected ").next().unwrap_or(m).trim();
+    match expected {
+        "f64" | "f32" => KeyKind::Float,
+        "usize" | "u64" | "u32" | "u16" | "u8" => KeyKind::Integer,
+        other => KeyKind::Other(other.to_string()),
+    }
+}
+
+fn walk(steps: &mut Vec<Step>, out: &mut Vec<KeyInfo>) {
+    if steps.len() > 12 {
+        return;
+    }
+    if let Some(keys) = struct_keys(steps) {
+        if let Some(Step::Element { named }) = steps.last_mut() {
+            *named = keys.iter().any(|k| k == "name");
+        }
+        for k in keys {
+            steps.push(Step::Field(k));
+            walk(steps, out);
+            steps.pop();
+        }
+        return;
+    }
+    if matches!(steps.last(), Some(Step::Tag(_))) {
+        // A model without keys of its own (`strength = { model = "hydrodynamic" }`).
+        return;
+    }
+    let tagged =
+        ask(steps, Value::Table(Table::new())).is_some_and(|m| m == "missing field `model`");
+    if tagged {
+        let variants = ask(
+            steps,
+            Value::Table(Table::from_iter([(
+                "model".to_string(),
+                Value::String(PROBE.into()),
+            )])),
+        )
+        .and_then(|m| parse_unknown(&m))
+        .map(|u| u.allowed)
+        .unwrap_or_default();
+        out.push(KeyInfo {
+            key: format!("{}.model", dotted(steps)),
+            kind: KeyKind::Choice(variants.clone()),
+            models: Vec::new(),
+        });
+        for v in variants {
+            steps.push(Step::Tag(v));
+            walk(steps, out);
+            steps.pop();
+        }
+        return;
+    }
+    let message = ask(steps, Value::String(PROBE.into()));
+    let m = message.as_deref().unwrap_or("");
+    if m.contains(PROBE) && m.ends_with("expected a map") {
+        steps.push(Step::Named);
+        walk(steps, out);
+        steps.pop();
+        return;
+    }
+    let kind = if m.contains(PROBE) && m.ends_with("expected a sequence") {
+        steps.push(Step::Element { named: false });
+        if struct_keys(steps).is_some() {
+            walk(steps, out);
+            steps.pop();
+            return;
+        }
+        let element = scalar_kind(ask(steps, Value::String(PROBE.into())).as_deref());
+        steps.pop();
+        KeyKind::Array(Box::new(element))
+    } else {
+        scalar_kind(message.as_deref())
+    };
+    out.push(KeyInfo {
+        key: dotted(steps),
+        kind,
+        models: models(steps),
+    });
+}
+
+/// Every key of the case format, one entry per key and model; a key of several models of a
+/// tagged table (`material.NAME.strength.shear_modulus`) is merged into one entry.
+pub fn schema_keys() -> Vec<KeyInfo> {
+    let mut raw = Vec::new();
+    walk(&mut Vec::new(), &mut raw);
+    let mut out: Vec<KeyInfo> = Vec::new();
+    for k in raw {
+        match out.iter_mut().find(|o| o.key == k.key && o.kind == k.kind) {
+            Some(o) => o.models.extend(k.models),
+            None => out.push(k),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_keys_of_every_kind_of_place() {
+        let keys = schema_keys();
+        let find = |k: &str| {
+            keys.iter()
+                .find(|i| i.key == k)
+                .unwrap_or_else(|| panic!("`{k}` not found in {keys:#?}"))
+        };
+        assert_eq!(find("time.end").kind, KeyKind::Float);
+        assert_eq!(find("title").kind, KeyKind::Text);
+        assert_eq!(find("numerics.opening_iterations").kind, KeyKind::Integer);
+        assert!(matches!(&find("discretisation.kernel").kind,
+            KeyKind::Choice(v) if v.iter().any(|x| x == "wendland_c2")));
+        assert!(matches!(&find("material.NAME.eos.model").kind,
+            KeyKind::Choice(v) if v.iter().any(|x| x == "mie_gruneisen")));
+        assert_eq!(find("material.NAME.eos.c0").models, ["mie_gruneisen"]);
+        assert!(find("material.NAME.strength.shear_modulus").models.len() >= 2);
+        assert_eq!(
+            find("body.NAME.box.min").kind,
+            KeyKind::Array(Box::new(KeyKind::Float))
+        );
+        find("gauge.NAME.quantity");
+        find("interface.N.kind");
+        find("output.snapshot_interval");
+        assert!(keys.iter().all(|k| k.key != "material.NAME.strength"));
+    }
+}
