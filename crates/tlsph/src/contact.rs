@@ -203,8 +203,7 @@ impl<const D: usize> Simulation<D> {
             {
                 let d = self.planes.opening[k];
                 if !self.planes.cut[k] && d > 0.0 && d >= critical_opening {
-                    self.planes.cut[k] = true;
-                    self.planes.cut_time[k] = self.time;
+                    self.planes.mark_cut(k, self.time);
                 }
             }
         }

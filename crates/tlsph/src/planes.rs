@@ -46,12 +46,15 @@ pub struct Planes {
     pub area: Vec<f64>,
     /// Stiffness `-dT/d delta` of each plane (Pa/m), from the elastic tangents of its stencil.
     pub stiffness: Vec<f64>,
-    /// Cohesive planes that have been cut by damage.
+    /// Cohesive planes that have been cut by damage (set through [`Planes::mark_cut`]).
     pub cut: Vec<bool>,
     /// Time at which each plane was cut (s), NaN while intact.
     pub cut_time: Vec<f64>,
     /// Planes that can open (kind other than Solid), in increasing order.
     pub active: Vec<usize>,
+    /// Number of cut planes before each layer (`len = planes + 1`), so that whether a bond
+    /// crosses a cut plane is one comparison.
+    cuts_before: Vec<u32>,
 }
 
 impl Planes {
@@ -59,7 +62,7 @@ impl Planes {
     pub fn new(kind: Vec<PlaneKind>, area: Vec<f64>) -> Self {
         let n = kind.len();
         let active = (0..n).filter(|&k| kind[k] != PlaneKind::Solid).collect();
-        Planes {
+        let mut planes = Planes {
             kind,
             opening: vec![0.0; n],
             opening_old: vec![0.0; n],
@@ -69,6 +72,26 @@ impl Planes {
             cut: vec![false; n],
             cut_time: vec![f64::NAN; n],
             active,
+            cuts_before: Vec::new(),
+        };
+        planes.count_cuts();
+        planes
+    }
+
+    /// Cuts plane `k` (a cohesive plane whose opening reached `D_c`) at `time` (s).
+    pub fn mark_cut(&mut self, k: usize, time: f64) {
+        self.cut[k] = true;
+        self.cut_time[k] = time;
+        self.count_cuts();
+    }
+
+    fn count_cuts(&mut self) {
+        self.cuts_before.clear();
+        self.cuts_before.push(0);
+        let mut n = 0;
+        for k in 0..self.kind.len() {
+            n += u32::from(self.is_cut(k));
+            self.cuts_before.push(n);
         }
     }
 
@@ -130,8 +153,9 @@ impl Planes {
     }
 
     /// Whether any plane between layers `a` and `b` (in either order) is cut.
+    #[inline]
     pub fn crosses_cut(&self, a: u32, b: u32) -> bool {
-        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-        (lo..hi).any(|k| self.is_cut(k as usize))
+        // Planes lo..hi lie between the layers; without planes (`Default`) nothing is cut.
+        self.cuts_before.get(a as usize) != self.cuts_before.get(b as usize)
     }
 }
