@@ -98,38 +98,81 @@ fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64)
     let mut f = Vector::<D>::zeros();
     let mut heat = 0.0;
     let hg_scale = 1.0 / inp.h;
-    for k in inp.bonds.row(i) {
-        let j = inp.bonds.neighbour[k] as usize;
-        let intact = 1.0 - inp.damage[inp.bonds.pair[k] as usize];
-        let g = grad_w0(inp.kernel, inp.h, &inp.x0[i], &inp.x0[j]);
-        let area = g * (inp.volume0[i] * inp.volume0[j]);
-        f += (inp.pk[i] + inp.pk[j]) * area * intact;
-        let same_material = inp.material[i] == inp.material[j];
+    let x0_i = inp.x0[i];
+    let volume0_i = inp.volume0[i];
+    let pk_i = inp.pk[i];
+    let material_i = inp.material[i];
+    let layer_i = inp.layer[i];
+    let z_i = inp.impedance[i];
+    let f_dot_i = inp.f_dot[i];
+    let f_dot_old_i = inp.f_dot_old[i];
+    let xi_dot_i = inp.xi_dot[i];
+    let xi_dot_old_i = inp.xi_dot_old[i];
+    let v_i = inp.v[i];
+    let row = inp.bonds.row(i);
+    for (&j, &p) in inp.bonds.neighbour[row.clone()]
+        .iter()
+        .zip(&inp.bonds.pair[row])
+    {
+        let j = j as usize;
+        let intact = 1.0 - inp.damage[p as usize];
+        let x0_j = inp.x0[j];
+        // grad_w0 (bonds::grad_w0), with the distance kept for the kernel value below.
+        let d = x0_i - x0_j;
+        let r = d.norm();
+        let g = if r == 0.0 {
+            Vector::<D>::zeros()
+        } else {
+            d * (inp.kernel.dw_dr::<D>(r, inp.h) / r)
+        };
+        let volumes = volume0_i * inp.volume0[j];
+        let area = g * volumes;
+        f += (pk_i + inp.pk[j]) * area * intact;
+        let same_material = material_i == inp.material[j];
         // The gap control across a material interface is part of the coupling, not an option.
-        if (same_material && inp.hourglass <= 0.0)
-            || inp.planes.crosses_cut(inp.layer[i], inp.layer[j])
+        if (same_material && inp.hourglass <= 0.0) || inp.planes.crosses_cut(layer_i, inp.layer[j])
         {
             continue;
         }
-        let x0_ij = inp.x0[j] - inp.x0[i];
-        let r = x0_ij.norm();
-        let weight =
-            inp.volume0[i] * inp.volume0[j] * inp.kernel.w::<D>(r, inp.h) * hg_scale * intact;
-        let z = 0.5 * (inp.impedance[i] + inp.impedance[j]);
-        let pair = |f_i: &Tensor<D>,
-                    f_j: &Tensor<D>,
-                    fd_i: &Tensor<D>,
-                    fd_j: &Tensor<D>,
-                    xi_ij: &Vector<D>,
-                    xi_dot_ij: &Vector<D>| {
-            if same_material {
-                hourglass::pair_force(inp.hourglass, z, weight, fd_i, fd_j, &x0_ij, xi_dot_ij)
-            } else {
+        let x0_ij = x0_j - x0_i;
+        let weight = volumes * inp.kernel.w::<D>(r, inp.h) * hg_scale * intact;
+        let z = 0.5 * (z_i + inp.impedance[j]);
+        let xi_dot_ij = inp.xi_dot[j] - xi_dot_i;
+        let xi_dot_old_ij = inp.xi_dot_old[j] - xi_dot_old_i;
+        let (now, before) = if same_material {
+            (
+                hourglass::pair_force(
+                    inp.hourglass,
+                    z,
+                    weight,
+                    &f_dot_i,
+                    &inp.f_dot[j],
+                    &x0_ij,
+                    &xi_dot_ij,
+                ),
+                hourglass::pair_force(
+                    inp.hourglass,
+                    z,
+                    weight,
+                    &f_dot_old_i,
+                    &inp.f_dot_old[j],
+                    &x0_ij,
+                    &xi_dot_old_ij,
+                ),
+            )
+        } else {
+            let modulus = inp.modulus[i].min(inp.modulus[j]);
+            let pair = |f_i: &Tensor<D>,
+                        f_j: &Tensor<D>,
+                        fd_i: &Tensor<D>,
+                        fd_j: &Tensor<D>,
+                        xi_ij: &Vector<D>,
+                        xi_dot_ij: &Vector<D>| {
                 hourglass::interface_pair_force(
                     inp.interface_damping,
                     inp.interface_stiffness,
                     z,
-                    inp.modulus[i].min(inp.modulus[j]),
+                    modulus,
                     inp.h,
                     weight,
                     f_i,
@@ -140,26 +183,28 @@ fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64)
                     xi_ij,
                     xi_dot_ij,
                 )
-            }
+            };
+            (
+                pair(
+                    &inp.f[i],
+                    &inp.f[j],
+                    &f_dot_i,
+                    &inp.f_dot[j],
+                    &(inp.xi[j] - inp.xi[i]),
+                    &xi_dot_ij,
+                ),
+                pair(
+                    &inp.f_old[i],
+                    &inp.f_old[j],
+                    &f_dot_old_i,
+                    &inp.f_dot_old[j],
+                    &(inp.xi_old[j] - inp.xi_old[i]),
+                    &xi_dot_old_ij,
+                ),
+            )
         };
-        let now = pair(
-            &inp.f[i],
-            &inp.f[j],
-            &inp.f_dot[i],
-            &inp.f_dot[j],
-            &(inp.xi[j] - inp.xi[i]),
-            &(inp.xi_dot[j] - inp.xi_dot[i]),
-        );
-        let before = pair(
-            &inp.f_old[i],
-            &inp.f_old[j],
-            &inp.f_dot_old[i],
-            &inp.f_dot_old[j],
-            &(inp.xi_old[j] - inp.xi_old[i]),
-            &(inp.xi_dot_old[j] - inp.xi_dot_old[i]),
-        );
         f += now;
-        heat += 0.25 * (now + before).dot(&(inp.v[j] - inp.v[i]));
+        heat += 0.25 * (now + before).dot(&(inp.v[j] - v_i));
     }
     (f, heat)
 }
