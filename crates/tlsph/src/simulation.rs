@@ -255,25 +255,33 @@ impl<const D: usize> Simulation<D> {
         let s = &mut self.scratch;
         let d = &mut self.particles.deformation;
         let t = &mut self.particles.thermo;
-        s.f_old.clone_from(&d.f);
-        s.f_dot_old.clone_from(&d.f_dot);
-        s.stress_old.clone_from(&t.stress);
+        // The start-of-step state becomes the "old" one and the trial state the new one by
+        // swapping buffers; every scratch buffer swapped out is rewritten in full before it is
+        // read again (`f_new`, `pk_new` by the next stress stage).
+        std::mem::swap(&mut s.f_old, &mut d.f);
+        std::mem::swap(&mut s.f_dot_old, &mut d.f_dot);
+        std::mem::swap(&mut s.stress_old, &mut t.stress);
+        std::mem::swap(&mut d.f, &mut s.f_new);
+        std::mem::swap(&mut d.pk, &mut s.pk_new);
         d.f_dot
             .par_iter_mut()
-            .zip(d.f.par_iter_mut())
-            .zip(s.f_new.par_iter())
-            .for_each(|((fd, f), f_new)| {
-                *fd = (f_new - *f) / dt;
-                *f = *f_new;
+            .zip(d.f.par_iter())
+            .zip(s.f_old.par_iter())
+            .for_each(|((fd, f_new), f)| *fd = (f_new - f) / dt);
+        t.state
+            .par_iter_mut()
+            .zip(t.stress.par_iter_mut())
+            .zip(t.viscous_pressure.par_iter_mut())
+            .zip(t.sound_speed.par_iter_mut())
+            .zip(t.tangent.par_iter_mut())
+            .zip(s.trial.par_iter())
+            .for_each(|(((((state, stress), q), c), tangent), u)| {
+                *state = u.state;
+                *stress = u.stress;
+                *q = u.viscous_pressure;
+                *c = u.sound_speed;
+                *tangent = u.tangent;
             });
-        d.pk.clone_from(&s.pk_new);
-        for (i, u) in s.trial.iter().enumerate() {
-            t.state[i] = u.state;
-            t.stress[i] = u.stress;
-            t.viscous_pressure[i] = u.viscous_pressure;
-            t.sound_speed[i] = u.sound_speed;
-            t.tangent[i] = u.tangent;
-        }
         let f = &d.f;
         let fd = &d.f_dot;
         s.volumetric_rate
@@ -406,6 +414,7 @@ impl<const D: usize> Simulation<D> {
         s.xi_old = x0;
         s.f_old = vec![Tensor::<D>::identity(); n];
         s.f_dot_old = vec![Tensor::<D>::zeros(); n];
+        s.stress_old = vec![Tensor3::zeros(); n];
         s.heating = vec![0.0; n];
         self.planes.layer_offsets(&mut self.scratch.offsets);
         self.compute_forces(1.0);
