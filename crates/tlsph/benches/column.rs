@@ -215,6 +215,8 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         stress_old: &p.thermo.stress,
         bonds: &sim.bonds,
         planes: &sim.planes,
+        stencil: &sim.bond_damage.stencil,
+        pair_damage: &sim.pairs.damage,
         kernel: sim.numerics.kernel,
         h: sim.h,
         dt,

@@ -115,7 +115,8 @@ fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64)
         .zip(&inp.bonds.pair[row])
     {
         let j = j as usize;
-        let intact = 1.0 - inp.damage[p as usize];
+        let damage = inp.damage[p as usize];
+        let intact = 1.0 - damage;
         let x0_j = inp.x0[j];
         // grad_w0 (bonds::grad_w0), with the distance kept for the kernel value below.
         let d = x0_i - x0_j;
@@ -127,7 +128,13 @@ fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64)
         };
         let volumes = volume0_i * inp.volume0[j];
         let area = g * volumes;
-        f += (pk_i + inp.pk[j]) * area * intact;
+        let stress_force = (pk_i + inp.pk[j]) * area;
+        f += stress_force * intact;
+        if damage > 0.0 && damage < 1.0 {
+            // A partly damaged bond keeps its full weight in F (`damage::bond`): the work
+            // of the force it no longer carries goes to heat, half to each particle.
+            heat += 0.5 * damage * stress_force.dot(&(v_i - inp.v[j]));
+        }
         let same_material = material_i == inp.material[j];
         // The gap control across a material interface is part of the coupling, not an option.
         if (same_material && inp.hourglass <= 0.0) || inp.planes.crosses_cut(layer_i, inp.layer[j])

@@ -3,6 +3,7 @@
 //! The builder is dimension-generic; the case loader (`case`) is the one place that picks `D`.
 
 use crate::bonds;
+use crate::damage::bond::BondDamage;
 use crate::damage::DamageModel;
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
@@ -211,12 +212,13 @@ impl<const D: usize> Simulation<D> {
             }
         }
 
-        // Planes inside a body whose material has Cochran-Banner damage can open and be cut.
+        // Planes inside a body whose material has Cochran-Banner damage (plane variant) can
+        // open and be cut.
         for (bi, b) in setup.bodies.iter().enumerate() {
-            let Some(DamageModel::CochranBanner {
-                spall_strength,
-                critical_opening,
-            }) = setup.materials[b.material].damage
+            let Some((spall_strength, critical_opening)) = setup.materials[b.material]
+                .damage
+                .as_ref()
+                .and_then(DamageModel::plane_law)
             else {
                 continue;
             };
@@ -284,6 +286,15 @@ impl<const D: usize> Simulation<D> {
         let area: Vec<f64> = (0..plane_kind.len())
             .map(|k| (layer_start[k + 1] - layer_start[k]) as f64 * lateral_area)
             .collect();
+        // The seed's bond damage on the pairs inside a body of a `seed_literal` material.
+        let bond_damage =
+            BondDamage::new(&x0, &layer, dx, &bonds, &pairs, plane_kind.len(), |i, j| {
+                let law = setup.materials[material_of[i] as usize]
+                    .damage
+                    .as_ref()
+                    .and_then(DamageModel::bond_law)?;
+                (material_of[i] == material_of[j] && !crosses_contact(i, j)).then_some(law)
+            });
         let planes = Planes::new(plane_kind, area);
 
         let mut particles = Particles::<D>::default();
@@ -355,6 +366,7 @@ impl<const D: usize> Simulation<D> {
             bonds,
             pairs,
             planes,
+            bond_damage,
             lattice,
             layer_start,
             materials: setup.materials,

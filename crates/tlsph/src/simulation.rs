@@ -7,12 +7,14 @@
 //! 4. `resolve_openings`: the return map of the openable lattice planes (contact: no tension
 //!    across a cut plane, closure first under compression), which re-updates the particles
 //!    around a plane whose opening changed;
-//! 5. commit the new state, energy of the opening work to heat;
+//! 5. commit the new state, energy of the opening work to heat; bond damage of the seed's
+//!    literal variant (`damage::bond`);
 //! 6. `compute_forces`: pair stress forces and hourglass control; hourglass power to heat;
 //! 7. half kick; stability check (non-finite state or `J <= 0` stops the run with the particle,
 //!    its body and the step).
 
 use crate::bonds::{Bonds, Pairs};
+use crate::damage::bond::BondDamage;
 use crate::dim::{det, Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
 use crate::forces::{compute_forces, ForceInputs};
@@ -66,6 +68,8 @@ pub struct Simulation<const D: usize> {
     pub pairs: Pairs,
     /// Openable lattice planes normal to x.
     pub planes: Planes,
+    /// Bond damage of the seed's literal Cochran-Banner variant (inactive otherwise).
+    pub bond_damage: BondDamage,
     /// The reference lattice.
     pub lattice: Lattice<D>,
     /// Particles of layer `k` are `layer_start(k)..layer_start(k + 1)`.
@@ -172,6 +176,7 @@ impl<const D: usize> Simulation<D> {
         self.compute_stress(dt, None);
         self.resolve_openings(dt);
         self.commit(dt);
+        self.update_bond_damage(dt);
         self.compute_forces(dt);
         {
             let m = &mut self.particles.motion;
@@ -216,6 +221,8 @@ impl<const D: usize> Simulation<D> {
             stress_old: &p.thermo.stress,
             bonds: &self.bonds,
             planes: &self.planes,
+            stencil: &self.bond_damage.stencil,
+            pair_damage: &self.pairs.damage,
             kernel: self.numerics.kernel,
             h: self.h,
             dt,

@@ -5,6 +5,7 @@
 //! stage needs `P K^T` in `D x D`.
 
 use crate::bonds::Bonds;
+use crate::damage::bond::Stencil;
 use crate::dim::{det, embed, polar_rotation, project, Tensor, Tensor3, Vector};
 use crate::kernel::Kernel;
 use crate::kinematics::deformation_gradient_where;
@@ -42,6 +43,10 @@ pub struct StressInputs<'a, const D: usize> {
     /// Openable planes (a bond across a contact plane joins the kinematic stencil even between
     /// two materials).
     pub planes: &'a Planes,
+    /// Kinematic stencil of each particle with respect to failed bonds (empty: all full).
+    pub stencil: &'a [Stencil],
+    /// Damage `D^` of each pair (a pair at 1 has failed).
+    pub pair_damage: &'a [f64],
     /// Kernel.
     pub kernel: Kernel,
     /// Smoothing length.
@@ -85,7 +90,13 @@ pub fn update_particle<const D: usize>(
         inp.dt,
         &inp.viscosity,
     );
-    let pk = pk_of(&out.stress, &f_new, &inp.force_correction[i]);
+    // A particle with failed bonds (`damage::bond`) uses its recomputed correction in the
+    // forces too, so that the pair forces stay work-conjugate to its `F`.
+    let force_correction = match inp.stencil.get(i) {
+        Some(Stencil::Detached | Stencil::Isolated) => &inp.correction[i],
+        _ => &inp.force_correction[i],
+    };
+    let pk = pk_of(&out.stress, &f_new, force_correction);
     (f_new, out, pk)
 }
 
@@ -100,9 +111,24 @@ pub fn pk_of<const D: usize>(stress: &Tensor3, f: &Tensor<D>, correction: &Tenso
 }
 
 fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
+    let stencil = inp.stencil.get(i).copied().unwrap_or_default();
+    if stencil == Stencil::Isolated {
+        return inp.f_old[i];
+    }
+    // Failed bonds of the seed's literal bond damage leave the stencil (`damage::bond`).
+    let failed = |j: usize| {
+        stencil == Stencil::Detached && {
+            let row = inp.bonds.row(i);
+            let neighbours = &inp.bonds.neighbour[row.clone()];
+            neighbours
+                .binary_search(&(j as u32))
+                .is_ok_and(|pos| inp.pair_damage[inp.bonds.pair[row.start + pos] as usize] >= 1.0)
+        }
+    };
     let kinematic = |j: usize| {
-        inp.material_of[j] == inp.material_of[i]
-            || inp.planes.crosses_cut(inp.layer[i], inp.layer[j])
+        (inp.material_of[j] == inp.material_of[i]
+            || inp.planes.crosses_cut(inp.layer[i], inp.layer[j]))
+            && !failed(j)
     };
     deformation_gradient_where(
         i,

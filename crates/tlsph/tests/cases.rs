@@ -302,3 +302,74 @@ fn a_short_run_writes_every_output() {
         );
     }
 }
+
+#[test]
+fn damage_options_are_selectable_and_validated() {
+    let text =
+        std::fs::read_to_string(cases_dir().join("plate_impact_1d_seed_literal.toml")).unwrap();
+    let set = |overrides: &[&str]| {
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        case::load_str(&text, "seed_literal.toml", &o)
+    };
+    for c in ["none", "first_fails_second", "second_fails_first", "either"] {
+        let loaded = set(&[&format!("material.copper.damage.neighbour_criterion={c}")])
+            .unwrap_or_else(|e| panic!("criterion {c}: {e}"));
+        let d = loaded.case.material["copper"].damage.unwrap();
+        assert_eq!(
+            d.bond_law()
+                .map(|l| format!("{:?}", l.criterion).to_lowercase()),
+            Some(c.replace('_', "")),
+        );
+    }
+    let named = |overrides: &[&str], key: &str| match set(overrides) {
+        Ok(_) => panic!("accepted {overrides:?}"),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains(&format!("`{key}`")),
+                "`{msg}` does not name `{key}`"
+            );
+        }
+    };
+    named(
+        &["material.copper.damage.variant=literal"],
+        "material.copper.damage.variant",
+    );
+    named(
+        &["material.copper.damage.neighbour_criterion=both"],
+        "material.copper.damage.neighbour_criterion",
+    );
+    named(
+        &[
+            "material.copper.damage.variant=opening",
+            "material.copper.damage.neighbour_criterion=either",
+        ],
+        "material.copper.damage.neighbour_criterion",
+    );
+    named(
+        &["material.copper.damage.model=particle"],
+        "material.copper.damage.model",
+    );
+    named(
+        &["material.copper.damage.spall_strength=0.0"],
+        "material.copper.damage.spall_strength",
+    );
+    let pf =
+        std::fs::read_to_string(cases_dir().join("plate_impact_1d_particle_failure.toml")).unwrap();
+    let loaded = case::load_str(&pf, "pf.toml", &[]).unwrap();
+    assert_eq!(
+        loaded.case.material["copper"]
+            .damage
+            .unwrap()
+            .particle_failure(),
+        Some(1.4e9)
+    );
+    match case::load_str(
+        &pf,
+        "pf.toml",
+        &["material.copper.damage.critical_opening=5e-6".into()],
+    ) {
+        Ok(_) => panic!("particle failure accepted a critical opening"),
+        Err(e) => assert!(e.to_string().contains("material.copper.damage")),
+    }
+}

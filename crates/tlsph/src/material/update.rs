@@ -12,6 +12,14 @@
 //! total stress of the previous step (viscous pressure included), so the energy the forces take
 //! out of the motion is exactly the energy put into heat.
 //!
+//! Particle failure (`damage = { model = "particle_failure", spall_strength }`): once the
+//! largest principal stress of the trial update exceeds `sigma_s`, the point is failed for
+//! good; its stress is then `-(max(p, 0) + q) I` (no deviator, no tension: the pressure
+//! cut-off of Radioss' spall option, physics.md 3.1) and the energy step is taken with that
+//! stress, so the work stays consistent. In 1D strain the largest principal stress in tension
+//! is `sigma_xx` (it exceeds the mean stress by `2Y/3`), the same quantity the plane model's
+//! traction compares with `sigma_s`.
+//!
 //! Artificial bulk viscosity (physics.md 1.7 B, von Neumann-Richtmyer/Landshoff, LS-DYNA
 //! form): `q = rho l (C_Q l (tr d)^2 - C_L c tr d)` in compression (`tr d < 0`) only, else 0.
 
@@ -29,6 +37,9 @@ pub struct PointState {
     pub energy: f64,
     /// Equivalent plastic strain (-).
     pub plastic_strain: f64,
+    /// Failed by particle-level failure (`damage = { model = "particle_failure" }`): carries
+    /// compression only.
+    pub failed: bool,
 }
 
 impl Default for PointState {
@@ -38,6 +49,7 @@ impl Default for PointState {
             pressure: 0.0,
             energy: 0.0,
             plastic_strain: 0.0,
+            failed: false,
         }
     }
 }
@@ -124,10 +136,28 @@ impl Material {
         let gamma = self.eos.gamma0();
         let known = old.energy
             + dt / (2.0 * rho0) * (work_old + j_new * (s_new.dot(&l_new) - (p_cold + q) * tr_new));
-        let energy = known / (1.0 + 0.5 * dt * j_new * gamma * tr_new);
-        let pressure = p_cold + gamma * rho0 * energy;
-
-        let stress = s_new - Tensor3::identity() * (pressure + q);
+        let mut energy = known / (1.0 + 0.5 * dt * j_new * gamma * tr_new);
+        let mut pressure = p_cold + gamma * rho0 * energy;
+        let mut stress = s_new - Tensor3::identity() * (pressure + q);
+        let mut deviator = dev.deviator;
+        let mut failed = old.failed;
+        if let Some(spall_strength) = self.damage.as_ref().and_then(|d| d.particle_failure()) {
+            failed |= stress.symmetric_eigenvalues().max() > spall_strength;
+            if failed {
+                // Particle failure: no deviator, no tension; compression (and the bulk
+                // viscosity) still act. The energy step is redone with that stress.
+                deviator = Tensor3::zeros();
+                let known =
+                    old.energy + dt / (2.0 * rho0) * (work_old - j_new * (p_cold + q) * tr_new);
+                energy = known / (1.0 + 0.5 * dt * j_new * gamma * tr_new);
+                pressure = p_cold + gamma * rho0 * energy;
+                if pressure < 0.0 {
+                    energy = old.energy + dt / (2.0 * rho0) * (work_old - j_new * q * tr_new);
+                    pressure = p_cold + gamma * rho0 * energy;
+                }
+                stress = -Tensor3::identity() * (pressure.max(0.0) + q);
+            }
+        }
         let rho_new = rho0 / j_new;
         let c2 = self.eos.bulk_sound_speed_sq(rho0, mu_new, pressure);
         let g = self.strength.shear_modulus();
@@ -135,10 +165,11 @@ impl Material {
         let tangent = rho_new * c2 + if dev.elastic { 4.0 / 3.0 * g } else { 0.0 };
         PointUpdate {
             state: PointState {
-                deviator: dev.deviator,
+                deviator,
                 pressure,
                 energy,
                 plastic_strain: old.plastic_strain + dev.plastic_increment,
+                failed,
             },
             stress,
             viscous_pressure: q,

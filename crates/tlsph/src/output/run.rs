@@ -164,7 +164,7 @@ impl Recorder {
         let mut damage = vec![sim.time];
         damage.extend(self.xt_bins.iter().map(|b| {
             (b.start..b.end.min(planes))
-                .map(|k| sim.planes.damage(k))
+                .map(|k| sim.plane_damage(k))
                 .fold(0.0, f64::max)
         }));
         self.xt_damage.row(&damage)

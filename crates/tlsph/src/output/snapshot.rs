@@ -11,11 +11,14 @@ use std::path::Path;
 impl<const D: usize> Simulation<D> {
     /// Damage of every particle in \[0, 1\]: the largest damage of its bonds and of the two
     /// lattice planes that bound it (1 next to a cut plane, `delta / D_c` next to a partly open
-    /// one).
+    /// one), 1 for a particle failed by particle failure.
     pub fn particle_damage(&self) -> Vec<f64> {
         let planes = self.planes.kind.len();
         (0..self.len())
             .map(|i| {
+                if self.particles.thermo.state[i].failed {
+                    return 1.0;
+                }
                 let bonds = self
                     .bonds
                     .row(i)
@@ -37,6 +40,39 @@ impl<const D: usize> Simulation<D> {
             .collect()
     }
 
+    /// Damage of lattice plane `k` in \[0, 1\]: `delta / D_c` of a spall plane (1 once cut);
+    /// for the seed's bond damage the mean `D^` of the bonds crossing it (1 once all are
+    /// removed); for particle failure the larger failed fraction of the two layers beside it.
+    pub fn plane_damage(&self, k: usize) -> f64 {
+        let failed = |l: usize| {
+            let range = self.layer_start[l]..self.layer_start[l + 1];
+            let n = range.len().max(1) as f64;
+            range
+                .filter(|&i| self.particles.thermo.state[i].failed)
+                .count() as f64
+                / n
+        };
+        let mut d = self.planes.damage(k).max(failed(k)).max(failed(k + 1));
+        if self.bond_damage.is_active() {
+            d = d.max(self.bond_damage.plane_damage(k));
+        }
+        d
+    }
+
+    /// Whether plane `k` is cut by damage: a spall plane at `D_c`, or every bond across it
+    /// removed by the seed's bond damage; and the time of the cut (s).
+    pub fn plane_cut(&self, k: usize) -> Option<f64> {
+        if self.planes.cut[k] {
+            Some(self.planes.cut_time[k])
+        } else {
+            self.bond_damage
+                .plane_cut_time
+                .get(k)
+                .copied()
+                .filter(|t| !t.is_nan())
+        }
+    }
+
     /// Undirected pairs fully broken: bond damage 1, or crossing a plane cut by damage.
     pub fn broken_bonds(&self) -> usize {
         let layer = &self.particles.reference.layer;
@@ -55,11 +91,14 @@ impl<const D: usize> Simulation<D> {
             .count()
     }
 
-    /// Planes cut by damage: (plane index, reference position X (m), time of the cut (s)).
+    /// Planes cut by damage (see [`Simulation::plane_cut`]): (plane index, reference position
+    /// X (m), time of the cut (s)).
     pub fn cut_planes(&self) -> Vec<(usize, f64, f64)> {
         (0..self.planes.kind.len())
-            .filter(|&k| self.planes.cut[k])
-            .map(|k| (k, self.lattice.plane_position(k), self.planes.cut_time[k]))
+            .filter_map(|k| {
+                self.plane_cut(k)
+                    .map(|t| (k, self.lattice.plane_position(k), t))
+            })
             .collect()
     }
 }
@@ -132,21 +171,22 @@ pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D
         .map_err(|e| Error::io(series.pvd_path(), e))
 }
 
-/// Writes `cracks.csv` atomically: every spall plane that has opened,
-/// `plane,X,opening,damage,cut,cut_time` (m, m, -, 0/1, s).
+/// Writes `cracks.csv` atomically: every plane with damage (see
+/// [`Simulation::plane_damage`]), `plane,X,opening,damage,cut,cut_time` (m, m, -, 0/1, s).
 pub fn write_cracks<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<()> {
     let mut out = String::from("plane,X,opening,damage,cut,cut_time\n");
     for k in 0..sim.planes.kind.len() {
-        let d = sim.planes.damage(k);
+        let d = sim.plane_damage(k);
         if d > 0.0 {
+            let cut = sim.plane_cut(k);
             let _ = writeln!(
                 out,
                 "{k},{:e},{:e},{:e},{},{:e}",
                 sim.lattice.plane_position(k),
                 sim.planes.opening[k],
                 d,
-                u8::from(sim.planes.cut[k]),
-                sim.planes.cut_time[k]
+                u8::from(cut.is_some()),
+                cut.unwrap_or(f64::NAN)
             );
         }
     }

@@ -136,6 +136,8 @@ fn drive<const D: usize>(
             stress_old: stress,
             bonds: &l.bonds,
             planes: &planes,
+            stencil: &[],
+            pair_damage: &[],
             kernel: KERNEL,
             h: l.h,
             dt: 1e-9,

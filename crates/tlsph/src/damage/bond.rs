@@ -1,0 +1,358 @@
+//! The seed's Cochran-Banner bond damage, applied literally (`variant = "seed_literal"`,
+//! physics.md 3.2-3.5). It is kept for comparison: in 1D it does not cut clean spall planes
+//! and gives a pullback of the wrong shape (physics.md 3.6); the default variant is the plane
+//! opening of `planes` and `contact`.
+//!
+//! Per pair `ij` of a damageable body (both particles of one material with this variant, the
+//! pair not crossing a contact plane):
+//!
+//! ```text
+//! |A_ij| = V0_i V0_j |W'(R_ij)|                                     (Pairs::area, TL form)
+//! trigger:  sigma_ij = n . (sigma_i + sigma_j)/2 . n  >  sigma_s (1 - D^_ij),  n = x_ij/|x_ij|
+//! dV_ij = dt/2 (V_i tr(eps_dot_i) + V_j tr(eps_dot_j)),   V = J V0,  tr(eps_dot) = tr(F_dot F^-1)
+//! D_ij += dV_ij / |A_ij|            when the trigger holds and dV_ij > 0 (D_ij is a length)
+//! D^_ij = min(D_ij / D_c, 1)        (physics.md 3.4; D_c = 0: D^ = 1 at the first increment)
+//! pair force (stress and hourglass) x (1 - D^_ij)
+//! ```
+//!
+//! The trigger is the bond-normal stress (physics.md 3.5, first option) with the threshold
+//! degradation of 3.5; `D_ij` never decreases.
+//!
+//! **Where the factor acts.** As in the seed, `(1 - D^)` multiplies the pair terms of the
+//! momentum equation only (`forces`); the correction matrix and `F` keep every bond that has
+//! not failed at full weight. Putting `(1 - D^)` into the correction and `F` sums as well would
+//! renormalise uniform damage away (physics.md 3.6). A bond that has *failed* (`D^ = 1`, by its
+//! own damage or by a neighbour criterion) leaves the kinematic stencil of both particles, with
+//! their kinematic correction recomputed over the remaining bonds (a one-sided, still linearly
+//! exact stencil): kept in `F`, its separation would put the growing crack opening into the
+//! stress of the particles beside the crack, and the halves could never separate. A particle
+//! that has lost every kinematic bond keeps its `F`. A failed bond carries no force at all, not
+//! even in compression (no contact between separated particles: a scab that came back could
+//! pass through the target; it does not happen in the canonical case, whose scab flies off).
+//!
+//! **Energy.** With kinematics at full weight and the force at `(1 - D^)`, the stress work
+//! `P : F_dot` no longer equals the power of the pair forces; the difference,
+//! `D^ f_ij . (v_i - v_j)` per pair, is booked into heat (half to each particle, `forces`), so
+//! partly damaged bonds do not create or destroy energy. When a bond fails, `F` of its
+//! particles jumps (the stencil changes) and the energy of that jump is not booked.
+//!
+//! **Neighbour criteria** (physics.md 3.3, [`NeighbourCriterion`]) act on the bonds along x
+//! (no lateral offset): the first-neighbour bond of `i` in `+x` is `(i, i + 1)`, the second
+//! `(i, i + 2)`. Rule 1 removes `(a, a + 2)` when `(a, a + 1)` or `(a + 1, a + 2)` failed by its
+//! own damage; rule 2 removes `(a, a + 1)` when `(a, a + 2)` or `(a - 1, a + 1)` did. Rules fire
+//! only on bonds that failed by their own damage, never on bonds that a rule removed, so `either`
+//! cannot chain through the body. Every pair loop writes only its own pair.
+
+use super::{BondLaw, NeighbourCriterion};
+use crate::bonds::{grad_w0, Bonds, Pairs};
+use crate::dim::{det, inverse_or_pseudo, Tensor, Vector};
+use crate::simulation::Simulation;
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// No entry.
+const NONE: u32 = u32::MAX;
+
+/// How a particle's kinematic stencil stands with respect to failed bonds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Stencil {
+    /// No failed bond: all kinematic bonds.
+    #[default]
+    Full,
+    /// Some bond failed: leave out the bonds of pairs with damage 1.
+    Detached,
+    /// Every kinematic bond failed: `F` is frozen.
+    Isolated,
+}
+
+/// State of the bond damage of the damageable pairs.
+#[derive(Debug, Clone, Default)]
+pub struct BondDamage {
+    /// Pair index (into `Pairs`) of each entry.
+    pub pair: Vec<u32>,
+    /// Law of each entry.
+    pub law: Vec<BondLaw>,
+    /// Accumulated damage `D_ij` (m).
+    pub accumulated: Vec<f64>,
+    /// Failed by its own damage (`D^` reached 1).
+    pub failed: Vec<bool>,
+    /// Removed: failed, or by a neighbour criterion.
+    pub removed: Vec<bool>,
+    /// Time each entry was removed (s), NaN while it holds.
+    pub removed_time: Vec<f64>,
+    /// Entries whose own failure removes this entry by rule 1 (second-neighbour pairs).
+    pub rule1: Vec<[u32; 2]>,
+    /// Entries whose own failure removes this entry by rule 2 (first-neighbour pairs).
+    pub rule2: Vec<[u32; 2]>,
+    /// Kinematic stencil of every particle.
+    pub stencil: Vec<Stencil>,
+    /// Entries of the pairs that cross each lattice plane (empty for planes outside
+    /// damageable bodies).
+    pub plane_entries: Vec<Vec<u32>>,
+    /// Time at which every bond crossing a plane had been removed (s), NaN before.
+    pub plane_cut_time: Vec<f64>,
+}
+
+impl BondDamage {
+    /// Damage state for the pairs of which `law_of(i, j)` gives a law. `planes` is the number
+    /// of lattice planes.
+    pub fn new<const D: usize>(
+        x0: &[Vector<D>],
+        layer: &[u32],
+        spacing: f64,
+        bonds: &Bonds,
+        pairs: &Pairs,
+        planes: usize,
+        law_of: impl Fn(usize, usize) -> Option<BondLaw>,
+    ) -> Self {
+        let mut s = BondDamage::default();
+        let mut entry_of_pair = vec![NONE; pairs.i.len()];
+        for p in 0..pairs.i.len() {
+            let (i, j) = (pairs.i[p] as usize, pairs.j[p] as usize);
+            if let Some(law) = law_of(i, j) {
+                entry_of_pair[p] = s.pair.len() as u32;
+                s.pair.push(p as u32);
+                s.law.push(law);
+            }
+        }
+        let n = s.pair.len();
+        s.accumulated = vec![0.0; n];
+        s.failed = vec![false; n];
+        s.removed = vec![false; n];
+        s.removed_time = vec![f64::NAN; n];
+        s.stencil = vec![Stencil::Full; x0.len()];
+        s.plane_entries = vec![Vec::new(); planes];
+        s.plane_cut_time = vec![f64::NAN; planes];
+        if n == 0 {
+            return s;
+        }
+        let tol = 1e-6 * spacing;
+        // The particle at X_a + m dx e_x, if a bonds to it.
+        let along_x = |a: usize, m: i32| -> Option<usize> {
+            let mut target = x0[a];
+            target[0] += f64::from(m) * spacing;
+            bonds
+                .row(a)
+                .map(|k| bonds.neighbour[k] as usize)
+                .find(|&j| (x0[j] - target).norm() < tol)
+        };
+        let entry = |a: usize, b: usize| -> u32 {
+            bonds
+                .row(a)
+                .find(|&k| bonds.neighbour[k] as usize == b)
+                .map_or(NONE, |k| entry_of_pair[bonds.pair[k] as usize])
+        };
+        s.rule1 = vec![[NONE; 2]; n];
+        s.rule2 = vec![[NONE; 2]; n];
+        for e in 0..n {
+            let p = s.pair[e] as usize;
+            let (i, j) = (pairs.i[p] as usize, pairs.j[p] as usize);
+            let (a, b) = if x0[i][0] < x0[j][0] { (i, j) } else { (j, i) };
+            let lo = layer[a].min(layer[b]) as usize;
+            let hi = layer[a].max(layer[b]) as usize;
+            for k in lo..hi {
+                s.plane_entries[k].push(e as u32);
+            }
+            if along_x(a, 2) == Some(b) {
+                if let Some(m) = along_x(a, 1) {
+                    s.rule1[e] = [entry(a, m), entry(m, b)];
+                }
+            } else if along_x(a, 1) == Some(b) {
+                let second = along_x(a, 2).map_or(NONE, |c| entry(a, c));
+                let before = along_x(b, -2).map_or(NONE, |c| entry(c, b));
+                s.rule2[e] = [second, before];
+            }
+        }
+        s
+    }
+
+    /// Whether there are damageable pairs.
+    pub fn is_active(&self) -> bool {
+        !self.pair.is_empty()
+    }
+
+    /// `D^ = min(D / D_c, 1)` of entry `e` (1 once removed).
+    pub fn normalised(&self, e: usize) -> f64 {
+        if self.removed[e] {
+            1.0
+        } else {
+            normalised(self.accumulated[e], self.law[e].critical_opening)
+        }
+    }
+
+    /// Damage of plane `k`: the mean `D^` of the damageable pairs crossing it (1 = every bond
+    /// across removed), 0 for planes outside damageable bodies.
+    pub fn plane_damage(&self, k: usize) -> f64 {
+        let entries = &self.plane_entries[k];
+        if entries.is_empty() {
+            return 0.0;
+        }
+        entries
+            .iter()
+            .map(|&e| self.normalised(e as usize))
+            .sum::<f64>()
+            / entries.len() as f64
+    }
+
+    /// Removes entry `e` by hand (as if it had failed by its own damage), e.g. to test the
+    /// criteria; takes effect at the next [`Simulation::update_bond_damage`].
+    pub fn fail(&mut self, e: usize) {
+        self.accumulated[e] = self.accumulated[e].max(self.law[e].critical_opening);
+        self.failed[e] = true;
+    }
+}
+
+fn normalised(d: f64, critical: f64) -> f64 {
+    if critical > 0.0 {
+        (d / critical).min(1.0)
+    } else if d > 0.0 {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// Whether a rule with the given partners fires.
+fn fires(partners: &[u32; 2], failed: &[bool]) -> bool {
+    partners.iter().any(|&q| q != NONE && failed[q as usize])
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Advances the bond damage over the step just committed and writes `D^` into
+    /// `Pairs::damage` (see the module docs). Particles of newly failed bonds get a kinematic
+    /// correction over their remaining bonds.
+    pub fn update_bond_damage(&mut self, dt: f64) {
+        if !self.bond_damage.is_active() {
+            return;
+        }
+        let p = &self.particles;
+        let pairs = &self.pairs;
+        let rate = &self.scratch.volumetric_rate;
+        let bd = &mut self.bond_damage;
+        // Phase 1: own damage of every entry (writes only its own entry).
+        bd.accumulated
+            .par_iter_mut()
+            .zip(bd.failed.par_iter_mut())
+            .enumerate()
+            .for_each(|(e, (acc, failed))| {
+                if *failed {
+                    return;
+                }
+                let q = bd.pair[e] as usize;
+                let law = &bd.law[e];
+                let (i, j) = (pairs.i[q] as usize, pairs.j[q] as usize);
+                let dx = p.motion.x[j] - p.motion.x[i];
+                let r = dx.norm();
+                if r == 0.0 {
+                    return;
+                }
+                let mut n = Vector3::zeros();
+                for a in 0..D {
+                    n[a] = dx[a] / r;
+                }
+                let sigma = (p.thermo.stress[i] + p.thermo.stress[j]) * 0.5;
+                let normal = n.dot(&(sigma * n));
+                let hat = normalised(*acc, law.critical_opening);
+                if normal <= law.spall_strength * (1.0 - hat) {
+                    return;
+                }
+                let volume = |k: usize| p.reference.volume0[k] * det(&p.deformation.f[k]);
+                let dv = 0.5 * dt * (volume(i) * rate[i] + volume(j) * rate[j]);
+                if dv > 0.0 {
+                    *acc += dv / pairs.area[q];
+                    if normalised(*acc, law.critical_opening) >= 1.0 {
+                        *failed = true;
+                    }
+                }
+            });
+        // Phase 2: removal by own failure or by a criterion (writes only its own entry).
+        let failed = &bd.failed;
+        let (rule1, rule2, law) = (&bd.rule1, &bd.rule2, &bd.law);
+        let newly: Vec<u32> = bd
+            .removed
+            .par_iter_mut()
+            .enumerate()
+            .filter_map(|(e, removed)| {
+                if *removed {
+                    return None;
+                }
+                let c: NeighbourCriterion = law[e].criterion;
+                let by_rule = (c.first_fails_second() && fires(&rule1[e], failed))
+                    || (c.second_fails_first() && fires(&rule2[e], failed));
+                (failed[e] || by_rule).then(|| {
+                    *removed = true;
+                    e as u32
+                })
+            })
+            .collect();
+        let time = self.time;
+        for &e in &newly {
+            self.bond_damage.removed_time[e as usize] = time;
+        }
+        // `D^` of every entry into the pair damage the forces read.
+        {
+            let bd = &self.bond_damage;
+            let damage = &mut self.pairs.damage;
+            for e in 0..bd.pair.len() {
+                damage[bd.pair[e] as usize] = bd.normalised(e);
+            }
+        }
+        if newly.is_empty() {
+            return;
+        }
+        let mut touched: Vec<usize> = newly
+            .iter()
+            .flat_map(|&e| {
+                let q = self.bond_damage.pair[e as usize] as usize;
+                [self.pairs.i[q] as usize, self.pairs.j[q] as usize]
+            })
+            .collect();
+        touched.sort_unstable();
+        touched.dedup();
+        for i in touched {
+            self.detach(i);
+        }
+        for k in 0..self.bond_damage.plane_entries.len() {
+            let bd = &mut self.bond_damage;
+            let entries = &bd.plane_entries[k];
+            if bd.plane_cut_time[k].is_nan()
+                && !entries.is_empty()
+                && entries.iter().all(|&e| bd.removed[e as usize])
+            {
+                bd.plane_cut_time[k] = time;
+            }
+        }
+    }
+
+    /// Recomputes the kinematic correction of particle `i` over its kinematic bonds that have
+    /// not failed.
+    fn detach(&mut self, i: usize) {
+        let r = &self.particles.reference;
+        let mut b = Tensor::<D>::zeros();
+        let mut kept = 0usize;
+        for k in self.bonds.row(i) {
+            let j = self.bonds.neighbour[k] as usize;
+            if !kinematic_bond(self, i, j) || self.pairs.damage[self.bonds.pair[k] as usize] >= 1.0
+            {
+                continue;
+            }
+            kept += 1;
+            let g = grad_w0(self.numerics.kernel, self.h, &r.x0[i], &r.x0[j]);
+            b += (r.x0[j] - r.x0[i]) * g.transpose() * r.volume0[j];
+        }
+        let correction = inverse_or_pseudo(&b);
+        self.particles.reference.correction[i] = correction;
+        self.bond_damage.stencil[i] = if kept == 0 {
+            Stencil::Isolated
+        } else {
+            Stencil::Detached
+        };
+    }
+}
+
+/// Whether bond `i -> j` is in the kinematic stencil of `i` (same material, or across a
+/// contact plane), as at set-up.
+fn kinematic_bond<const D: usize>(sim: &Simulation<D>, i: usize, j: usize) -> bool {
+    let r = &sim.particles.reference;
+    r.material[i] == r.material[j] || sim.planes.crosses_cut(r.layer[i], r.layer[j])
+}
