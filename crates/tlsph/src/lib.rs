@@ -84,11 +84,12 @@ pub mod planes;
 pub mod setup;
 pub mod simulation;
 pub mod stress;
+pub mod symmetry;
 
 pub use error::{Error, Result};
 pub use gauge::{Gauge, Quantity};
 pub use kernel::Kernel;
 pub use material::{Eos, Material, Strength};
 pub use numerics::Numerics;
-pub use setup::{BodySetup, InterfaceKind, InterfaceSetup, Setup};
+pub use setup::{BodySetup, InterfaceKind, InterfaceSetup, Setup, SymmetrySetup};
 pub use simulation::Simulation;

@@ -7,12 +7,14 @@ use crate::damage::bond::BondDamage;
 use crate::damage::DamageModel;
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
+use crate::kernel::Kernel;
 use crate::kinematics::{compute_correction, compute_correction_where};
 use crate::material::{Material, PointState, PointUpdate};
 use crate::numerics::Numerics;
 use crate::particles::{fill_box, Lattice, Particles};
 use crate::planes::{PlaneKind, Planes};
 use crate::simulation::{Body, Scratch, Simulation};
+use crate::symmetry::{Ghosts, SymmetryPlane};
 
 /// A body to fill with particles.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,6 +49,15 @@ pub struct InterfaceSetup {
     pub kind: InterfaceKind,
 }
 
+/// A symmetry plane as the case gives it: a normal and a point on the plane (2D and 3D only).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SymmetrySetup<const D: usize> {
+    /// Normal of the plane (along y or z).
+    pub normal: Vector<D>,
+    /// A point on the plane (m).
+    pub point: Vector<D>,
+}
+
 /// Everything needed to build a simulation.
 #[derive(Debug, Clone)]
 pub struct Setup<const D: usize> {
@@ -60,6 +71,8 @@ pub struct Setup<const D: usize> {
     pub bodies: Vec<BodySetup<D>>,
     /// Interfaces that differ from the default (contact).
     pub interfaces: Vec<InterfaceSetup>,
+    /// Symmetry planes (the lateral faces of a column; see `symmetry`).
+    pub symmetry: Vec<SymmetrySetup<D>>,
     /// Numerical parameters.
     pub numerics: Numerics,
 }
@@ -84,6 +97,113 @@ fn touching<const D: usize>(a: &BodySetup<D>, b: &BodySetup<D>, tol: f64) -> Opt
         }
     }
     None
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// The symmetry planes of a set-up, checked against the lattice and the bodies (the key of
+/// plane `n` is `boundary.n`, as in the case file).
+fn symmetry_planes<const D: usize>(
+    setup: &Setup<D>,
+    origin: &Vector<D>,
+    tol: f64,
+) -> Result<Vec<SymmetryPlane>> {
+    let dx = setup.spacing;
+    let mut out: Vec<SymmetryPlane> = Vec::new();
+    for (n, s) in setup.symmetry.iter().enumerate() {
+        let key = |f: &str| format!("boundary.{n}.{f}");
+        if D == 1 {
+            return Err(Error::invalid(
+                key("kind"),
+                "symmetry planes are for dimension 2 and 3 (a 1D column is already in \
+                 uniaxial strain)",
+            ));
+        }
+        let norm = s.normal.norm();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return Err(Error::invalid(
+                key("normal"),
+                "must be a non-zero, finite vector",
+            ));
+        }
+        let axis = (0..D)
+            .max_by(|&a, &b| s.normal[a].abs().total_cmp(&s.normal[b].abs()))
+            .unwrap_or(0);
+        let off_axis = (0..D)
+            .filter(|&a| a != axis)
+            .map(|a| s.normal[a].abs())
+            .fold(0.0, f64::max);
+        if off_axis > 1e-12 * norm {
+            return Err(Error::invalid(
+                key("normal"),
+                format!(
+                    "must be axis-aligned (along y or z), got {:?}",
+                    s.normal.as_slice()
+                ),
+            ));
+        }
+        if axis == 0 {
+            return Err(Error::invalid(
+                key("normal"),
+                "must be normal to y or z: symmetry planes are the lateral faces of the \
+                 column (along x the bodies end in free faces or contact planes)",
+            ));
+        }
+        let ax = AXES[axis];
+        let raw = s.point[axis];
+        let u = (raw - origin[axis]) / dx;
+        if !u.is_finite() || (u - u.round()).abs() > 1e-6 * u.abs().max(1.0) {
+            return Err(Error::invalid(
+                key("point"),
+                format!(
+                    "the plane {ax} = {raw:e} m is not a mid-plane of the lattice (halfway \
+                     between two rows of particles: {ax} = {:e} + k dx with dx = {dx:e} and k \
+                     an integer), so its mirror images would not sit on the lattice",
+                    origin[axis]
+                ),
+            ));
+        }
+        let position = origin[axis] + u.round() * dx;
+        if let Some(b) = setup
+            .bodies
+            .iter()
+            .find(|b| b.lo[axis] < position - tol && b.hi[axis] > position + tol)
+        {
+            return Err(Error::invalid(
+                key("point"),
+                format!(
+                    "the plane {ax} = {position:e} m cuts body `{}`; a symmetry plane bounds \
+                     the bodies",
+                    b.name
+                ),
+            ));
+        }
+        let below = |p: f64| setup.bodies.iter().all(|b| b.lo[axis] >= p - tol);
+        let above = |p: f64| setup.bodies.iter().all(|b| b.hi[axis] <= p + tol);
+        if !below(position) && !above(position) {
+            return Err(Error::invalid(
+                key("point"),
+                format!(
+                    "the plane {ax} = {position:e} m has bodies on both sides; all bodies \
+                     must lie on one side of a symmetry plane"
+                ),
+            ));
+        }
+        if out
+            .iter()
+            .any(|p| p.axis == axis && below(p.position) == below(position))
+        {
+            return Err(Error::invalid(
+                key("point"),
+                format!(
+                    "a second symmetry plane on the same side of the bodies along {ax}; at \
+                     most one per side"
+                ),
+            ));
+        }
+        out.push(SymmetryPlane { axis, position });
+    }
+    Ok(out)
 }
 
 fn overlaps<const D: usize>(a: &BodySetup<D>, b: &BodySetup<D>, tol: f64) -> bool {
@@ -238,9 +358,21 @@ impl<const D: usize> Simulation<D> {
                 };
             }
         }
-        let n = x0.len();
         let numerics = setup.numerics;
         let h = numerics.smoothing_ratio * dx;
+        // Mirror particles across the symmetry planes, after the real ones.
+        let symmetry = symmetry_planes(&setup, &origin, tol)?;
+        let real = x0.len();
+        let ghosts = Ghosts::find(&x0, &symmetry, Kernel::SUPPORT * h, tol);
+        let (mut x0, mut body_of, mut velocity, mut layer) = (x0, body_of, velocity, layer);
+        for g in 0..ghosts.len() {
+            let s = ghosts.source[g] as usize;
+            x0.push(ghosts.point(g, &x0[s]));
+            body_of.push(body_of[s]);
+            velocity.push(ghosts.vector(g, &velocity[s]));
+            layer.push(layer[s]);
+        }
+        let n = x0.len();
         let cell_volume = dx.powi(D as i32);
         let volume0 = vec![cell_volume; n];
         let material_of: Vec<u16> = body_of
@@ -251,10 +383,23 @@ impl<const D: usize> Simulation<D> {
             .iter()
             .map(|&m| setup.materials[m as usize].density * cell_volume)
             .collect();
-        let (bonds, pairs) = bonds::build(&x0, &volume0, numerics.kernel, h, |i, j| {
-            connected[body_of[i] as usize * nb + body_of[j] as usize]
+        let (mut bonds, pairs) = bonds::build(&x0, &volume0, numerics.kernel, h, |i, j| {
+            (i < real || j < real) && connected[body_of[i] as usize * nb + body_of[j] as usize]
         });
-        let force_correction = compute_correction(&x0, &volume0, &bonds, numerics.kernel, h);
+        // Ghosts own no row: their bonds are the reverse bonds of real particles.
+        let owned = bonds.offsets[real];
+        bonds.neighbour.truncate(owned as usize);
+        bonds.pair.truncate(owned as usize);
+        for o in &mut bonds.offsets[real + 1..] {
+            *o = owned;
+        }
+        let mirror = |k: &mut Vec<Tensor<D>>| {
+            for g in 0..ghosts.len() {
+                k[real + g] = ghosts.tensor(g, &k[ghosts.source[g] as usize]);
+            }
+        };
+        let mut force_correction = compute_correction(&x0, &volume0, &bonds, numerics.kernel, h);
+        mirror(&mut force_correction);
         // The kinematic stencil stops at bonded material interfaces (see `hourglass`); across
         // a contact plane it stays whole.
         let crosses_contact = |i: usize, j: usize| {
@@ -266,9 +411,10 @@ impl<const D: usize> Simulation<D> {
         };
         let kinematic =
             |i: usize, j: usize| material_of[i] == material_of[j] || crosses_contact(i, j);
-        let correction =
+        let mut correction =
             compute_correction_where(&x0, &volume0, &bonds, numerics.kernel, h, kinematic);
-        let interface_particles: Vec<usize> = (0..n)
+        mirror(&mut correction);
+        let interface_particles: Vec<usize> = (0..real)
             .filter(|&i| {
                 bonds
                     .row(i)
@@ -379,6 +525,8 @@ impl<const D: usize> Simulation<D> {
             modulus,
             interface_f: vec![Tensor::<D>::identity(); interface_particles.len()],
             interface_particles,
+            real,
+            ghosts,
             time: 0.0,
             steps: 0,
             last_dt: 0.0,

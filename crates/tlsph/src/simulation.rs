@@ -2,7 +2,8 @@
 //!
 //! Stage order of one step (velocity Verlet, physics.md 1.9):
 //! 1. `dt` from the CFL condition;
-//! 2. half kick `v += dt/2 a`, drift `x += dt v`;
+//! 2. half kick `v += dt/2 a`, drift `x += dt v`; ghosts (symmetry planes) follow their
+//!    sources;
 //! 3. `compute_stress`: new `F` of every particle from solid positions, constitutive update;
 //! 4. `resolve_openings`: the return map of the openable lattice planes (contact: no tension
 //!    across a cut plane, closure first under compression), which re-updates the particles
@@ -24,6 +25,7 @@ use crate::numerics::Numerics;
 use crate::particles::{Lattice, Particles};
 use crate::planes::Planes;
 use crate::stress::{update_particle, StressInputs};
+use crate::symmetry::Ghosts;
 use rayon::prelude::*;
 
 /// A body of the simulation.
@@ -94,6 +96,10 @@ pub struct Simulation<const D: usize> {
     pub interface_particles: Vec<usize>,
     /// Their all-bond deformation gradient at the end of the last step.
     pub interface_f: Vec<Tensor<D>>,
+    /// Number of real particles (indices `0..real`); the ghosts follow.
+    pub real: usize,
+    /// Mirror particles across the symmetry planes (indices `real..`).
+    pub ghosts: Ghosts<D>,
     /// Simulated time (s).
     pub time: f64,
     /// Steps taken.
@@ -104,14 +110,14 @@ pub struct Simulation<const D: usize> {
 }
 
 impl<const D: usize> Simulation<D> {
-    /// Number of particles.
+    /// Number of (real) particles; the ghosts of the symmetry planes are not counted.
     pub fn len(&self) -> usize {
-        self.particles.len()
+        self.real
     }
 
     /// Whether the simulation has no particles.
     pub fn is_empty(&self) -> bool {
-        self.particles.is_empty()
+        self.real == 0
     }
 
     /// Bulk-viscosity parameters.
@@ -172,6 +178,7 @@ impl<const D: usize> Simulation<D> {
             kick(&mut m.v, &m.acc, dt);
             drift(&mut m.x, &m.v, dt);
         }
+        self.refresh_ghost_motion();
         self.planes.opening_old.clone_from(&self.planes.opening);
         self.compute_stress(dt, None);
         self.resolve_openings(dt);
@@ -182,6 +189,7 @@ impl<const D: usize> Simulation<D> {
             let m = &mut self.particles.motion;
             kick(&mut m.v, &m.acc, dt);
         }
+        self.refresh_ghost_energy();
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
@@ -229,7 +237,8 @@ impl<const D: usize> Simulation<D> {
             viscosity: self.viscosity(),
         };
         let parallel = only.is_none();
-        let range = only.unwrap_or(0..p.len());
+        let range = only.unwrap_or(0..self.real);
+        let sources = range.clone();
         let s = &mut self.scratch;
         let start = range.start;
         let work =
@@ -256,6 +265,7 @@ impl<const D: usize> Simulation<D> {
                 .for_each(work);
         }
         self.scratch.offsets = offsets;
+        self.refresh_ghost_trial(&sources);
     }
 
     fn commit(&mut self, dt: f64) {
@@ -401,7 +411,9 @@ impl<const D: usize> Simulation<D> {
             interface_stiffness: self.numerics.interface_stiffness,
             interface_damping: self.numerics.interface_damping,
         };
-        compute_forces(&inp, &mut p.motion.acc, &mut s.heating);
+        // Row loops over the real particles only: ghosts are never integrated.
+        let real = self.real;
+        compute_forces(&inp, &mut p.motion.acc[..real], &mut s.heating[..real]);
         let heating = &s.heating;
         p.thermo
             .state
@@ -412,7 +424,7 @@ impl<const D: usize> Simulation<D> {
 
     /// Forces of the initial state (called once by the builder).
     pub(crate) fn initial_forces(&mut self) {
-        let n = self.len();
+        let n = self.particles.len();
         let x0 = self.particles.reference.x0.clone();
         let s = &mut self.scratch;
         s.xi_dot = vec![Vector::<D>::zeros(); n];

@@ -19,6 +19,8 @@ mod kernel_moments;
 mod objectivity;
 #[path = "verification/patch.rs"]
 mod patch;
+#[path = "verification/symmetry.rs"]
+mod symmetry;
 #[path = "verification/threads.rs"]
 mod threads;
 #[path = "verification/waves.rs"]

@@ -6,7 +6,7 @@ use crate::dim::Vector;
 use crate::error::{Error, Result};
 use crate::gauge::Gauge;
 use crate::numerics::Numerics;
-use crate::setup::{BodySetup, InterfaceKind, InterfaceSetup, Setup};
+use crate::setup::{BodySetup, InterfaceKind, InterfaceSetup, Setup, SymmetrySetup};
 use crate::simulation::Simulation;
 use toml::Table;
 
@@ -136,6 +136,14 @@ fn build_in<const D: usize>(loaded: &LoadedCase) -> Result<PreparedCase<D>> {
         material_names,
         bodies,
         interfaces,
+        symmetry: c
+            .boundary
+            .iter()
+            .map(|b| SymmetrySetup {
+                normal: vector::<D>(&b.normal),
+                point: vector::<D>(&b.point),
+            })
+            .collect(),
         numerics,
     })?;
     let gauges = c
@@ -215,16 +223,19 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
         s.lattice.layers,
     );
     for (b, body) in s.bodies.iter().enumerate() {
-        let n = s
-            .particles
-            .reference
-            .body
+        let n = s.particles.reference.body[..s.len()]
             .iter()
             .filter(|&&x| x as usize == b)
             .count();
         out.push_str(&format!(
             "  body `{}`: material `{}`, {} particles\n",
             body.name, s.material_names[body.material], n
+        ));
+    }
+    if !s.ghosts.is_empty() {
+        out.push_str(&format!(
+            "  {} mirror particle(s) across the symmetry plane(s)\n",
+            s.ghost_count()
         ));
     }
     out.push_str(&format!(

@@ -29,6 +29,9 @@ pub struct CaseFile {
     /// `[[gauge]]` tables.
     #[serde(default)]
     pub gauge: Vec<GaugeCase>,
+    /// `[[boundary]]` tables (2D/3D): symmetry planes.
+    #[serde(default)]
+    pub boundary: Vec<BoundaryCase>,
     /// `[numerics]`: artificial viscosity, hourglass control, return-map sweeps.
     #[serde(default)]
     pub numerics: NumericsCase,
@@ -115,6 +118,26 @@ pub struct GaugeCase {
     pub body: String,
     /// What it records.
     pub quantity: Quantity,
+}
+
+/// Boundary kinds of the case file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundaryKindCase {
+    /// A symmetry plane (mirror particles, physics.md 1.10).
+    Symmetry,
+}
+
+/// `[[boundary]]`: a plane that bounds the bodies.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundaryCase {
+    /// What the plane does.
+    pub kind: BoundaryKindCase,
+    /// Normal of the plane, `dimension` components (along y or z).
+    pub normal: Vec<f64>,
+    /// A point on the plane (m), `dimension` components.
+    pub point: Vec<f64>,
 }
 
 /// `[numerics]`; every key optional (defaults in `Numerics`).

@@ -164,6 +164,17 @@ pub fn validate(c: &CaseFile) -> Result<()> {
             ));
         }
     }
+    for (n, b) in c.boundary.iter().enumerate() {
+        if d == 1 {
+            return Err(Error::invalid(
+                format!("boundary.{n}.kind"),
+                "symmetry planes are for dimension 2 and 3 (a 1D column is already in \
+                 uniaxial strain)",
+            ));
+        }
+        components(&format!("boundary.{n}.normal"), &b.normal, d)?;
+        components(&format!("boundary.{n}.point"), &b.point, d)?;
+    }
     let n = &c.numerics;
     for (k, v) in [
         ("viscosity_quadratic", n.viscosity_quadratic),

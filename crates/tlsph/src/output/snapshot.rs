@@ -107,22 +107,23 @@ impl<const D: usize> Simulation<D> {
 pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D>) -> Result<()> {
     let p = &sim.particles;
     let n = sim.len();
-    let points: Vec<[f64; 3]> = p.motion.x.iter().map(pad3).collect();
-    let velocity: Vec<f64> = p.motion.v.iter().flat_map(pad3).collect();
-    let stress: Vec<f64> = p
-        .thermo
-        .stress
+    let points: Vec<[f64; 3]> = p.motion.x[..n].iter().map(pad3).collect();
+    let velocity: Vec<f64> = p.motion.v[..n].iter().flat_map(pad3).collect();
+    let stress: Vec<f64> = p.thermo.stress[..n]
         .iter()
         .flat_map(|s| (0..9).map(move |k| s[(k / 3, k % 3)]))
         .collect();
-    let pressure: Vec<f64> = p.thermo.state.iter().map(|s| s.pressure).collect();
+    let pressure: Vec<f64> = p.thermo.state[..n].iter().map(|s| s.pressure).collect();
     let density: Vec<f64> = (0..n)
         .map(|i| sim.materials[p.reference.material[i] as usize].density / det(&p.deformation.f[i]))
         .collect();
-    let plastic: Vec<f64> = p.thermo.state.iter().map(|s| s.plastic_strain).collect();
+    let plastic: Vec<f64> = p.thermo.state[..n]
+        .iter()
+        .map(|s| s.plastic_strain)
+        .collect();
     let damage = sim.particle_damage();
-    let body: Vec<f64> = p.reference.body.iter().map(|&b| b as f64).collect();
-    let reference: Vec<f64> = p.reference.x0.iter().flat_map(pad3).collect();
+    let body: Vec<f64> = p.reference.body[..n].iter().map(|&b| b as f64).collect();
+    let reference: Vec<f64> = p.reference.x0[..n].iter().flat_map(pad3).collect();
     let fields = [
         PointField {
             name: "velocity",

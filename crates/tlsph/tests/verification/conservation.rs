@@ -58,6 +58,7 @@ fn run<const D: usize>(numerics: Numerics, steps: usize, seed: u64) -> Run {
             velocity: Vector::<D>::zeros(),
         }],
         interfaces: vec![],
+        symmetry: vec![],
         numerics,
     })
     .unwrap();

@@ -24,6 +24,7 @@ fn block<const D: usize>(n: usize, dx: f64) -> Simulation<D> {
             velocity: Vector::<D>::zeros(),
         }],
         interfaces: vec![],
+        symmetry: vec![],
         numerics,
     })
     .unwrap()

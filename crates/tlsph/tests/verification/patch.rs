@@ -179,6 +179,7 @@ fn affine_step<const D: usize>() {
             velocity: Vector::<D>::zeros(),
         }],
         interfaces: vec![],
+        symmetry: vec![],
         numerics: Numerics::default(),
     };
     let mut sim = Simulation::new(setup).unwrap();

@@ -143,6 +143,7 @@ pub fn setup1(
                 kind: InterfaceKind::Bonded,
             })
             .collect(),
+        symmetry: Vec::new(),
         numerics,
     }
 }
