@@ -43,6 +43,7 @@
 //!     material_names: vec!["copper".into()],
 //!     bodies: vec![body("flyer", -1.0e-3, 0.0, 304.0), body("target", 0.0, 2.0e-3, 0.0)],
 //!     interfaces: vec![], // touching bodies are in contact unless bonded
+//!     symmetry: vec![],   // 2D/3D: symmetry planes on lateral faces
 //!     numerics: Numerics::default(),
 //! })?;
 //! let gauge = Gauge {
