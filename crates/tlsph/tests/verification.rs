@@ -1,4 +1,4 @@
-//! Verification tests with closed-form answers: validation.md section 1, tests T1-T12.
+//! Verification tests with closed-form answers: validation.md section 1, tests T1-T17.
 //!
 //! One integration-test binary, one module per topic. Every test states the closed form it
 //! compares with and the tolerance, taken from `validation.md`; a test that fails is
@@ -9,6 +9,8 @@ mod support;
 
 #[path = "verification/conservation.rs"]
 mod conservation;
+#[path = "verification/damage.rs"]
+mod damage;
 #[path = "verification/equilibrium.rs"]
 mod equilibrium;
 #[path = "verification/hourglass_mode.rs"]
