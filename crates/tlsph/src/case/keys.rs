@@ -11,8 +11,10 @@
 //! place (a string). Nothing here names a key: a key added to any schema type is found.
 
 use super::schema::CaseFile;
-use super::suggest::parse_unknown;
+use super::suggest::{closest, parse_unknown};
+use crate::error::{Error, Result};
 use serde::Deserialize;
+use std::sync::OnceLock;
 use toml::{Table, Value};
 
 /// What a key holds.
@@ -216,6 +218,99 @@ pub fn schema_keys() -> Vec<KeyInfo> {
     out
 }
 
+/// [`schema_keys`], computed once.
+fn cached_keys() -> &'static [KeyInfo] {
+    static KEYS: OnceLock<Vec<KeyInfo>> = OnceLock::new();
+    KEYS.get_or_init(schema_keys)
+}
+
+/// Whether the schema key `pattern` (`NAME` and `N` match any segment) matches `key`.
+fn matches(pattern: &str, key: &[String]) -> bool {
+    let p: Vec<&str> = pattern.split('.').collect();
+    p.len() == key.len()
+        && p.iter()
+            .zip(key)
+            .all(|(p, k)| *p == "NAME" || *p == "N" || p == k)
+}
+
+fn check_table(table: &Table, at: &mut Vec<String>, shown: &mut Vec<String>) -> Result<()> {
+    let model = table.get("model").and_then(Value::as_str);
+    for (k, v) in table {
+        at.push(k.clone());
+        shown.push(k.clone());
+        match v {
+            Value::Table(t) => check_table(t, at, shown)?,
+            Value::Array(items) if items.iter().all(Value::is_table) && !items.is_empty() => {
+                for (i, item) in items.iter().enumerate() {
+                    let name = item.get("name").and_then(Value::as_str);
+                    at.push(i.to_string());
+                    shown.push(name.map_or_else(|| i.to_string(), String::from));
+                    if let Value::Table(t) = item {
+                        check_table(t, at, shown)?;
+                    }
+                    at.pop();
+                    shown.pop();
+                }
+            }
+            Value::Array(items) if items.is_empty() => {}
+            _ => check_leaf(model, at, shown)?,
+        }
+        at.pop();
+        shown.pop();
+    }
+    Ok(())
+}
+
+fn check_leaf(model: Option<&str>, at: &[String], shown: &[String]) -> Result<()> {
+    let keys = cached_keys();
+    let found: Vec<&KeyInfo> = keys.iter().filter(|k| matches(&k.key, at)).collect();
+    let key = shown.join(".");
+    if found.is_empty() {
+        // A key of no model at this place (serde lets some through, e.g. next to a model
+        // without keys of its own).
+        let parent = &at[..at.len() - 1];
+        let siblings: Vec<String> = keys
+            .iter()
+            .filter(|k| {
+                let segments: Vec<String> = k.key.split('.').map(String::from).collect();
+                segments.len() == at.len()
+                    && matches(&k.key, &[parent, &segments[parent.len()..]].concat())
+            })
+            .filter_map(|k| k.key.rsplit('.').next().map(String::from))
+            .collect();
+        let given = at.last().map_or("", String::as_str);
+        let hint = closest(given, &siblings)
+            .map_or_else(String::new, |c| format!("; did you mean `{c}`?"));
+        return Err(Error::invalid(key, format!("unknown key `{given}`{hint}")));
+    }
+    let fits = |k: &&KeyInfo| {
+        k.models.is_empty() || model.is_some_and(|m| k.models.iter().any(|x| x == m))
+    };
+    if !found.iter().any(fits) {
+        let owners: Vec<String> = found
+            .iter()
+            .flat_map(|k| k.models.iter())
+            .map(|m| format!("`{m}`"))
+            .collect();
+        return Err(Error::invalid(
+            key,
+            format!(
+                "is not a key of model `{}` (it belongs to {})",
+                model.unwrap_or("(none)"),
+                owners.join(", ")
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Rejects a key the schema has no place for, including keys serde itself lets through:
+/// a key of another model next to a model without keys of its own
+/// (`strength = { model = "hydrodynamic", yield_stress = 1e8 }`).
+pub fn check_keys(table: &Table) -> Result<()> {
+    check_table(table, &mut Vec::new(), &mut Vec::new())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -245,5 +340,29 @@ mod tests {
         find("interface.N.kind");
         find("output.snapshot_interval");
         assert!(keys.iter().all(|k| k.key != "material.NAME.strength"));
+    }
+
+    #[test]
+    fn keys_of_another_model_are_rejected() {
+        let t: Table =
+            "[material.pmma]\nstrength = { model = \"hydrodynamic\", shear_modulus = 1.0 }"
+                .parse()
+                .unwrap();
+        let e = check_keys(&t).unwrap_err().to_string();
+        assert!(
+            e.contains("`material.pmma.strength.shear_modulus`") && e.contains("`elastic`"),
+            "{e}"
+        );
+        let t: Table =
+            "[material.pmma]\nstrength = { model = \"hydrodynamic\", yeld_stress = 1.0 }"
+                .parse()
+                .unwrap();
+        let e = check_keys(&t).unwrap_err().to_string();
+        assert!(e.contains("did you mean `yield_stress`?"), "{e}");
+        let t: Table =
+            "[[body]]\nname = \"flyer\"\nvelocity = [1.0]\nbox = { min = [0.0], max = [1.0] }"
+                .parse()
+                .unwrap();
+        check_keys(&t).unwrap();
     }
 }

@@ -58,6 +58,7 @@ pub fn load_str(text: &str, origin: &str, overrides: &[String]) -> Result<Loaded
         apply_override(&mut table, &key, value)?;
     }
     let case = deserialize(&table)?;
+    keys::check_keys(&table)?;
     validate(&case)?;
     Ok(LoadedCase { case, table })
 }
