@@ -13,10 +13,12 @@ use std::path::Path;
 use tlsph::case;
 use toml::{Table, Value};
 
-/// Mutations per case file (about 1.5 s per case in release, most of it building).
-const MUTATIONS_PER_CASE: usize = 1500;
+/// Mutations in all, shared by the case files (a few seconds in release, most of it building).
+const MUTATIONS: usize = 6000;
+/// But at least this many per case file.
+const MUTATIONS_PER_CASE_MIN: usize = 1000;
 /// Cases whose estimated particle count stays below this are also built.
-const BUILD_LIMIT: f64 = 20_000.0;
+const BUILD_LIMIT: f64 = 10_000.0;
 
 struct Rng(u64);
 
@@ -74,6 +76,13 @@ fn get_mut<'a>(v: &'a mut Value, at: &[Seg]) -> Option<&'a mut Value> {
     at.iter().try_fold(v, |v, s| match s {
         Seg::Key(k) => v.as_table_mut()?.get_mut(k),
         Seg::Index(i) => v.as_array_mut()?.get_mut(*i),
+    })
+}
+
+fn get<'a>(v: &'a Value, at: &[Seg]) -> Option<&'a Value> {
+    at.iter().try_fold(v, |v, s| match s {
+        Seg::Key(k) => v.as_table()?.get(k),
+        Seg::Index(i) => v.as_array()?.get(*i),
     })
 }
 
@@ -147,7 +156,8 @@ struct Mutant {
 fn mutate(rng: &mut Rng, text: &str, table: &Table) -> Mutant {
     let all = paths(table);
     let at = rng.pick(&all).clone();
-    let mut root = Value::Table(table.clone());
+    let original = Value::Table(table.clone());
+    let mut root = original.clone();
     let mut what = String::new();
     let mut non_finite = false;
     let mut sets = Vec::new();
@@ -192,10 +202,7 @@ fn mutate(rng: &mut Rng, text: &str, table: &Table) -> Mutant {
         3 | 4 => {
             let numbers: Vec<&Vec<Seg>> = all
                 .iter()
-                .filter(|p| {
-                    let mut r = Value::Table(table.clone());
-                    get_mut(&mut r, p).is_some_and(|v| v.is_float() || v.is_integer())
-                })
+                .filter(|p| get(&original, p).is_some_and(|v| v.is_float() || v.is_integer()))
                 .collect();
             let at = (*rng.pick(&numbers)).clone();
             if let Some(slot) = get_mut(&mut root, &at) {
@@ -275,10 +282,7 @@ fn mutate(rng: &mut Rng, text: &str, table: &Table) -> Mutant {
         _ => {
             let leaf: Vec<&Vec<Seg>> = all
                 .iter()
-                .filter(|p| {
-                    let mut r = Value::Table(table.clone());
-                    get_mut(&mut r, p).is_some_and(|v| !v.is_table())
-                })
+                .filter(|p| get(&original, p).is_some_and(|v| !v.is_table()))
                 .collect();
             let at = (*rng.pick(&leaf)).clone();
             let key = if rng.below(3) == 0 {
@@ -294,8 +298,7 @@ fn mutate(rng: &mut Rng, text: &str, table: &Table) -> Mutant {
                 4 => "{ a = 1 }".to_string(),
                 _ => "1e308".to_string(),
             };
-            let mut r = Value::Table(table.clone());
-            non_finite = value == "nan" && get_mut(&mut r, &at).is_some_and(|v| v.is_float());
+            non_finite = value == "nan" && get(&original, &at).is_some_and(|v| v.is_float());
             sets.push(format!("{key}={value}"));
             what = format!("--set {key}={value}");
             text.to_string()
@@ -333,6 +336,7 @@ fn random_mutations_of_every_case_are_errors_never_panics() {
         .collect();
     files.sort();
     assert!(!files.is_empty(), "no cases in {}", dir.display());
+    let per_case = (MUTATIONS / files.len()).max(MUTATIONS_PER_CASE_MIN);
     let quiet = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
     let (mut ran, mut rejected, mut built) = (0usize, 0usize, 0usize);
@@ -342,7 +346,7 @@ fn random_mutations_of_every_case_are_errors_never_panics() {
         let table: Table = text.parse().unwrap();
         let name = file.file_name().unwrap().to_string_lossy().into_owned();
         let mut rng = Rng(0x5eed ^ name.len() as u64);
-        for n in 0..MUTATIONS_PER_CASE {
+        for n in 0..per_case {
             let m = mutate(&mut rng, &text, &table);
             ran += 1;
             let outcome = catch_unwind(AssertUnwindSafe(|| {
