@@ -13,7 +13,7 @@ pub fn neighbour_lists<const D: usize>(
     x0: &[Vector<D>],
     radius: f64,
     connected: &(impl Fn(usize, usize) -> bool + Sync),
-) -> Vec<Vec<usize>> {
+) -> Vec<Vec<u32>> {
     let n = x0.len();
     if n == 0 {
         return Vec::new();
@@ -73,7 +73,7 @@ pub fn neighbour_lists<const D: usize>(
                     let l = linear(&cell);
                     for &j in &sorted[start[l]..start[l + 1]] {
                         if j != i && (x0[i] - x0[j]).norm_squared() < r2 && connected(i, j) {
-                            out.push(j);
+                            out.push(j as u32);
                         }
                     }
                 }

@@ -93,14 +93,29 @@ pub fn build<const D: usize>(
     let n = x0.len();
     let mut offsets = Vec::with_capacity(n + 1);
     offsets.push(0u32);
-    let mut neighbour = Vec::new();
-    for row in &lists {
-        neighbour.extend(row.iter().map(|&j| j as u32));
+    // Exact capacities: the arrays live for the whole run.
+    let total: usize = lists.iter().map(Vec::len).sum();
+    let mut neighbour = Vec::with_capacity(total);
+    for row in lists {
+        neighbour.extend_from_slice(&row);
         offsets.push(neighbour.len() as u32);
     }
+    let pairs_total = (0..n)
+        .map(|i| {
+            neighbour[offsets[i] as usize..offsets[i + 1] as usize]
+                .iter()
+                .filter(|&&j| (j as usize) > i)
+                .count()
+        })
+        .sum();
     // Pairs are numbered in the order of their i < j bond; the reverse bond finds its pair by
     // binary search in the (sorted) row of j.
-    let mut pairs = Pairs::default();
+    let mut pairs = Pairs {
+        i: Vec::with_capacity(pairs_total),
+        j: Vec::with_capacity(pairs_total),
+        area: Vec::with_capacity(pairs_total),
+        damage: Vec::with_capacity(pairs_total),
+    };
     let mut pair = vec![u32::MAX; neighbour.len()];
     for i in 0..n {
         for k in offsets[i] as usize..offsets[i + 1] as usize {
