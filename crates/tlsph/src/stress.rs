@@ -4,11 +4,10 @@
 //! the first Piola-Kirchhoff stress is `P = J sigma F^-T` (physics.md 1.4), of which the force
 //! stage needs `P K^T` in `D x D`.
 
-use crate::bonds::Bonds;
+use crate::bonds::{grad_w0, Bonds};
 use crate::damage::bond::Stencil;
 use crate::dim::{det, embed, polar_rotation, project, Tensor, Tensor3, Vector};
 use crate::kernel::Kernel;
-use crate::kinematics::deformation_gradient_where;
 use crate::material::{BulkViscosity, Material, PointState, PointUpdate};
 use crate::planes::Planes;
 
@@ -110,34 +109,38 @@ pub fn pk_of<const D: usize>(stress: &Tensor3, f: &Tensor<D>, correction: &Tenso
     project::<D>(stress) * f_inv_t * j * correction.transpose()
 }
 
+/// `kinematics::deformation_gradient_where` over the kinematic stencil of `i` (bonds within its
+/// material, and bonds across a cut plane), written out so that the data of `i` is loaded once
+/// per row.
 fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
     let stencil = inp.stencil.get(i).copied().unwrap_or_default();
     if stencil == Stencil::Isolated {
         return inp.f_old[i];
     }
-    // Failed bonds of the seed's literal bond damage leave the stencil (`damage::bond`).
-    let failed = |j: usize| {
-        stencil == Stencil::Detached && {
-            let row = inp.bonds.row(i);
-            let neighbours = &inp.bonds.neighbour[row.clone()];
-            neighbours
-                .binary_search(&(j as u32))
-                .is_ok_and(|pos| inp.pair_damage[inp.bonds.pair[row.start + pos] as usize] >= 1.0)
+    let detached = stencil == Stencil::Detached;
+    let material_i = inp.material_of[i];
+    let layer_i = inp.layer[i];
+    let x0_i = inp.x0[i];
+    let xi_i = solid_position(inp.x, inp.layer, inp.offsets, i);
+    let mut sum = Tensor::<D>::zeros();
+    let row = inp.bonds.row(i);
+    for (&j, &p) in inp.bonds.neighbour[row.clone()]
+        .iter()
+        .zip(&inp.bonds.pair[row])
+    {
+        let j = j as usize;
+        let layer_j = inp.layer[j];
+        if inp.material_of[j] != material_i && !inp.planes.crosses_cut(layer_i, layer_j) {
+            continue;
         }
-    };
-    let kinematic = |j: usize| {
-        (inp.material_of[j] == inp.material_of[i]
-            || inp.planes.crosses_cut(inp.layer[i], inp.layer[j]))
-            && !failed(j)
-    };
-    deformation_gradient_where(
-        i,
-        |j| kinematic(j).then(|| solid_position(inp.x, inp.layer, inp.offsets, j)),
-        inp.x0,
-        inp.volume0,
-        inp.correction,
-        inp.bonds,
-        inp.kernel,
-        inp.h,
-    )
+        // Failed bonds of the seed's literal bond damage leave the stencil (`damage::bond`).
+        if detached && inp.pair_damage[p as usize] >= 1.0 {
+            continue;
+        }
+        let mut xi_j = inp.x[j];
+        xi_j[0] -= inp.offsets[layer_j as usize];
+        let g = grad_w0(inp.kernel, inp.h, &x0_i, &inp.x0[j]);
+        sum += (xi_j - xi_i) * g.transpose() * inp.volume0[j];
+    }
+    sum * inp.correction[i]
 }
