@@ -5,5 +5,6 @@ mod regression {
     pub mod damage_variants;
     pub mod features;
     pub mod plate_impact_damage;
+    pub mod plate_impact_multid;
     pub mod plate_impact_nodamage;
 }

@@ -82,7 +82,7 @@ fn run(spacing: &str) -> DamageRecord {
     rec
 }
 
-fn at(dx_um: u32) -> &'static DamageRecord {
+pub fn at(dx_um: u32) -> &'static DamageRecord {
     static R20: OnceLock<DamageRecord> = OnceLock::new();
     static R10: OnceLock<DamageRecord> = OnceLock::new();
     static R5: OnceLock<DamageRecord> = OnceLock::new();

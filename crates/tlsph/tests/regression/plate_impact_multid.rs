@@ -1,0 +1,174 @@
+//! 2D and 3D plate impact with symmetry planes against the 1D trace (validation.md section 2,
+//! last paragraph): `cases/plate_impact_2d.toml` (a plane-strain slab) and
+//! `cases/plate_impact_3d.toml` (a square column), with Cochran-Banner spall, at the 1D test's
+//! dx = 20 um, on narrow columns (2 particles across in 2D, 1 in 3D) to keep the run short.
+//!
+//! * the gauge trace matches the 1D trace to an RMS difference below 2 % of the plateau over
+//!   0-5 us;
+//! * lateral velocities stay below 1e-3 of the impact velocity;
+//! * the first spall plane sits at the 1D reference position +- 2 dx.
+
+use super::features::{prepare, Trace};
+use super::plate_impact_damage::{at, DamageRecord};
+use std::sync::OnceLock;
+use tlsph::case::{Prepared, PreparedCase};
+
+/// Impact velocity of the canonical case (m/s).
+const V0: f64 = 304.0;
+/// Particle spacing of the comparison (m).
+const DX: f64 = 2.0e-5;
+/// End of the compared window (s).
+const T_END: f64 = 5.0e-6;
+
+/// What a 2D/3D run yields.
+#[derive(Debug, Clone)]
+struct ColumnRecord {
+    gauge: Trace,
+    /// Cut planes: reference position (m) and time of the cut (s), in the order they were cut.
+    cuts: Vec<(f64, f64)>,
+    /// Largest |v_y|, |v_z| of any particle at any step (m/s).
+    lateral: f64,
+    energy_error: f64,
+}
+
+fn run<const D: usize>(mut p: PreparedCase<D>) -> ColumnRecord {
+    assert!(p.sim.ghost_count() > 0, "the column has symmetry planes");
+    let gauge = p
+        .gauges
+        .iter()
+        .find(|g| g.name == "gauge")
+        .expect("the case has a stress gauge")
+        .clone();
+    let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
+    let mut trace = Trace::default();
+    let mut next = 0.0;
+    let mut lateral = 0.0f64;
+    while p.sim.time < T_END {
+        p.sim.step().expect("stable run");
+        let s = &p.sim;
+        for v in &s.particles.motion.v[..s.len()] {
+            for a in 1..D {
+                lateral = lateral.max(v[a].abs());
+            }
+        }
+        if s.time >= next {
+            trace.t.push(s.time);
+            trace.gpa.push(-s.gauge_value(&gauge) * 1e-9);
+            next += 5e-9;
+        }
+    }
+    let s = &p.sim;
+    let mut cuts: Vec<(f64, f64)> = s.cut_planes().iter().map(|c| (c.1, c.2)).collect();
+    cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let e = s.kinetic_energy() + s.internal_energy();
+    ColumnRecord {
+        gauge: trace,
+        cuts,
+        lateral,
+        energy_error: (e - e0) / e0,
+    }
+}
+
+/// RMS of `a - b` over `[0, T_END]` (b interpolated linearly at a's samples) (GPa).
+fn rms_difference(a: &Trace, b: &Trace) -> f64 {
+    let at_b = |t: f64| {
+        let k = b.t.partition_point(|&s| s < t);
+        if k == 0 {
+            return b.gpa[0];
+        }
+        if k >= b.t.len() {
+            return b.gpa[b.t.len() - 1];
+        }
+        let f = (t - b.t[k - 1]) / (b.t[k] - b.t[k - 1]);
+        b.gpa[k - 1] + f * (b.gpa[k] - b.gpa[k - 1])
+    };
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (&t, &y) in a.t.iter().zip(&a.gpa) {
+        if t <= T_END {
+            sum += (y - at_b(t)).powi(2);
+            n += 1;
+        }
+    }
+    (sum / n as f64).sqrt()
+}
+
+fn two_d() -> &'static ColumnRecord {
+    static R: OnceLock<ColumnRecord> = OnceLock::new();
+    R.get_or_init(
+        || match prepare("plate_impact_2d.toml", &["discretisation.spacing=2e-5"]) {
+            Prepared::Two(p) => run(*p),
+            _ => panic!("expected a 2D case"),
+        },
+    )
+}
+
+fn three_d() -> &'static ColumnRecord {
+    static R: OnceLock<ColumnRecord> = OnceLock::new();
+    // One particle across (the case file has two): every particle is at all four planes.
+    let sets = [
+        "discretisation.spacing=2e-5",
+        "body.flyer.box.max=[0.0, 2e-5, 2e-5]",
+        "body.target.box.max=[5e-3, 2e-5, 2e-5]",
+        "body.window.box.max=[17e-3, 2e-5, 2e-5]",
+        "boundary.1.point=[0.0, 2e-5, 0.0]",
+        "boundary.3.point=[0.0, 0.0, 2e-5]",
+        "gauge.gauge.position=[5e-3, 1e-5, 1e-5]",
+        "gauge.interface_velocity.position=[5e-3, 1e-5, 1e-5]",
+    ];
+    R.get_or_init(|| match prepare("plate_impact_3d.toml", &sets) {
+        Prepared::Three(p) => run(*p),
+        _ => panic!("expected a 3D case"),
+    })
+}
+
+fn check(name: &str, r: &ColumnRecord, one: &DamageRecord) {
+    let plateau = one.gauge.features().plateau;
+    let rms = rms_difference(&r.gauge, &one.gauge);
+    let first = r.cuts.first().map(|c| c.0);
+    let first_1d = one.cuts.first().map(|c| c.0);
+    eprintln!(
+        "{name} vs 1D at dx = 20 um: RMS gauge difference {rms:.4} GPa = {:.2} % of the plateau \
+         ({plateau:.4} GPa) over 0-5 us; max lateral speed / v0 = {:.1e}; first cut at {:?} mm \
+         (1D {:?} mm); cuts {:?}; energy error {:.2e}",
+        100.0 * rms / plateau,
+        r.lateral / V0,
+        first.map(|x| x * 1e3),
+        first_1d.map(|x| x * 1e3),
+        r.cuts
+            .iter()
+            .map(|c| ((c.0 * 1e6).round() / 1e3, (c.1 * 1e9).round() / 1e3))
+            .collect::<Vec<_>>(),
+        r.energy_error
+    );
+    assert!(
+        rms < 0.02 * plateau,
+        "{name}: RMS difference {rms} GPa vs plateau {plateau} GPa"
+    );
+    assert!(
+        r.lateral < 1e-3 * V0,
+        "{name}: lateral speed {} m/s",
+        r.lateral
+    );
+    let (Some(x), Some(x1)) = (first, first_1d) else {
+        panic!("{name}: no spall plane (1D: {first_1d:?}, here: {first:?})");
+    };
+    assert!(
+        (x - x1).abs() <= 2.0 * DX * (1.0 + 1e-9),
+        "{name}: first cut at {x} m, 1D at {x1} m"
+    );
+    assert!(
+        r.energy_error.abs() < 0.005,
+        "{name}: energy drift {}",
+        r.energy_error
+    );
+}
+
+#[test]
+fn slab_2d_reproduces_the_1d_trace() {
+    check("2D slab", two_d(), at(20));
+}
+
+#[test]
+fn column_3d_reproduces_the_1d_trace() {
+    check("3D column", three_d(), at(20));
+}
