@@ -1,5 +1,5 @@
-//! Random mutations of every case in `cases/` fed to the case loader, the validator and (where
-//! the mutated case is small) the builder: each one must give `Ok` or an [`Error`], never a
+//! Random mutations of every case in `cases/` fed to the case loader, the validator and (for
+//! small 1D cases) the builder: each one must give `Ok` or an [`Error`], never a
 //! panic, and a non-finite number where the case has a number must be rejected.
 //!
 //! Mutations: delete a key, rename a key (typo or random name), change a value's type, set a
@@ -17,7 +17,8 @@ use toml::{Table, Value};
 const MUTATIONS: usize = 6000;
 /// But at least this many per case file.
 const MUTATIONS_PER_CASE_MIN: usize = 1000;
-/// Cases whose estimated particle count stays below this are also built.
+/// 1D cases whose estimated particle count stays below this are also built (a 2D or 3D
+/// build, with its 20 to 56 neighbours per particle, costs too much to repeat by the thousand).
 const BUILD_LIMIT: f64 = 10_000.0;
 
 struct Rng(u64);
@@ -351,7 +352,7 @@ fn random_mutations_of_every_case_are_errors_never_panics() {
             ran += 1;
             let outcome = catch_unwind(AssertUnwindSafe(|| {
                 let loaded = case::load_str(&m.text, &name, &m.sets)?;
-                if estimated_particles(&loaded.case) <= BUILD_LIMIT {
+                if loaded.case.dimension == 1 && estimated_particles(&loaded.case) <= BUILD_LIMIT {
                     case::build(&loaded)?;
                     return Ok(true);
                 }
