@@ -164,6 +164,14 @@ fn non_physical_values_are_rejected() {
         "body.window.material",
     );
     reject(&good.replace("dimension = 1", "dimension = 4"), "dimension");
+    // A bonded interface between bodies in relative motion (an impact glued shut).
+    reject(
+        &good.replace(
+            "bodies = [\"flyer\", \"target\"]\nkind = \"contact\"",
+            "bodies = [\"flyer\", \"target\"]\nkind = \"bonded\"",
+        ),
+        "interface.0.kind",
+    );
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Semantic checks of a case, before anything is built. Every message names the dotted key.
 
-use super::schema::CaseFile;
+use super::schema::{CaseFile, InterfaceKindCase};
 use crate::error::{Error, Result};
 use std::collections::BTreeSet;
 
@@ -129,6 +129,27 @@ pub fn validate(c: &CaseFile) -> Result<()> {
                 format!("interface.{n}.bodies"),
                 "an interface joins two different bodies",
             ));
+        }
+        if f.kind == InterfaceKindCase::Bonded {
+            // Bonds across the interface tie the two bodies together from t = 0; a relative
+            // velocity there is an infinite strain rate in the first step (J <= 0 at once).
+            let velocity = |name: &str| {
+                let b = c.body.iter().find(|b| b.name == name);
+                b.and_then(|b| b.velocity.clone())
+                    .unwrap_or_else(|| vec![0.0; d])
+            };
+            let (va, vb) = (velocity(&f.bodies[0]), velocity(&f.bodies[1]));
+            if va != vb {
+                return Err(Error::invalid(
+                    format!("interface.{n}.kind"),
+                    format!(
+                        "a bonded interface needs both bodies at the same initial velocity, \
+                         but `{}` moves at {va:?} m/s and `{}` at {vb:?} m/s; use \
+                         kind = \"contact\" for an impact",
+                        f.bodies[0], f.bodies[1]
+                    ),
+                ));
+            }
         }
     }
     let mut gauges = BTreeSet::new();
