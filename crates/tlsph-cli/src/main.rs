@@ -26,8 +26,12 @@ struct Cli {
 enum Command {
     /// Run a case and write its outputs.
     Run {
-        /// The case file (TOML).
-        case: PathBuf,
+        /// The case file (TOML); not with `--restart`.
+        #[arg(required_unless_present = "restart", conflicts_with = "restart")]
+        case: Option<PathBuf>,
+        /// Continue the stopped run in OUT_DIR from its checkpoint, with OUT_DIR/case.toml.
+        #[arg(long, value_name = "OUT_DIR", conflicts_with_all = ["out", "set"])]
+        restart: Option<PathBuf>,
         /// Output directory (overrides `output.directory`).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -121,9 +125,29 @@ fn execute(cli: Cli) -> Result<()> {
             out,
             threads,
             set,
+            restart,
             quiet,
             no_plots,
-        } => run(case, out, threads, set, quiet, no_plots),
+        } => match restart {
+            Some(dir) => run(
+                dir.join(tlsph::output::run::CASE_COPY),
+                Some(dir),
+                threads,
+                set,
+                quiet,
+                no_plots,
+                true,
+            ),
+            None => run(
+                case.unwrap_or_default(),
+                out,
+                threads,
+                set,
+                quiet,
+                no_plots,
+                false,
+            ),
+        },
     }
 }
 
@@ -134,6 +158,7 @@ fn run(
     set: Vec<String>,
     quiet: bool,
     no_plots: bool,
+    restart: bool,
 ) -> Result<()> {
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -151,6 +176,7 @@ fn run(
         out_dir: out_dir.clone(),
         threads,
         plots: !no_plots,
+        restart,
     };
     let stop = Arc::new(AtomicBool::new(false));
     {

@@ -56,6 +56,14 @@ pub enum Error {
         /// Simulated time at that step (s).
         time: f64,
     },
+    /// A checkpoint cannot be used for a restart.
+    #[error("checkpoint {path}: {reason}")]
+    Checkpoint {
+        /// The checkpoint file.
+        path: String,
+        /// Why it is refused.
+        reason: String,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {

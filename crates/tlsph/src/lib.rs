@@ -67,6 +67,7 @@
 
 pub mod bonds;
 pub mod case;
+pub mod checkpoint;
 pub mod contact;
 pub mod damage;
 pub mod dim;

@@ -85,7 +85,8 @@ impl Planes {
         self.count_cuts();
     }
 
-    fn count_cuts(&mut self) {
+    /// Recounts the cut planes before each layer (after the cuts were set, or restored).
+    pub(crate) fn count_cuts(&mut self) {
         self.cuts_before.clear();
         self.cuts_before.push(0);
         let mut n = 0;

@@ -30,6 +30,7 @@ fn every_case_parses_builds_and_steps() {
             out_dir: dir.join(path.file_stem().unwrap()),
             threads: 1,
             plots: false,
+            restart: false,
         };
         let mut steps = 0;
         let result = prepared.run(&opts, &mut |_| {
@@ -269,6 +270,7 @@ fn a_short_run_writes_every_output() {
         out_dir: dir.clone(),
         threads: 1,
         plots: true,
+        restart: false,
     };
     let summary = prepared.run(&opts, &mut |_| true).unwrap();
     assert_eq!(summary.status, "completed");

@@ -169,4 +169,7 @@ pub struct OutputCase {
     /// Time between particle snapshots (s); 0 = none (default 0).
     #[serde(default)]
     pub snapshot_interval: f64,
+    /// Time between checkpoints for `tlsph run --restart` (s); 0 = none (default 0).
+    #[serde(default)]
+    pub checkpoint_interval: f64,
 }

@@ -232,5 +232,12 @@ pub fn validate(c: &CaseFile) -> Result<()> {
             format!("must be >= 0 (0 = no snapshots), got {s}"),
         ));
     }
+    let k = c.output.checkpoint_interval;
+    if !(k >= 0.0 && k.is_finite()) {
+        return Err(Error::invalid(
+            "output.checkpoint_interval",
+            format!("must be >= 0 (0 = no periodic checkpoints), got {k}"),
+        ));
+    }
     Ok(())
 }

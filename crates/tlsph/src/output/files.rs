@@ -38,6 +38,33 @@ impl CsvTable {
         Ok(t)
     }
 
+    /// Reopens a table of a stopped run for appending: keeps the header and the rows with
+    /// time (first column) up to `until` (s), drops later rows and a last line cut short.
+    pub fn resume(path: &Path, until: f64) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let mut kept = String::new();
+        for (n, line) in text.split_inclusive('\n').enumerate() {
+            let time = line
+                .split(',')
+                .next()
+                .and_then(|t| t.trim().parse::<f64>().ok());
+            let cut_short = !line.ends_with('\n');
+            if cut_short || (n > 0 && !time.is_some_and(|t| t <= until)) {
+                break;
+            }
+            kept.push_str(line);
+        }
+        write_atomic(path, kept.as_bytes())?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| Error::io(path, e))?;
+        Ok(CsvTable {
+            path: path.to_path_buf(),
+            out: BufWriter::new(file),
+        })
+    }
+
     /// Appends one row of numbers (full precision).
     pub fn row(&mut self, values: &[f64]) -> Result<()> {
         let line = values

@@ -4,12 +4,16 @@
 //! `gauges.csv`, `energy.csv`, `xt_stress.csv`, `particles.pvd` + `snapshots/*.vtu`. Written at
 //! the end, atomically, also when the run stops early (instability, interruption):
 //! `final.csv`, `summary.json`; then the figures. `case.toml` is the case as run.
+//! `checkpoint.bin` (the latest) every `output.checkpoint_interval` and when the run is
+//! interrupted; a restart ([`RunOptions::restart`]) continues from it, cutting the histories
+//! back to its time and appending to them.
 
 use super::figures::draw_run;
 use super::files::{peak_memory_bytes, write_atomic, CsvTable};
 use super::snapshot::{write_cracks, write_final, write_snapshot};
 use super::vtk::PvdSeries;
 use crate::case::PreparedCase;
+use crate::checkpoint::{self, DriverState, CHECKPOINT};
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
 use serde::Serialize;
@@ -30,6 +34,9 @@ pub struct RunOptions {
     pub threads: usize,
     /// Draw the figures at the end.
     pub plots: bool,
+    /// Continue a stopped run from `out_dir/checkpoint.bin` (the case must be the one it ran,
+    /// `out_dir/case.toml`).
+    pub restart: bool,
 }
 
 /// What the observer of a run sees after each step.
@@ -107,15 +114,27 @@ fn xt_bins(layers: usize) -> Vec<std::ops::Range<usize>> {
 }
 
 impl Recorder {
-    fn open<const D: usize>(p: &PreparedCase<D>, dir: &Path) -> Result<Self> {
+    /// Opens the outputs of a new run, or with `resume = Some(driver)` those of a stopped run,
+    /// cut back to its checkpoint time.
+    fn open<const D: usize>(
+        p: &PreparedCase<D>,
+        dir: &Path,
+        resume: Option<&DriverState>,
+    ) -> Result<Self> {
         create_dir(dir)?;
-        let case_text = toml::to_string(&p.table).unwrap_or_default();
-        write_atomic(&dir.join(CASE_COPY), case_text.as_bytes())?;
+        if resume.is_none() {
+            write_atomic(&dir.join(CASE_COPY), case_text(p).as_bytes())?;
+        }
+        let until = p.sim.time;
+        let table = |name: &str, header: &[String]| match resume {
+            None => CsvTable::create(&dir.join(name), header),
+            Some(_) => CsvTable::resume(&dir.join(name), until),
+        };
         let mut header = vec!["time".to_string()];
         header.extend(p.gauges.iter().map(|g| g.name.clone()));
-        let gauges = CsvTable::create(&dir.join("gauges.csv"), &header)?;
-        let energy = CsvTable::create(
-            &dir.join("energy.csv"),
+        let gauges = table("gauges.csv", &header)?;
+        let energy = table(
+            "energy.csv",
             &["time", "kinetic", "internal", "total"].map(String::from),
         )?;
         let sim = &p.sim;
@@ -125,13 +144,15 @@ impl Recorder {
             let centre = 0.5 * (b.start + b.end) as f64;
             format!("{:e}", sim.lattice.origin[0] + centre * sim.lattice.spacing)
         }));
-        let xt = CsvTable::create(&dir.join("xt_stress.csv"), &xt_header)?;
-        let xt_damage = CsvTable::create(&dir.join("xt_damage.csv"), &xt_header)?;
+        let xt = table("xt_stress.csv", &xt_header)?;
+        let xt_damage = table("xt_damage.csv", &xt_header)?;
         let snapshots = if p.output.snapshot_interval > 0.0 {
-            Some(
-                PvdSeries::new(dir, "particles.pvd", "snapshots")
-                    .map_err(|e| Error::io(dir.join("particles.pvd"), e))?,
-            )
+            let pvd = |e| Error::io(dir.join("particles.pvd"), e);
+            let series = PvdSeries::new(dir, "particles.pvd", "snapshots").map_err(pvd)?;
+            Some(match resume {
+                None => series,
+                Some(d) => series.resume(&d.snapshot_times).map_err(pvd)?,
+            })
         } else {
             None
         };
@@ -142,7 +163,9 @@ impl Recorder {
             xt_damage,
             xt_bins: bins,
             snapshots,
-            initial_energy: sim.kinetic_energy() + sim.internal_energy(),
+            initial_energy: resume.map_or(sim.kinetic_energy() + sim.internal_energy(), |d| {
+                d.initial_energy
+            }),
         })
     }
 
@@ -178,6 +201,11 @@ impl Recorder {
     }
 }
 
+/// The case as run, as written to `case.toml` (and hashed into the checkpoint).
+fn case_text<const D: usize>(p: &PreparedCase<D>) -> String {
+    toml::to_string(&p.table).unwrap_or_default()
+}
+
 fn layer_mean_stress<const D: usize>(sim: &Simulation<D>, layers: std::ops::Range<usize>) -> f64 {
     let range = sim.layer_start[layers.start]..sim.layer_start[layers.end];
     if range.is_empty() {
@@ -200,13 +228,29 @@ pub fn run<const D: usize>(
     observer: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<Summary> {
     let dir = &opts.out_dir;
-    let mut rec = Recorder::open(p, dir)?;
-    rec.sample(p)?;
-    rec.snapshot(&p.sim)?;
+    let hash = checkpoint::case_hash(&case_text(p));
     let history = p.output.history_interval;
     let snap = p.output.snapshot_interval;
-    let mut next_sample = history;
-    let mut next_snapshot = snap;
+    let every = p.output.checkpoint_interval;
+    let mut driver = if opts.restart {
+        checkpoint::read(&dir.join(CHECKPOINT), &mut p.sim, hash)?
+    } else {
+        DriverState {
+            next_sample: history,
+            next_snapshot: snap,
+            next_checkpoint: every,
+            ..DriverState::default()
+        }
+    };
+    let mut rec = Recorder::open(p, dir, opts.restart.then_some(&driver))?;
+    if !opts.restart {
+        driver.initial_energy = rec.initial_energy;
+        rec.sample(p)?;
+        rec.snapshot(&p.sim)?;
+        driver
+            .snapshot_times
+            .extend(rec.snapshots.as_ref().map(|_| p.sim.time));
+    }
     let start = Instant::now();
     let steps0 = p.sim.steps;
     let mut failure = None;
@@ -216,17 +260,25 @@ pub fn run<const D: usize>(
             failure = Some(e);
             break;
         }
-        if p.sim.time >= next_sample * (1.0 - 1e-12) {
+        let d = &mut driver;
+        if p.sim.time >= d.next_sample * (1.0 - 1e-12) {
             rec.sample(p)?;
-            while next_sample <= p.sim.time * (1.0 + 1e-12) {
-                next_sample += history;
+            while d.next_sample <= p.sim.time * (1.0 + 1e-12) {
+                d.next_sample += history;
             }
         }
-        if snap > 0.0 && p.sim.time >= next_snapshot * (1.0 - 1e-12) {
+        if snap > 0.0 && p.sim.time >= d.next_snapshot * (1.0 - 1e-12) {
             rec.snapshot(&p.sim)?;
-            while next_snapshot <= p.sim.time * (1.0 + 1e-12) {
-                next_snapshot += snap;
+            d.snapshot_times.push(p.sim.time);
+            while d.next_snapshot <= p.sim.time * (1.0 + 1e-12) {
+                d.next_snapshot += snap;
             }
+        }
+        if every > 0.0 && p.sim.time >= d.next_checkpoint * (1.0 - 1e-12) {
+            while d.next_checkpoint <= p.sim.time * (1.0 + 1e-12) {
+                d.next_checkpoint += every;
+            }
+            checkpoint::write(&dir.join(CHECKPOINT), &mut p.sim, d, hash)?;
         }
         let progress = Progress {
             time: p.sim.time,
@@ -242,6 +294,9 @@ pub fn run<const D: usize>(
         }
     }
     let wall = start.elapsed().as_secs_f64();
+    if let Some(Error::Interrupted { .. }) = failure {
+        checkpoint::write(&dir.join(CHECKPOINT), &mut p.sim, &mut driver, hash)?;
+    }
     let sim = &p.sim;
     let final_energy = sim.kinetic_energy() + sim.internal_energy();
     let steps = sim.steps - steps0;

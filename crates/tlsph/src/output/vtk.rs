@@ -308,6 +308,18 @@ impl PvdSeries {
         Ok(series)
     }
 
+    /// Continues the series of a stopped run: its snapshots at `times` (in order) are kept,
+    /// later ones are dropped from the collection, which is rewritten.
+    pub fn resume(mut self, times: &[f64]) -> io::Result<Self> {
+        self.entries = times
+            .iter()
+            .enumerate()
+            .map(|(n, &t)| (t, format!("{}_{:06}.vtu", self.file_prefix, n)))
+            .collect();
+        self.write_pvd()?;
+        Ok(self)
+    }
+
     /// Path of the `.pvd` collection.
     pub fn pvd_path(&self) -> &Path {
         &self.pvd_path

@@ -1,0 +1,181 @@
+//! Checkpoint and restart: a run stopped (interrupted, or cut back to a periodic checkpoint)
+//! and continued with `restart` gives bit for bit the outputs and the final state of an
+//! uninterrupted run.
+
+use std::path::{Path, PathBuf};
+use tlsph::case::{self, Prepared, PreparedCase};
+use tlsph::output::RunOptions;
+use tlsph::simulation::Simulation;
+
+fn case_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../cases")
+        .join(name)
+}
+
+fn out_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tlsph-restart-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Runs `case` (with `set`) into `dir`, stopping after `stop_after` steps when given, or
+/// continues the run in `dir` when `restart` (with `dir/case.toml`).
+fn run(
+    case: &Path,
+    set: &[String],
+    dir: &Path,
+    stop_after: Option<u64>,
+    restart: bool,
+) -> Prepared {
+    let loaded = if restart {
+        case::load(&dir.join("case.toml"), &[]).unwrap()
+    } else {
+        case::load(case, set).unwrap()
+    };
+    let mut prepared = case::build(&loaded).unwrap();
+    let opts = RunOptions {
+        out_dir: dir.to_path_buf(),
+        threads: 2,
+        plots: false,
+        restart,
+    };
+    let mut steps = 0;
+    let result = prepared.run(&opts, &mut |_| {
+        steps += 1;
+        stop_after.is_none_or(|n| steps < n)
+    });
+    match stop_after {
+        None => assert!(result.is_ok(), "{result:?}"),
+        Some(_) => assert!(
+            matches!(result, Err(tlsph::Error::Interrupted { .. })),
+            "{result:?}"
+        ),
+    }
+    prepared
+}
+
+fn bits<const D: usize>(s: &Simulation<D>) -> Vec<u64> {
+    let p = &s.particles;
+    let mut out = vec![s.time.to_bits(), s.steps];
+    for i in 0..p.len() {
+        out.extend(p.motion.x[i].iter().map(|v| v.to_bits()));
+        out.extend(p.motion.v[i].iter().map(|v| v.to_bits()));
+        out.extend(p.thermo.stress[i].iter().map(|v| v.to_bits()));
+        out.push(p.thermo.state[i].energy.to_bits());
+    }
+    out.extend(s.pairs.damage.iter().map(|v| v.to_bits()));
+    out.extend(s.planes.opening.iter().map(|v| v.to_bits()));
+    out
+}
+
+fn same_state<const D: usize>(a: &PreparedCase<D>, b: &PreparedCase<D>) {
+    assert_eq!(a.sim.time, b.sim.time);
+    assert_eq!(a.sim.steps, b.sim.steps);
+    let (x, y) = (bits(&a.sim), bits(&b.sim));
+    let first = x.iter().zip(&y).position(|(p, q)| p != q);
+    assert!(
+        first.is_none() && x.len() == y.len(),
+        "state differs at word {first:?}"
+    );
+}
+
+fn same_files(a: &Path, b: &Path) {
+    for f in [
+        "gauges.csv",
+        "energy.csv",
+        "xt_stress.csv",
+        "xt_damage.csv",
+        "final.csv",
+    ] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(x == y, "{f} differs after the restart");
+    }
+}
+
+fn one(p: &Prepared) -> &PreparedCase<1> {
+    match p {
+        Prepared::One(p) => p,
+        _ => unreachable!(),
+    }
+}
+
+fn two(p: &Prepared) -> &PreparedCase<2> {
+    match p {
+        Prepared::Two(p) => p,
+        _ => unreachable!(),
+    }
+}
+
+#[test]
+fn restarts_in_1d_with_spall_are_bitwise_identical() {
+    let case = case_path("plate_impact_1d.toml");
+    let set: Vec<String> = [
+        "discretisation.spacing=2.5e-5",
+        "time.end=2.6e-6",
+        "output.snapshot_interval=5e-7",
+    ]
+    .map(String::from)
+    .into();
+    let whole = out_dir("1d-whole");
+    let a = run(&case, &set, &whole, None, false);
+    let a = one(&a);
+    assert!(
+        a.sim.planes.cut.iter().any(|&c| c) || a.sim.broken_bonds() > 0,
+        "the case must have spalled by its end time to test the damage state"
+    );
+    // A periodic checkpoint before the end: the restart cuts the rows after it and appends.
+    let mut periodic = set.clone();
+    periodic.push("output.checkpoint_interval=7e-7".into());
+    let cut = out_dir("1d-periodic");
+    run(&case, &periodic, &cut, None, false);
+    let b = run(&case, &[], &cut, None, true);
+    same_state(a, one(&b));
+    same_files(&whole, &cut);
+    // Ctrl-C writes a checkpoint.
+    let stopped = out_dir("1d-interrupted");
+    run(&case, &set, &stopped, Some(300), false);
+    let c = run(&case, &[], &stopped, None, true);
+    same_state(a, one(&c));
+    same_files(&whole, &stopped);
+    // A checkpoint is refused by another case.
+    let mut other = set.clone();
+    other.push("time.cfl=0.3".into());
+    let loaded = case::load(&case, &other).unwrap();
+    let mut prepared = case::build(&loaded).unwrap();
+    let opts = RunOptions {
+        out_dir: stopped.clone(),
+        threads: 1,
+        plots: false,
+        restart: true,
+    };
+    let err = prepared.run(&opts, &mut |_| true).unwrap_err().to_string();
+    assert!(
+        err.contains("checkpoint") && err.contains("another case"),
+        "{err}"
+    );
+    for d in [whole, cut, stopped] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn a_restart_in_2d_with_symmetry_planes_is_bitwise_identical() {
+    let case = case_path("plate_impact_2d.toml");
+    let set: Vec<String> = ["time.end=6e-7"].map(String::from).into();
+    let whole = out_dir("2d-whole");
+    let a = run(&case, &set, &whole, None, false);
+    let a = two(&a);
+    assert!(!a.sim.ghosts.is_empty());
+    let stopped = out_dir("2d-interrupted");
+    run(&case, &set, &stopped, Some(100), false);
+    let b = run(&case, &[], &stopped, None, true);
+    same_state(a, two(&b));
+    same_files(&whole, &stopped);
+    for d in [whole, stopped] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
