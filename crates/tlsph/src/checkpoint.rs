@@ -1,7 +1,7 @@
 //! Checkpoints: every array of a [`Simulation`] that a step reads from the previous one, in one
 //! binary file, so that a stopped run continues bit for bit (`tlsph run --restart OUT_DIR`).
 //!
-//! [`state_arrays`] is the one list of that state; the writer and the reader both walk it, so
+//! `state_arrays` is the one list of that state; the writer and the reader both walk it, so
 //! a buffer added to the simulation needs one line there (ARCHITECTURE.md, "Checkpoint").
 //!
 //! Format (little-endian): the magic `TLSPHCKP`, `u32` version, `u32` dimension, `u64` counts of
@@ -287,7 +287,7 @@ impl Visitor for Reader<'_> {
             T::WORDS as u64,
             u64::from(words),
         )?;
-        let size = count.checked_mul(T::WORDS * 8).unwrap_or(usize::MAX);
+        let size = count.saturating_mul(T::WORDS * 8);
         let data = self.take(size)?;
         let words: Vec<u64> = data
             .chunks_exact(8)
