@@ -27,7 +27,7 @@
 //!   `TLSPH_BENCH_SWEEP_STEPS` overrides the steps of every sweep point;
 //! - `TLSPH_BENCH_STAGES=1`: also time, interleaved with whole steps and on the current state,
 //!   the stress stage (`tlsph::stress::update_particle` over all particles), its `F` loop
-//!   alone (`tlsph::kinematics::deformation_gradient_where`), the force stage
+//!   alone (`tlsph::stress::deformation_gradient_solid`), the force stage
 //!   (`tlsph::forces::compute_forces`) and the force stage with the hourglass coefficient 0;
 //!   the rest of a step is the difference;
 //! - `TLSPH_BENCH_SET`: extra `--set` overrides of the case, `;`-separated, for experiments
@@ -43,8 +43,7 @@ use std::process::Command;
 use std::time::Instant;
 use tlsph::case::{self, Prepared};
 use tlsph::forces::{compute_forces, ForceInputs};
-use tlsph::kinematics::deformation_gradient_where;
-use tlsph::stress::{solid_position, update_particle, StressInputs};
+use tlsph::stress::{deformation_gradient_solid, update_particle, StressInputs};
 use tlsph::Simulation;
 
 /// dx of the column (m); must match `cases/bench_column_3d.toml`.
@@ -183,7 +182,7 @@ fn build(col: Column) -> Simulation<3> {
 struct Split {
     /// The stress stage (all particles): `F` loop and constitutive update.
     stress: f64,
-    /// The `F` loop alone (`tlsph::kinematics::deformation_gradient_where`).
+    /// The `F` loop alone (`tlsph::stress::deformation_gradient_solid`).
     fgrad: f64,
     /// The force stage (stress pair forces and hourglass control).
     forces: f64,
@@ -230,28 +229,12 @@ fn time_stages(sim: &Simulation<3>) -> Split {
     let stress = t0.elapsed().as_secs_f64();
     std::hint::black_box(&out);
 
-    // The `F` loop alone: the same bond sum as the stress stage (same-material bonds and
-    // bonds across a cut plane), without the constitutive update.
+    // The `F` loop alone: the stress stage's own bond sum, without the constitutive update.
     let mut fs = vec![p.deformation.f[0]; n];
     let t0 = Instant::now();
-    fs.par_iter_mut().enumerate().for_each(|(i, f)| {
-        *f = deformation_gradient_where(
-            i,
-            |j| {
-                (p.reference.material[j] == p.reference.material[i]
-                    || sim
-                        .planes
-                        .crosses_cut(p.reference.layer[i], p.reference.layer[j]))
-                .then(|| solid_position(&p.motion.x, &p.reference.layer, &offsets, j))
-            },
-            &p.reference.x0,
-            &p.reference.volume0,
-            &p.reference.correction,
-            &sim.bonds,
-            sim.numerics.kernel,
-            sim.h,
-        )
-    });
+    fs.par_iter_mut()
+        .enumerate()
+        .for_each(|(i, f)| *f = deformation_gradient_solid(&sinp, i));
     let fgrad = t0.elapsed().as_secs_f64();
     std::hint::black_box(&fs);
 

@@ -112,7 +112,7 @@ pub fn pk_of<const D: usize>(stress: &Tensor3, f: &Tensor<D>, correction: &Tenso
 /// `kinematics::deformation_gradient_where` over the kinematic stencil of `i` (bonds within its
 /// material, and bonds across a cut plane), written out so that the data of `i` is loaded once
 /// per row.
-fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
+pub fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
     let stencil = inp.stencil.get(i).copied().unwrap_or_default();
     if stencil == Stencil::Isolated {
         return inp.f_old[i];
