@@ -216,8 +216,7 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         planes: &sim.planes,
         stencil: &sim.bond_damage.stencil,
         pair_damage: &sim.pairs.damage,
-        kernel: sim.numerics.kernel,
-        h: sim.h,
+        kernels: &sim.bond_kernels,
         dt,
         viscosity: sim.viscosity(),
     };
@@ -266,7 +265,7 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         damage: &sim.pairs.damage,
         bonds: &sim.bonds,
         planes: &sim.planes,
-        kernel: sim.numerics.kernel,
+        kernels: &sim.bond_kernels,
         h: sim.h,
         hourglass: sim.numerics.hourglass,
         interface_stiffness: sim.numerics.interface_stiffness,

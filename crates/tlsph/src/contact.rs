@@ -19,7 +19,6 @@
 //! that the solid strain does not see; it goes to heat in the particles of the plane's stencil,
 //! in proportion to their weight in `T_k`, so total energy is conserved.
 
-use crate::bonds::grad_w0;
 use crate::dim::{Tensor, Vector};
 use crate::planes::PlaneKind;
 use crate::simulation::Simulation;
@@ -35,7 +34,12 @@ impl<const D: usize> Simulation<D> {
 
     /// Visits every bond `i -> j` that crosses plane `k` from left (`layer_i <= k`) to right,
     /// optionally only bonds with an end in `body`.
-    fn for_crossing_bonds(&self, k: usize, body: Option<u16>, mut visit: impl FnMut(usize, usize)) {
+    fn for_crossing_bonds(
+        &self,
+        k: usize,
+        body: Option<u16>,
+        mut visit: impl FnMut(usize, usize, usize),
+    ) {
         let r = &self.particles.reference;
         let stencil = self.plane_stencil(k);
         for i in stencil {
@@ -47,7 +51,7 @@ impl<const D: usize> Simulation<D> {
                 if (r.layer[j] as usize) > k
                     && body.is_none_or(|bd| r.body[i] == bd || r.body[j] == bd)
                 {
-                    visit(i, j);
+                    visit(b, i, j);
                 }
             }
         }
@@ -64,8 +68,8 @@ impl<const D: usize> Simulation<D> {
     ) -> f64 {
         let r = &self.particles.reference;
         let mut sum = 0.0;
-        self.for_crossing_bonds(k, body, |i, j| {
-            let g = grad_w0(self.numerics.kernel, self.h, &r.x0[i], &r.x0[j]);
+        self.for_crossing_bonds(k, body, |b, i, j| {
+            let g = self.bond_kernels.bond(b, &r.x0, i, j).grad_w0;
             let f: Vector<D> = (pk[i] + pk[j]) * g * (r.volume0[i] * r.volume0[j]);
             sum += f[0];
         });
@@ -85,7 +89,7 @@ impl<const D: usize> Simulation<D> {
                 let j = self.bonds.neighbour[bond] as usize;
                 let lj = r.layer[j] as usize;
                 if (li <= k) != (lj <= k) {
-                    let g = grad_w0(self.numerics.kernel, self.h, &r.x0[i], &r.x0[j]);
+                    let g = self.bond_kernels.bond(bond, &r.x0, i, j).grad_w0;
                     let gc = r.correction[i].transpose() * g;
                     b += r.volume0[j] * gc[0].abs();
                 }

@@ -11,7 +11,7 @@
 //! `(1 - D_ij)` multiplies the whole pair term, both halves. Each row writes only its own
 //! particle.
 
-use crate::bonds::{grad_w0, Bonds};
+use crate::bonds::{grad_w0, BondKernels, BondLookup, Bonds, Lookup};
 use crate::dim::{Tensor, Vector};
 use crate::hourglass;
 use crate::kernel::Kernel;
@@ -60,8 +60,8 @@ pub struct ForceInputs<'a, const D: usize> {
     pub bonds: &'a Bonds,
     /// Openable planes.
     pub planes: &'a Planes,
-    /// Kernel.
-    pub kernel: Kernel,
+    /// Kernel data of the bonds.
+    pub kernels: &'a BondKernels<D>,
     /// Smoothing length (m).
     pub h: f64,
     /// Hourglass coefficient `alpha` (-).
@@ -78,11 +78,23 @@ pub fn compute_forces<const D: usize>(
     acc: &mut [Vector<D>],
     heating: &mut [f64],
 ) {
+    match inp.kernels.lookup() {
+        Lookup::Table(lookup) => rows(inp, &lookup, acc, heating),
+        Lookup::Computed(lookup) => rows(inp, &lookup, acc, heating),
+    }
+}
+
+fn rows<const D: usize>(
+    inp: &ForceInputs<D>,
+    lookup: &impl BondLookup<D>,
+    acc: &mut [Vector<D>],
+    heating: &mut [f64],
+) {
     acc.par_iter_mut()
         .zip(heating.par_iter_mut())
         .enumerate()
         .for_each(|(i, (a, q))| {
-            let (f, heat) = row_force(inp, i);
+            let (f, heat) = row_force(inp, lookup, i);
             *a = f / inp.mass[i];
             *q = heat / inp.mass[i];
         });
@@ -94,11 +106,14 @@ pub fn compute_forces<const D: usize>(
 /// in, `dt/2 (f_n + f_(n+1)) . v_ij`, so total energy is conserved; `f_n` is re-evaluated from
 /// the rates of the step before.
 #[inline]
-fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64) {
+fn row_force<const D: usize>(
+    inp: &ForceInputs<D>,
+    lookup: &impl BondLookup<D>,
+    i: usize,
+) -> (Vector<D>, f64) {
     let mut f = Vector::<D>::zeros();
     let mut heat = 0.0;
     let hg_scale = 1.0 / inp.h;
-    let x0_i = inp.x0[i];
     let volume0_i = inp.volume0[i];
     let pk_i = inp.pk[i];
     let material_i = inp.material[i];
@@ -110,22 +125,17 @@ fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64)
     let xi_dot_old_i = inp.xi_dot_old[i];
     let v_i = inp.v[i];
     let row = inp.bonds.row(i);
-    for (&j, &p) in inp.bonds.neighbour[row.clone()]
+    let start = row.start;
+    for (k, (&j, &p)) in inp.bonds.neighbour[row.clone()]
         .iter()
         .zip(&inp.bonds.pair[row])
+        .enumerate()
     {
         let j = j as usize;
         let damage = inp.damage[p as usize];
         let intact = 1.0 - damage;
-        let x0_j = inp.x0[j];
-        // grad_w0 (bonds::grad_w0), with the distance kept for the kernel value below.
-        let d = x0_i - x0_j;
-        let r = d.norm();
-        let g = if r == 0.0 {
-            Vector::<D>::zeros()
-        } else {
-            d * (inp.kernel.dw_dr::<D>(r, inp.h) / r)
-        };
+        let bond = lookup.bond(start + k, inp.x0, i, j);
+        let g = bond.grad_w0;
         let volumes = volume0_i * inp.volume0[j];
         let area = g * volumes;
         let stress_force = (pk_i + inp.pk[j]) * area;
@@ -141,8 +151,8 @@ fn row_force<const D: usize>(inp: &ForceInputs<D>, i: usize) -> (Vector<D>, f64)
         {
             continue;
         }
-        let x0_ij = x0_j - x0_i;
-        let weight = volumes * inp.kernel.w::<D>(r, inp.h) * hg_scale * intact;
+        let x0_ij = bond.x0_ij;
+        let weight = volumes * bond.w * hg_scale * intact;
         let z = 0.5 * (z_i + inp.impedance[j]);
         let xi_dot_ij = inp.xi_dot[j] - xi_dot_i;
         let xi_dot_old_ij = inp.xi_dot_old[j] - xi_dot_old_i;

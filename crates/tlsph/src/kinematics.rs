@@ -11,7 +11,7 @@
 //! step divided by the step; for `x_{n+1} = x_n + dt v_{n+1/2}` that equals the velocity form
 //! `sum_j V0_j v_ij (x) K_i^T grad_w0_ij` exactly.
 
-use crate::bonds::{grad_w0, Bonds};
+use crate::bonds::{grad_w0, BondKernels, Bonds};
 use crate::dim::{inverse_or_pseudo, Tensor, Vector};
 use crate::kernel::Kernel;
 use rayon::prelude::*;
@@ -37,6 +37,24 @@ pub fn compute_correction_where<const D: usize>(
     h: f64,
     include: impl Fn(usize, usize) -> bool + Sync,
 ) -> Vec<Tensor<D>> {
+    compute_correction_with(
+        x0,
+        volume0,
+        bonds,
+        &BondKernels::Computed { kernel, h },
+        include,
+    )
+}
+
+/// As [`compute_correction_where`], with the kernel data of the bonds from `kernels` (the
+/// simulation's offset table, so that the correction matches the `F` and force loops).
+pub fn compute_correction_with<const D: usize>(
+    x0: &[Vector<D>],
+    volume0: &[f64],
+    bonds: &Bonds,
+    kernels: &BondKernels<D>,
+    include: impl Fn(usize, usize) -> bool + Sync,
+) -> Vec<Tensor<D>> {
     (0..x0.len())
         .into_par_iter()
         .map(|i| {
@@ -46,7 +64,7 @@ pub fn compute_correction_where<const D: usize>(
                 if !include(i, j) {
                     continue;
                 }
-                let g = grad_w0(kernel, h, &x0[i], &x0[j]);
+                let g = kernels.bond(k, x0, i, j).grad_w0;
                 b += (x0[j] - x0[i]) * g.transpose() * volume0[j];
             }
             inverse_or_pseudo(&b)

@@ -8,7 +8,7 @@ use crate::damage::DamageModel;
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
 use crate::kernel::Kernel;
-use crate::kinematics::{compute_correction, compute_correction_where};
+use crate::kinematics::compute_correction_with;
 use crate::material::{Material, PointState, PointUpdate};
 use crate::numerics::Numerics;
 use crate::particles::{fill_box, Lattice, Particles};
@@ -398,7 +398,9 @@ impl<const D: usize> Simulation<D> {
                 k[real + g] = ghosts.tensor(g, &k[ghosts.source[g] as usize]);
             }
         };
-        let mut force_correction = compute_correction(&x0, &volume0, &bonds, numerics.kernel, h);
+        let bond_kernels = bonds::BondKernels::new(&x0, &bonds, dx, numerics.kernel, h);
+        let mut force_correction =
+            compute_correction_with(&x0, &volume0, &bonds, &bond_kernels, |_, _| true);
         mirror(&mut force_correction);
         // The kinematic stencil stops at bonded material interfaces (see `hourglass`); across
         // a contact plane it stays whole.
@@ -412,7 +414,7 @@ impl<const D: usize> Simulation<D> {
         let kinematic =
             |i: usize, j: usize| material_of[i] == material_of[j] || crosses_contact(i, j);
         let mut correction =
-            compute_correction_where(&x0, &volume0, &bonds, numerics.kernel, h, kinematic);
+            compute_correction_with(&x0, &volume0, &bonds, &bond_kernels, kinematic);
         mirror(&mut correction);
         let interface_particles: Vec<usize> = (0..real)
             .filter(|&i| {
@@ -510,6 +512,7 @@ impl<const D: usize> Simulation<D> {
         let mut sim = Simulation {
             particles,
             bonds,
+            bond_kernels,
             pairs,
             planes,
             bond_damage,

@@ -14,7 +14,7 @@
 //! 7. half kick; stability check (non-finite state or `J <= 0` stops the run with the particle,
 //!    its body and the step).
 
-use crate::bonds::{Bonds, Pairs};
+use crate::bonds::{BondKernels, Bonds, Pairs};
 use crate::damage::bond::BondDamage;
 use crate::dim::{det, Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
@@ -66,6 +66,8 @@ pub struct Simulation<const D: usize> {
     pub particles: Particles<D>,
     /// Directed reference bonds.
     pub bonds: Bonds,
+    /// Kernel data of the bonds (a table by lattice offset).
+    pub bond_kernels: BondKernels<D>,
     /// Undirected pairs with their state.
     pub pairs: Pairs,
     /// Openable lattice planes normal to x.
@@ -231,8 +233,7 @@ impl<const D: usize> Simulation<D> {
             planes: &self.planes,
             stencil: &self.bond_damage.stencil,
             pair_damage: &self.pairs.damage,
-            kernel: self.numerics.kernel,
-            h: self.h,
+            kernels: &self.bond_kernels,
             dt,
             viscosity: self.viscosity(),
         };
@@ -316,18 +317,23 @@ impl<const D: usize> Simulation<D> {
 
     /// All-bond deformation gradient (force correction) of particle `i` from solid positions.
     fn all_bond_gradient(&self, i: usize) -> Tensor<D> {
-        let p = &self.particles;
-        let offsets = &self.scratch.offsets;
-        crate::kinematics::deformation_gradient(
-            i,
-            |j| crate::stress::solid_position(&p.motion.x, &p.reference.layer, offsets, j),
-            &p.reference.x0,
-            &p.reference.volume0,
-            &p.reference.force_correction,
-            &self.bonds,
-            self.numerics.kernel,
-            self.h,
-        )
+        let r = &self.particles.reference;
+        let xi = |j| {
+            crate::stress::solid_position(
+                &self.particles.motion.x,
+                &r.layer,
+                &self.scratch.offsets,
+                j,
+            )
+        };
+        let xi_i = xi(i);
+        let mut sum = Tensor::<D>::zeros();
+        for k in self.bonds.row(i) {
+            let j = self.bonds.neighbour[k] as usize;
+            let g = self.bond_kernels.bond(k, &r.x0, i, j).grad_w0;
+            sum += (xi(j) - xi_i) * g.transpose() * r.volume0[j];
+        }
+        sum * r.force_correction[i]
     }
 
     /// At a bonded material interface the pair forces (all bonds) and the one-sided `F` of the
@@ -405,7 +411,7 @@ impl<const D: usize> Simulation<D> {
             damage: &self.pairs.damage,
             bonds: &self.bonds,
             planes: &self.planes,
-            kernel: self.numerics.kernel,
+            kernels: &self.bond_kernels,
             h: self.h,
             hourglass: self.numerics.hourglass,
             interface_stiffness: self.numerics.interface_stiffness,

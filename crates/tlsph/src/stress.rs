@@ -4,10 +4,9 @@
 //! the first Piola-Kirchhoff stress is `P = J sigma F^-T` (physics.md 1.4), of which the force
 //! stage needs `P K^T` in `D x D`.
 
-use crate::bonds::{grad_w0, Bonds};
+use crate::bonds::{BondKernels, BondLookup, Bonds, Lookup};
 use crate::damage::bond::Stencil;
 use crate::dim::{det, embed, polar_rotation, project, Tensor, Tensor3, Vector};
-use crate::kernel::Kernel;
 use crate::material::{BulkViscosity, Material, PointState, PointUpdate};
 use crate::planes::Planes;
 
@@ -46,10 +45,8 @@ pub struct StressInputs<'a, const D: usize> {
     pub stencil: &'a [Stencil],
     /// Damage `D^` of each pair (a pair at 1 has failed).
     pub pair_damage: &'a [f64],
-    /// Kernel.
-    pub kernel: Kernel,
-    /// Smoothing length.
-    pub h: f64,
+    /// Kernel data of the bonds.
+    pub kernels: &'a BondKernels<D>,
     /// Step.
     pub dt: f64,
     /// Bulk viscosity.
@@ -113,6 +110,18 @@ pub fn pk_of<const D: usize>(stress: &Tensor3, f: &Tensor<D>, correction: &Tenso
 /// material, and bonds across a cut plane), written out so that the data of `i` is loaded once
 /// per row.
 pub fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
+    match inp.kernels.lookup() {
+        Lookup::Table(lookup) => gradient_row(inp, &lookup, i),
+        Lookup::Computed(lookup) => gradient_row(inp, &lookup, i),
+    }
+}
+
+#[inline]
+fn gradient_row<const D: usize>(
+    inp: &StressInputs<D>,
+    lookup: &impl BondLookup<D>,
+    i: usize,
+) -> Tensor<D> {
     let stencil = inp.stencil.get(i).copied().unwrap_or_default();
     if stencil == Stencil::Isolated {
         return inp.f_old[i];
@@ -120,13 +129,14 @@ pub fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usiz
     let detached = stencil == Stencil::Detached;
     let material_i = inp.material_of[i];
     let layer_i = inp.layer[i];
-    let x0_i = inp.x0[i];
     let xi_i = solid_position(inp.x, inp.layer, inp.offsets, i);
     let mut sum = Tensor::<D>::zeros();
     let row = inp.bonds.row(i);
-    for (&j, &p) in inp.bonds.neighbour[row.clone()]
+    let start = row.start;
+    for (k, (&j, &p)) in inp.bonds.neighbour[row.clone()]
         .iter()
         .zip(&inp.bonds.pair[row])
+        .enumerate()
     {
         let j = j as usize;
         let layer_j = inp.layer[j];
@@ -139,7 +149,7 @@ pub fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usiz
         }
         let mut xi_j = inp.x[j];
         xi_j[0] -= inp.offsets[layer_j as usize];
-        let g = grad_w0(inp.kernel, inp.h, &x0_i, &inp.x0[j]);
+        let g = lookup.bond(start + k, inp.x0, i, j).grad_w0;
         sum += (xi_j - xi_i) * g.transpose() * inp.volume0[j];
     }
     sum * inp.correction[i]

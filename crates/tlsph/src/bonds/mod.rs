@@ -6,13 +6,16 @@
 //! only its own particle: no atomics. [`Pairs`] holds the per-pair state (interaction area now,
 //! bond damage later), so the two directions share it by construction.
 //!
-//! The kernel gradient `grad_w0` of a bond is not stored: it is a function of the frozen
-//! reference positions and is evaluated where needed ([`grad_w0`]). That keeps a bond at 8
-//! bytes, which is what the memory target of the 3D benchmark allows (see ARCHITECTURE.md).
+//! The kernel gradient `grad_w0` of a bond is not stored: on the lattice it is read from a
+//! table by the bond's lattice offset (one byte per bond, [`BondKernels`]), elsewhere it is
+//! evaluated from the frozen reference positions ([`grad_w0`]). That keeps a bond at 9 bytes,
+//! which is what the memory target of the 3D benchmark allows (see ARCHITECTURE.md).
 
 mod cell_list;
+mod kernels;
 
 pub use cell_list::neighbour_lists;
+pub use kernels::{BondKernel, BondKernels, BondLookup, ComputedLookup, Lookup, TableLookup};
 
 use crate::dim::Vector;
 use crate::kernel::Kernel;

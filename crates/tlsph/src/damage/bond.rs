@@ -44,7 +44,7 @@
 //! cannot chain through the body. Every pair loop writes only its own pair.
 
 use super::{BondLaw, NeighbourCriterion};
-use crate::bonds::{grad_w0, Bonds, Pairs};
+use crate::bonds::{Bonds, Pairs};
 use crate::dim::{det, inverse_or_pseudo, Tensor, Vector};
 use crate::simulation::Simulation;
 use nalgebra::Vector3;
@@ -337,7 +337,7 @@ impl<const D: usize> Simulation<D> {
                 continue;
             }
             kept += 1;
-            let g = grad_w0(self.numerics.kernel, self.h, &r.x0[i], &r.x0[j]);
+            let g = self.bond_kernels.bond(k, &r.x0, i, j).grad_w0;
             b += (r.x0[j] - r.x0[i]) * g.transpose() * r.volume0[j];
         }
         let correction = inverse_or_pseudo(&b);

@@ -128,7 +128,7 @@ fn mode_forces(n: usize, alpha: f64, w: f64) -> (Vec<f64>, Vec<f64>) {
         damage: &vec![0.0; pairs.i.len()],
         bonds: &b,
         planes: &planes,
-        kernel: KERNEL,
+        kernels: &bonds::BondKernels::Computed { kernel: KERNEL, h },
         h,
         hourglass: alpha,
         interface_stiffness: 1.0,

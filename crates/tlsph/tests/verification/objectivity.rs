@@ -138,8 +138,10 @@ fn drive<const D: usize>(
             planes: &planes,
             stencil: &[],
             pair_damage: &[],
-            kernel: KERNEL,
-            h: l.h,
+            kernels: &bonds::BondKernels::Computed {
+                kernel: KERNEL,
+                h: l.h,
+            },
             dt: 1e-9,
             viscosity,
         };
