@@ -68,25 +68,65 @@ pub fn inverse_or_pseudo<const D: usize>(a: &Tensor<D>) -> Tensor<D> {
         .unwrap_or_else(|_| Tensor::<D>::zeros())
 }
 
+/// Cofactor matrix `cof(A) = det(A) A^-T` of a `D x D` tensor (`D` = 1, 2, 3), written out.
+#[inline]
+pub fn cofactor<const D: usize>(a: &Tensor<D>) -> Tensor<D> {
+    match D {
+        1 => Tensor::<D>::identity(),
+        2 => Tensor::<D>::from_fn(|r, c| {
+            let sign = if r == c { 1.0 } else { -1.0 };
+            sign * a[(1 - r, 1 - c)]
+        }),
+        _ => Tensor::<D>::from_fn(|r, c| {
+            let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+            let (c1, c2) = ((c + 1) % 3, (c + 2) % 3);
+            a[(r1, c1)] * a[(r2, c2)] - a[(r1, c2)] * a[(r2, c1)]
+        }),
+    }
+}
+
+/// `d^(-1/D)` for `d > 0`, without `powf`: `1/d`, `1/sqrt(d)`, and in 3D the inverse cube
+/// root by Newton's iteration `y <- y (4 - d y^3) / 3` from the exponent-halving start
+/// `bits(y0) = 0x553e_f0ff_289d_d796 - bits(d)/3` (within 3.5 % of the root), four steps to
+/// within 1e-15 (relative) for `d` in \[1e-12, 1e12\], `cbrt` outside.
+#[inline]
+fn inverse_root<const D: usize>(d: f64) -> f64 {
+    match D {
+        1 => 1.0 / d,
+        2 => 1.0 / d.sqrt(),
+        _ if (1e-12..=1e12).contains(&d) => {
+            let mut y = f64::from_bits(0x553e_f0ff_289d_d796 - d.to_bits() / 3);
+            for _ in 0..4 {
+                y *= (4.0 - d * y * y * y) * (1.0 / 3.0);
+            }
+            y
+        }
+        _ => 1.0 / d.cbrt(),
+    }
+}
+
 /// Rotation `R` of the polar decomposition `F = R U` (scaled Newton iteration,
-/// `R <- (g R + R^-T / g) / 2`, Higham 1986), in `D` dimensions. Returns the identity when
-/// `F` is singular (the caller's stability check catches `J <= 0`).
+/// `R <- (g R + R^-T / g) / 2` with `g = |det R|^(-1/D)`, Higham 1986), in `D` dimensions,
+/// `R^-T = cof(R) / det R`. Returns the identity when `F` is singular (the caller's stability
+/// check catches `J <= 0`).
+///
+/// The iteration converges quadratically: once an update changes `R` by less than `1e-8`
+/// (Frobenius norm), the error left is of the order of its square, below the round-off of
+/// the `1e-14` to which the iteration is taken, so it stops there.
 pub fn polar_rotation<const D: usize>(f: &Tensor<D>) -> Tensor<D> {
     let mut r = *f;
     for _ in 0..30 {
-        let Some(inv) = r.try_inverse() else {
-            return Tensor::<D>::identity();
-        };
-        let inv_t = inv.transpose();
-        let d = det(&r).abs();
-        if !(d > 0.0) {
+        let cof = cofactor(&r);
+        let det_r = (0..D).map(|c| r[(0, c)] * cof[(0, c)]).sum::<f64>();
+        let d = det_r.abs();
+        if !(d > 0.0 && d.is_finite()) {
             return Tensor::<D>::identity();
         }
-        let g = d.powf(-1.0 / D as f64);
-        let next = (r * g + inv_t / g) * 0.5;
+        let g = inverse_root::<D>(d);
+        let next = (r * g + cof * (1.0 / (det_r * g))) * 0.5;
         let change = (next - r).norm();
         r = next;
-        if change < 1e-14 {
+        if change < 1e-8 {
             break;
         }
     }
@@ -116,6 +156,35 @@ mod tests {
         assert!((got - r).norm() < 1e-12);
         let one = polar_rotation(&Tensor::<1>::new(1.3));
         assert!((one[(0, 0)] - 1.0).abs() < 1e-14);
+        // 3D: a rotation about a skew axis times a stretch, to the round-off of the iteration.
+        let axis = nalgebra::Vector3::new(1.0, 2.0, -0.5).normalize();
+        let r3 = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), 0.4);
+        let u3 = Tensor::<3>::new(1.04, 0.01, -0.02, 0.01, 0.97, 0.005, -0.02, 0.005, 1.01);
+        let got3 = polar_rotation(&(r3.matrix() * u3));
+        assert!(
+            (got3 - r3.matrix()).norm() < 1e-14,
+            "{}",
+            (got3 - r3.matrix()).norm()
+        );
+    }
+
+    #[test]
+    fn inverse_cube_root_to_round_off() {
+        for k in -120..=120 {
+            let d = 10f64.powf(k as f64 / 10.0) * 1.2345;
+            let y = inverse_root::<3>(d);
+            assert!((y * y * y * d - 1.0).abs() < 4e-15, "d = {d}: {y}");
+        }
+    }
+
+    #[test]
+    fn cofactor_is_det_times_inverse_transpose() {
+        let a = Tensor::<3>::new(1.1, 0.2, -0.3, 0.05, 0.9, 0.1, 0.2, -0.1, 1.2);
+        let want = a.try_inverse().unwrap().transpose() * a.determinant();
+        assert!((cofactor(&a) - want).norm() < 1e-14);
+        let b = Tensor::<2>::new(1.1, 0.2, -0.3, 0.9);
+        let want = b.try_inverse().unwrap().transpose() * b.determinant();
+        assert!((cofactor(&b) - want).norm() < 1e-14);
     }
 
     #[test]

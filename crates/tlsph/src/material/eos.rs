@@ -63,13 +63,31 @@ impl Eos {
         self.cold_pressure(rho0, mu) + self.gamma0() * rho0 * e
     }
 
+    /// Derivative of the cold pressure, `dp/dmu (mu, e = 0)` (Pa), in closed form: with
+    /// `K0 = rho0 C0^2`, `a = 1 - Gamma0/2`, `b = s - 1`, `den = 1 - b mu`,
+    /// `K0 [(1 + 2 a mu)/den^2 + 2 b mu (1 + a mu)/den^3]` in compression, `K0` in tension (the
+    /// two branches meet with the same slope at `mu = 0`).
+    pub fn cold_pressure_slope(&self, rho0: f64, mu: f64) -> f64 {
+        match *self {
+            Eos::MieGruneisen { c0, s, gamma0 } => {
+                let k0 = rho0 * c0 * c0;
+                if mu > 0.0 {
+                    let a = 1.0 - 0.5 * gamma0;
+                    let b = s - 1.0;
+                    let inv = 1.0 / (1.0 - b * mu);
+                    k0 * inv * inv * ((1.0 + 2.0 * a * mu) + 2.0 * b * mu * (1.0 + a * mu) * inv)
+                } else {
+                    k0
+                }
+            }
+        }
+    }
+
     /// Isentropic bulk sound speed squared (m^2/s^2) at `mu` and pressure `p`:
     /// `c^2 = dp/drho|_e + p/rho^2 dp/de|_rho`. Never below a tenth of `C0^2`, so the time step
     /// stays finite in strong tension.
     pub fn bulk_sound_speed_sq(&self, rho0: f64, mu: f64, p: f64) -> f64 {
-        let step = 1e-7;
-        let dp_dmu = (self.cold_pressure(rho0, mu + step) - self.cold_pressure(rho0, mu - step))
-            / (2.0 * step);
+        let dp_dmu = self.cold_pressure_slope(rho0, mu);
         let rho = rho0 * (1.0 + mu);
         let c2 = dp_dmu / rho0 + p * self.gamma0() * rho0 / (rho * rho);
         c2.max(0.1 * self.c0() * self.c0())
@@ -128,6 +146,21 @@ mod tests {
             CU.pressure(8930.0, -0.01, 0.0),
             -8930.0 * 3940.0f64.powi(2) * 0.01
         );
+    }
+
+    #[test]
+    fn cold_pressure_slope_is_the_derivative() {
+        let rho0 = 8930.0;
+        for mu in [-0.05, -1e-3, 1e-3, 0.02, 0.1, 0.3] {
+            let step = 1e-6;
+            let fd = (CU.cold_pressure(rho0, mu + step) - CU.cold_pressure(rho0, mu - step))
+                / (2.0 * step);
+            let exact = CU.cold_pressure_slope(rho0, mu);
+            assert!(
+                (exact - fd).abs() < 1e-7 * exact,
+                "mu={mu}: {exact} vs {fd}"
+            );
+        }
     }
 
     #[test]
