@@ -106,7 +106,7 @@ impl<const D: usize> Simulation<D> {
         let area = self.planes.area[k];
         stencil
             .zip(w)
-            .map(|(i, wi)| wi * wi / r.volume0[i] * self.scratch.trial[i].tangent / area)
+            .map(|(i, wi)| wi * wi / r.volume0[i] * self.particles.thermo.tangent[i] / area)
             .sum()
     }
 
@@ -159,7 +159,7 @@ impl<const D: usize> Simulation<D> {
     /// this step's iteration on the same branch.
     fn corrected_opening(&self, k: usize, previous: &mut Option<(f64, f64)>) -> Option<f64> {
         let area = self.planes.area[k];
-        let t = self.traction_from(k, &self.scratch.pk_new, None, area);
+        let t = self.traction_from(k, &self.particles.deformation.pk, None, area);
         let d = self.planes.opening[k];
         let limit = self.planes.tension_limit(k);
         let softening = match self.planes.kind[k] {

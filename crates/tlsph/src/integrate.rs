@@ -32,16 +32,18 @@ pub fn stable_dt(
         .reduce(|| f64::INFINITY, f64::min)
 }
 
-/// Half kick: `v += dt/2 a`.
-pub fn kick<const D: usize>(v: &mut [Vector<D>], acc: &[Vector<D>], dt: f64) {
+/// Half kick and drift in one pass: `v += dt/2 a`, then `x += dt v`.
+pub fn kick_drift<const D: usize>(
+    v: &mut [Vector<D>],
+    x: &mut [Vector<D>],
+    acc: &[Vector<D>],
+    dt: f64,
+) {
     v.par_iter_mut()
+        .zip(x.par_iter_mut())
         .zip(acc.par_iter())
-        .for_each(|(v, a)| *v += a * (0.5 * dt));
-}
-
-/// Drift: `x += dt v`.
-pub fn drift<const D: usize>(x: &mut [Vector<D>], v: &[Vector<D>], dt: f64) {
-    x.par_iter_mut()
-        .zip(v.par_iter())
-        .for_each(|(x, v)| *x += v * dt);
+        .for_each(|((v, x), a)| {
+            *v += a * (0.5 * dt);
+            *x += *v * dt;
+        });
 }

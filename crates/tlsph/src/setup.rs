@@ -9,7 +9,7 @@ use crate::dim::{Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
 use crate::kernel::Kernel;
 use crate::kinematics::compute_correction_with;
-use crate::material::{Material, PointState, PointUpdate};
+use crate::material::{Material, PointState};
 use crate::numerics::Numerics;
 use crate::particles::{fill_box, Lattice, Particles};
 use crate::planes::{PlaneKind, Planes};
@@ -475,20 +475,10 @@ impl<const D: usize> Simulation<D> {
         let modulus = (0..n)
             .map(|i| mat(i).density * mat(i).longitudinal_speed0().powi(2))
             .collect();
-        let trial = (0..n)
-            .map(|i| PointUpdate {
-                state: PointState::default(),
-                stress: Tensor3::zeros(),
-                viscous_pressure: 0.0,
-                sound_speed: t.sound_speed[i],
-                tangent: t.tangent[i],
-            })
-            .collect();
         let scratch = Scratch {
             offsets: Vec::new(),
-            f_new: vec![Tensor::<D>::identity(); n],
-            trial,
-            pk_new: vec![Tensor::<D>::zeros(); n],
+            saved: 0..0,
+            state_start: Vec::new(),
             volumetric_rate: vec![0.0; n],
             xi_dot: Vec::new(),
             xi_dot_old: Vec::new(),

@@ -19,8 +19,8 @@ use crate::damage::bond::BondDamage;
 use crate::dim::{det, Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
 use crate::forces::{compute_forces, ForceInputs};
-use crate::integrate::{drift, kick, stable_dt};
-use crate::material::{BulkViscosity, Material, PointUpdate};
+use crate::integrate::{kick_drift, stable_dt};
+use crate::material::{BulkViscosity, Material, PointState};
 use crate::numerics::Numerics;
 use crate::particles::{Lattice, Particles};
 use crate::planes::Planes;
@@ -42,12 +42,18 @@ pub struct Body {
 }
 
 /// Per-step work arrays, kept to avoid allocation in the loop.
+///
+/// The stress stage writes the new state in place (`Deformation`, `Thermo`); the start-of-step
+/// `F`, `F_dot` and stress are kept by swapping them into `f_old`, `f_dot_old` and
+/// `stress_old` first, and the start-of-step point state only for the particles that the
+/// return map of the openable planes may update again (`saved`).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch<const D: usize> {
     pub offsets: Vec<f64>,
-    pub f_new: Vec<Tensor<D>>,
-    pub trial: Vec<PointUpdate>,
-    pub pk_new: Vec<Tensor<D>>,
+    /// The particles whose start-of-step point state `state_start` holds: the hull of the
+    /// stencils of the openable planes.
+    pub saved: std::ops::Range<usize>,
+    pub state_start: Vec<PointState>,
     pub volumetric_rate: Vec<f64>,
     pub xi_dot: Vec<Vector<D>>,
     pub xi_dot_old: Vec<Vector<D>>,
@@ -177,25 +183,22 @@ impl<const D: usize> Simulation<D> {
     pub fn step_by(&mut self, dt: f64) -> Result<()> {
         {
             let m = &mut self.particles.motion;
-            kick(&mut m.v, &m.acc, dt);
-            drift(&mut m.x, &m.v, dt);
+            kick_drift(&mut m.v, &mut m.x, &m.acc, dt);
         }
         self.refresh_ghost_motion();
         self.planes.opening_old.clone_from(&self.planes.opening);
+        self.begin_stress();
         self.compute_stress(dt, None);
         self.resolve_openings(dt);
         self.commit(dt);
         self.update_bond_damage(dt);
         self.compute_forces(dt);
-        {
-            let m = &mut self.particles.motion;
-            kick(&mut m.v, &m.acc, dt);
-        }
+        let unstable = self.finish_step(dt);
         self.refresh_ghost_energy();
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
-        self.check_stability()
+        self.check_stability(unstable)
     }
 
     /// Runs until `time >= end`, calling `each_step` after every step; stops early when it
@@ -211,11 +214,48 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 
-    /// Trial update of all particles (`only = None`) or of the given particle range.
+    /// The particles whose start-of-step point state the return map needs: the hull of the
+    /// stencils of the openable planes (empty without such planes).
+    pub(crate) fn saved_range(&self) -> std::ops::Range<usize> {
+        let (lo, hi) = self
+            .planes
+            .active
+            .iter()
+            .fold((usize::MAX, 0), |(lo, hi), &k| {
+                let r = self.plane_stencil(k);
+                (lo.min(r.start), hi.max(r.end))
+            });
+        if lo < hi {
+            lo..hi
+        } else {
+            0..0
+        }
+    }
+
+    /// Keeps the start-of-step state for the stress stage, which writes the new one in place:
+    /// `F`, `F_dot` and the stress by swapping buffers (the buffers swapped out are rewritten
+    /// in full by the stress stage before they are read), the point state by a copy for the
+    /// particles of the plane stencils (`Scratch::saved`).
+    fn begin_stress(&mut self) {
+        let s = &mut self.scratch;
+        let d = &mut self.particles.deformation;
+        let t = &mut self.particles.thermo;
+        std::mem::swap(&mut s.f_old, &mut d.f);
+        std::mem::swap(&mut s.f_dot_old, &mut d.f_dot);
+        std::mem::swap(&mut s.stress_old, &mut t.stress);
+        s.state_start.copy_from_slice(&t.state[s.saved.clone()]);
+    }
+
+    /// Stress update of all particles (`only = None`) or again of the given particle range
+    /// from the start of the step (the return map of a plane): new `F`, `F_dot`, `P K^T`, point
+    /// state, stress, viscous pressure, sound speed, tangent and volumetric rate, written in
+    /// place.
     pub(crate) fn compute_stress(&mut self, dt: f64, only: Option<std::ops::Range<usize>>) {
         let mut offsets = std::mem::take(&mut self.scratch.offsets);
         self.planes.layer_offsets(&mut offsets);
-        let p = &self.particles;
+        let viscosity = self.viscosity();
+        let p = &mut self.particles;
+        let s = &mut self.scratch;
         let inp = StressInputs {
             x: &p.motion.x,
             offsets: &offsets,
@@ -226,91 +266,82 @@ impl<const D: usize> Simulation<D> {
             force_correction: &p.reference.force_correction,
             material_of: &p.reference.material,
             materials: &self.materials,
-            f_old: &p.deformation.f,
-            state_old: &p.thermo.state,
-            stress_old: &p.thermo.stress,
+            f_old: &s.f_old,
+            stress_old: &s.stress_old,
             bonds: &self.bonds,
             planes: &self.planes,
             stencil: &self.bond_damage.stencil,
             pair_damage: &self.pairs.damage,
             kernels: &self.bond_kernels,
             dt,
-            viscosity: self.viscosity(),
+            viscosity,
         };
+        let row = |i: usize, old: &PointState| {
+            let (f_new, update, pk) = update_particle(&inp, i, old);
+            let f_dot = (f_new - inp.f_old[i]) / dt;
+            let rate = f_new
+                .try_inverse()
+                .map(|inv| (f_dot * inv).trace())
+                .unwrap_or(0.0);
+            (f_new, f_dot, pk, update, rate)
+        };
+        let d = &mut p.deformation;
+        let t = &mut p.thermo;
+        let volumetric_rate = &mut s.volumetric_rate;
         let parallel = only.is_none();
         let range = only.unwrap_or(0..self.real);
         let sources = range.clone();
-        let s = &mut self.scratch;
-        let start = range.start;
-        let work =
-            |(k, ((f, t), pk)): (usize, ((&mut Tensor<D>, &mut PointUpdate), &mut Tensor<D>))| {
-                let (f_new, out, pk_new) = update_particle(&inp, start + k);
-                *f = f_new;
-                *t = out;
-                *pk = pk_new;
-            };
         if parallel {
-            s.f_new[range.clone()]
-                .par_iter_mut()
-                .zip(s.trial[range.clone()].par_iter_mut())
-                .zip(s.pk_new[range].par_iter_mut())
+            let start = range.start;
+            let r = || range.clone();
+            (
+                d.f[r()].par_iter_mut(),
+                d.f_dot[r()].par_iter_mut(),
+                d.pk[r()].par_iter_mut(),
+                t.state[r()].par_iter_mut(),
+                t.stress[r()].par_iter_mut(),
+                t.viscous_pressure[r()].par_iter_mut(),
+                t.sound_speed[r()].par_iter_mut(),
+                t.tangent[r()].par_iter_mut(),
+                volumetric_rate[r()].par_iter_mut(),
+            )
+                .into_par_iter()
                 .enumerate()
-                .for_each(work);
+                .for_each(|(k, (f, fd, pk, state, stress, q, c, tangent, tr))| {
+                    let (f_new, f_dot, pk_new, u, rate) = row(start + k, state);
+                    *f = f_new;
+                    *fd = f_dot;
+                    *pk = pk_new;
+                    *state = u.state;
+                    *stress = u.stress;
+                    *q = u.viscous_pressure;
+                    *c = u.sound_speed;
+                    *tangent = u.tangent;
+                    *tr = rate;
+                });
         } else {
             // A plane's stencil is a handful of layers: not worth a parallel dispatch.
-            s.f_new[range.clone()]
-                .iter_mut()
-                .zip(s.trial[range.clone()].iter_mut())
-                .zip(s.pk_new[range].iter_mut())
-                .enumerate()
-                .for_each(work);
+            let saved = &s.state_start;
+            let from = s.saved.start;
+            for i in range {
+                let (f_new, f_dot, pk_new, u, rate) = row(i, &saved[i - from]);
+                d.f[i] = f_new;
+                d.f_dot[i] = f_dot;
+                d.pk[i] = pk_new;
+                t.state[i] = u.state;
+                t.stress[i] = u.stress;
+                t.viscous_pressure[i] = u.viscous_pressure;
+                t.sound_speed[i] = u.sound_speed;
+                t.tangent[i] = u.tangent;
+                volumetric_rate[i] = rate;
+            }
         }
         self.scratch.offsets = offsets;
         self.refresh_ghost_trial(&sources);
     }
 
+    /// The work of the openings and of the bonded interfaces of the step, to heat.
     fn commit(&mut self, dt: f64) {
-        let s = &mut self.scratch;
-        let d = &mut self.particles.deformation;
-        let t = &mut self.particles.thermo;
-        // The start-of-step state becomes the "old" one and the trial state the new one by
-        // swapping buffers; every scratch buffer swapped out is rewritten in full before it is
-        // read again (`f_new`, `pk_new` by the next stress stage).
-        std::mem::swap(&mut s.f_old, &mut d.f);
-        std::mem::swap(&mut s.f_dot_old, &mut d.f_dot);
-        std::mem::swap(&mut s.stress_old, &mut t.stress);
-        std::mem::swap(&mut d.f, &mut s.f_new);
-        std::mem::swap(&mut d.pk, &mut s.pk_new);
-        d.f_dot
-            .par_iter_mut()
-            .zip(d.f.par_iter())
-            .zip(s.f_old.par_iter())
-            .for_each(|((fd, f_new), f)| *fd = (f_new - f) / dt);
-        t.state
-            .par_iter_mut()
-            .zip(t.stress.par_iter_mut())
-            .zip(t.viscous_pressure.par_iter_mut())
-            .zip(t.sound_speed.par_iter_mut())
-            .zip(t.tangent.par_iter_mut())
-            .zip(s.trial.par_iter())
-            .for_each(|(((((state, stress), q), c), tangent), u)| {
-                *state = u.state;
-                *stress = u.stress;
-                *q = u.viscous_pressure;
-                *c = u.sound_speed;
-                *tangent = u.tangent;
-            });
-        let f = &d.f;
-        let fd = &d.f_dot;
-        s.volumetric_rate
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, tr)| {
-                *tr = f[i]
-                    .try_inverse()
-                    .map(|inv| (fd[i] * inv).trace())
-                    .unwrap_or(0.0);
-            });
         self.add_opening_work(dt);
         self.add_interface_work();
     }
@@ -382,14 +413,17 @@ impl<const D: usize> Simulation<D> {
         let offsets = &s.offsets;
         std::mem::swap(&mut s.xi_dot, &mut s.xi_dot_old);
         std::mem::swap(&mut s.xi, &mut s.xi_old);
-        s.xi_dot.par_iter_mut().enumerate().for_each(|(i, w)| {
-            *w = v[i];
-            w[0] -= rate_offsets[layer[i] as usize];
-        });
-        s.xi.par_iter_mut().enumerate().for_each(|(i, w)| {
-            *w = x[i];
-            w[0] -= offsets[layer[i] as usize];
-        });
+        s.xi_dot
+            .par_iter_mut()
+            .zip(s.xi.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (w, xi))| {
+                let l = layer[i] as usize;
+                *w = v[i];
+                w[0] -= rate_offsets[l];
+                *xi = x[i];
+                xi[0] -= offsets[l];
+            });
         let inp = ForceInputs {
             x0: &p.reference.x0,
             volume0: &p.reference.volume0,
@@ -420,12 +454,39 @@ impl<const D: usize> Simulation<D> {
         // Row loops over the real particles only: ghosts are never integrated.
         let real = self.real;
         compute_forces(&inp, &mut p.motion.acc[..real], &mut s.heating[..real]);
-        let heating = &s.heating;
-        p.thermo
-            .state
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, st)| st.energy += dt * heating[i]);
+    }
+
+    /// End of a step in one pass: hourglass heat, half kick, and the stability scan of the
+    /// real particles; returns the first unstable one.
+    fn finish_step(&mut self, dt: f64) -> Option<usize> {
+        let real = self.real;
+        let heating = &self.scratch.heating;
+        let p = &mut self.particles;
+        let f = &p.deformation.f;
+        let stress = &p.thermo.stress;
+        let m = &mut p.motion;
+        let x = &m.x;
+        let first =
+            m.v.par_iter_mut()
+                .zip(m.acc.par_iter())
+                .zip(p.thermo.state.par_iter_mut())
+                .enumerate()
+                .map(|(i, ((v, a), st))| {
+                    st.energy += dt * heating[i];
+                    *v += a * (0.5 * dt);
+                    let bad = !(det(&f[i]) > 0.0)
+                        || !x[i].iter().all(|c| c.is_finite())
+                        || !v.iter().all(|c| c.is_finite())
+                        || !stress[i].iter().all(|c| c.is_finite())
+                        || !st.energy.is_finite();
+                    if i < real && bad {
+                        i
+                    } else {
+                        usize::MAX
+                    }
+                })
+                .reduce(|| usize::MAX, usize::min);
+        (first < real).then_some(first)
     }
 
     /// Forces of the initial state (called once by the builder).
@@ -441,21 +502,20 @@ impl<const D: usize> Simulation<D> {
         s.f_dot_old = vec![Tensor::<D>::zeros(); n];
         s.stress_old = vec![Tensor3::zeros(); n];
         s.heating = vec![0.0; n];
+        self.scratch.saved = self.saved_range();
+        self.scratch.state_start = vec![PointState::default(); self.scratch.saved.len()];
         self.planes.layer_offsets(&mut self.scratch.offsets);
         self.compute_forces(1.0);
+        let heating = &self.scratch.heating;
+        for (st, q) in self.particles.thermo.state.iter_mut().zip(heating) {
+            st.energy += q;
+        }
     }
 
-    fn check_stability(&self) -> Result<()> {
+    /// The error of the first unstable particle (`finish_step`), if any.
+    fn check_stability(&self, unstable: Option<usize>) -> Result<()> {
         let p = &self.particles;
-        let bad = (0..self.len()).into_par_iter().find_first(|&i| {
-            let j = det(&p.deformation.f[i]);
-            !(j > 0.0)
-                || !p.motion.x[i].iter().all(|v| v.is_finite())
-                || !p.motion.v[i].iter().all(|v| v.is_finite())
-                || !p.thermo.stress[i].iter().all(|v| v.is_finite())
-                || !p.thermo.state[i].energy.is_finite()
-        });
-        match bad {
+        match unstable {
             None => Ok(()),
             Some(i) => {
                 let j = det(&p.deformation.f[i]);

@@ -32,8 +32,6 @@ pub struct StressInputs<'a, const D: usize> {
     pub materials: &'a [Material],
     /// Deformation gradient at the start of the step.
     pub f_old: &'a [Tensor<D>],
-    /// Point state at the start of the step.
-    pub state_old: &'a [PointState],
     /// Total stress at the start of the step.
     pub stress_old: &'a [Tensor3],
     /// Bonds.
@@ -66,10 +64,13 @@ pub fn solid_position<const D: usize>(
     p
 }
 
-/// New `F`, the constitutive update and the new `P K^T` of particle `i`.
+/// New `F`, the constitutive update and the new `P K^T` of particle `i`, from its point state
+/// `old` at the start of the step (passed apart from the inputs, because the stress stage
+/// writes the new state in place).
 pub fn update_particle<const D: usize>(
     inp: &StressInputs<D>,
     i: usize,
+    old: &PointState,
 ) -> (Tensor<D>, PointUpdate, Tensor<D>) {
     let f_new = deformation_gradient_solid(inp, i);
     let f_old = inp.f_old[i];
@@ -77,7 +78,7 @@ pub fn update_particle<const D: usize>(
     let r_new = embed(&polar_rotation(&f_new), 1.0);
     let material = &inp.materials[inp.material_of[i] as usize];
     let out = material.update(
-        &inp.state_old[i],
+        old,
         &inp.stress_old[i],
         &embed(&f_old, 1.0),
         &embed(&f_new, 1.0),

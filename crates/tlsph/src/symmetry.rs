@@ -28,7 +28,7 @@
 //! that another row loop owns.
 
 use crate::dim::{Tensor, Tensor3, Vector};
-use crate::material::PointUpdate;
+use crate::material::PointState;
 use crate::simulation::Simulation;
 
 /// A symmetry plane `X[axis] = position` (axis 1 = y or 2 = z).
@@ -151,11 +151,10 @@ impl<const D: usize> Ghosts<D> {
         Tensor3::from_fn(|r, c| t[(r, c)] * s(r) * s(c))
     }
 
-    /// The mirrored point update of ghost `g`.
-    pub fn update(&self, g: usize, u: &PointUpdate) -> PointUpdate {
+    /// The mirrored point state of ghost `g`.
+    pub fn state(&self, g: usize, u: &PointState) -> PointState {
         let mut out = *u;
-        out.state.deviator = self.tensor3(g, &u.state.deviator);
-        out.stress = self.tensor3(g, &u.stress);
+        out.deviator = self.tensor3(g, &u.deviator);
         out
     }
 
@@ -188,16 +187,24 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// The trial state of the ghosts whose sources are in `sources` (after a stress update).
+    /// The new state of the ghosts whose sources are in `sources` (after a stress update).
     pub(crate) fn refresh_ghost_trial(&mut self, sources: &std::ops::Range<usize>) {
         let real = self.real;
         let g = &self.ghosts;
-        let s = &mut self.scratch;
+        let d = &mut self.particles.deformation;
+        let t = &mut self.particles.thermo;
+        let rate = &mut self.scratch.volumetric_rate;
         for k in g.of_sources(sources) {
-            let src = g.source[k] as usize;
-            s.f_new[real + k] = g.tensor(k, &s.f_new[src]);
-            s.pk_new[real + k] = g.tensor(k, &s.pk_new[src]);
-            s.trial[real + k] = g.update(k, &s.trial[src]);
+            let (src, gi) = (g.source[k] as usize, real + k);
+            d.f[gi] = g.tensor(k, &d.f[src]);
+            d.f_dot[gi] = g.tensor(k, &d.f_dot[src]);
+            d.pk[gi] = g.tensor(k, &d.pk[src]);
+            t.state[gi] = g.state(k, &t.state[src]);
+            t.stress[gi] = g.tensor3(k, &t.stress[src]);
+            t.viscous_pressure[gi] = t.viscous_pressure[src];
+            t.sound_speed[gi] = t.sound_speed[src];
+            t.tangent[gi] = t.tangent[src];
+            rate[gi] = rate[src];
         }
     }
 

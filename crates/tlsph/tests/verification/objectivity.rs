@@ -132,7 +132,6 @@ fn drive<const D: usize>(
             material_of: &material_of,
             materials: &materials,
             f_old: &f_old,
-            state_old: state,
             stress_old: stress,
             bonds: &l.bonds,
             planes: &planes,
@@ -145,7 +144,9 @@ fn drive<const D: usize>(
             dt: 1e-9,
             viscosity,
         };
-        let out: Vec<_> = (0..n).map(|i| update_particle(&inp, i)).collect();
+        let out: Vec<_> = (0..n)
+            .map(|i| update_particle(&inp, i, &state[i]))
+            .collect();
         for (i, (f, u, _pk)) in out.into_iter().enumerate() {
             f_old[i] = f;
             state[i] = u.state;
