@@ -210,7 +210,6 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         material_of: &p.reference.material,
         materials: &sim.materials,
         f_old: &p.deformation.f,
-        stress_old: &p.thermo.stress,
         bonds: &sim.bonds,
         planes: &sim.planes,
         stencil: &sim.bond_damage.stencil,
@@ -220,11 +219,12 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         viscosity: sim.viscosity(),
     };
     let state = &p.thermo.state;
-    let mut out = vec![update_particle(&sinp, 0, &state[0]); n];
+    let stress = &p.thermo.stress;
+    let mut out = vec![update_particle(&sinp, 0, &state[0], &stress[0]); n];
     let t0 = Instant::now();
     out.par_iter_mut()
         .enumerate()
-        .for_each(|(i, o)| *o = update_particle(&sinp, i, &state[i]));
+        .for_each(|(i, o)| *o = update_particle(&sinp, i, &state[i], &stress[i]));
     let stress = t0.elapsed().as_secs_f64();
     std::hint::black_box(&out);
 

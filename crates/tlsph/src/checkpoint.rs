@@ -19,7 +19,7 @@ use std::path::Path;
 /// File name of the checkpoint in the output directory.
 pub const CHECKPOINT: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"TLSPHCKP";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 const SNAPSHOT_TIMES: &str = "driver.snapshot_times";
 
 /// One element of a state array, as 64-bit words.
@@ -164,7 +164,6 @@ fn state_arrays<const D: usize, V: Visitor>(
     v.array("scratch.xi_old", &mut c.xi_old)?;
     v.array("scratch.f_old", &mut c.f_old)?;
     v.array("scratch.f_dot_old", &mut c.f_dot_old)?;
-    v.array("scratch.stress_old", &mut c.stress_old)?;
     v.array("scratch.heating", &mut c.heating)?;
     v.array("pairs.damage", &mut s.pairs.damage)?;
     let p = &mut s.planes;

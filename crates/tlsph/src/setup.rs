@@ -479,6 +479,8 @@ impl<const D: usize> Simulation<D> {
             offsets: Vec::new(),
             saved: 0..0,
             state_start: Vec::new(),
+            stress_start: Vec::new(),
+            interface_stress_old: Vec::new(),
             volumetric_rate: vec![0.0; n],
             xi_dot: Vec::new(),
             xi_dot_old: Vec::new(),
@@ -486,7 +488,6 @@ impl<const D: usize> Simulation<D> {
             xi_old: Vec::new(),
             f_old: Vec::new(),
             f_dot_old: Vec::new(),
-            stress_old: Vec::new(),
             heating: Vec::new(),
         };
         let bodies = setup

@@ -44,16 +44,20 @@ pub struct Body {
 /// Per-step work arrays, kept to avoid allocation in the loop.
 ///
 /// The stress stage writes the new state in place (`Deformation`, `Thermo`); the start-of-step
-/// `F`, `F_dot` and stress are kept by swapping them into `f_old`, `f_dot_old` and
-/// `stress_old` first, and the start-of-step point state only for the particles that the
-/// return map of the openable planes may update again (`saved`).
+/// `F` and `F_dot` are kept by swapping them into `f_old` and `f_dot_old` first, the
+/// start-of-step point state and stress only where they are read again: for the particles
+/// that the return map of the openable planes may update again (`saved`) and, the stress, for
+/// the interface particles (`interface_stress_old`).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch<const D: usize> {
     pub offsets: Vec<f64>,
-    /// The particles whose start-of-step point state `state_start` holds: the hull of the
-    /// stencils of the openable planes.
+    /// The particles whose start-of-step point state and stress `state_start` and
+    /// `stress_start` hold: the hull of the stencils of the openable planes.
     pub saved: std::ops::Range<usize>,
     pub state_start: Vec<PointState>,
+    pub stress_start: Vec<Tensor3>,
+    /// Start-of-step stress of each of `Simulation::interface_particles`.
+    pub interface_stress_old: Vec<Tensor3>,
     pub volumetric_rate: Vec<f64>,
     pub xi_dot: Vec<Vector<D>>,
     pub xi_dot_old: Vec<Vector<D>>,
@@ -61,7 +65,6 @@ pub(crate) struct Scratch<const D: usize> {
     pub xi_old: Vec<Vector<D>>,
     pub f_old: Vec<Tensor<D>>,
     pub f_dot_old: Vec<Tensor<D>>,
-    pub stress_old: Vec<Tensor3>,
     pub heating: Vec<f64>,
 }
 
@@ -233,17 +236,25 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Keeps the start-of-step state for the stress stage, which writes the new one in place:
-    /// `F`, `F_dot` and the stress by swapping buffers (the buffers swapped out are rewritten
-    /// in full by the stress stage before they are read), the point state by a copy for the
-    /// particles of the plane stencils (`Scratch::saved`).
+    /// `F` and `F_dot` by swapping buffers (the buffers swapped out are rewritten in full by
+    /// the stress stage before they are read), the point state and the stress by a copy for
+    /// the particles of the plane stencils (`Scratch::saved`), the stress also for the
+    /// interface particles (`add_interface_work`).
     fn begin_stress(&mut self) {
         let s = &mut self.scratch;
         let d = &mut self.particles.deformation;
         let t = &mut self.particles.thermo;
         std::mem::swap(&mut s.f_old, &mut d.f);
         std::mem::swap(&mut s.f_dot_old, &mut d.f_dot);
-        std::mem::swap(&mut s.stress_old, &mut t.stress);
         s.state_start.copy_from_slice(&t.state[s.saved.clone()]);
+        s.stress_start.copy_from_slice(&t.stress[s.saved.clone()]);
+        for (old, &i) in s
+            .interface_stress_old
+            .iter_mut()
+            .zip(&self.interface_particles)
+        {
+            *old = t.stress[i];
+        }
     }
 
     /// Stress update of all particles (`only = None`) or again of the given particle range
@@ -267,7 +278,6 @@ impl<const D: usize> Simulation<D> {
             material_of: &p.reference.material,
             materials: &self.materials,
             f_old: &s.f_old,
-            stress_old: &s.stress_old,
             bonds: &self.bonds,
             planes: &self.planes,
             stencil: &self.bond_damage.stencil,
@@ -276,8 +286,8 @@ impl<const D: usize> Simulation<D> {
             dt,
             viscosity,
         };
-        let row = |i: usize, old: &PointState| {
-            let (f_new, update, pk) = update_particle(&inp, i, old);
+        let row = |i: usize, old: &PointState, stress_old: &Tensor3| {
+            let (f_new, update, pk) = update_particle(&inp, i, old, stress_old);
             let f_dot = (f_new - inp.f_old[i]) / dt;
             let rate = f_new
                 .try_inverse()
@@ -308,7 +318,7 @@ impl<const D: usize> Simulation<D> {
                 .into_par_iter()
                 .enumerate()
                 .for_each(|(k, (f, fd, pk, state, stress, q, c, tangent, tr))| {
-                    let (f_new, f_dot, pk_new, u, rate) = row(start + k, state);
+                    let (f_new, f_dot, pk_new, u, rate) = row(start + k, state, stress);
                     *f = f_new;
                     *fd = f_dot;
                     *pk = pk_new;
@@ -321,10 +331,10 @@ impl<const D: usize> Simulation<D> {
                 });
         } else {
             // A plane's stencil is a handful of layers: not worth a parallel dispatch.
-            let saved = &s.state_start;
             let from = s.saved.start;
             for i in range {
-                let (f_new, f_dot, pk_new, u, rate) = row(i, &saved[i - from]);
+                let k = i - from;
+                let (f_new, f_dot, pk_new, u, rate) = row(i, &s.state_start[k], &s.stress_start[k]);
                 d.f[i] = f_new;
                 d.f_dot[i] = f_dot;
                 d.pk[i] = pk_new;
@@ -385,7 +395,7 @@ impl<const D: usize> Simulation<D> {
                         .unwrap_or_else(Tensor::<D>::zeros)
                     * det(f)
             };
-            let p_mid = (p_of(&self.scratch.stress_old[i], &f_old)
+            let p_mid = (p_of(&self.scratch.interface_stress_old[idx], &f_old)
                 + p_of(&p.thermo.stress[i], &f_new))
                 * 0.5;
             let mismatch = (f_all - self.interface_f[idx]) - (f_new - f_old);
@@ -500,10 +510,11 @@ impl<const D: usize> Simulation<D> {
         s.xi_old = x0;
         s.f_old = vec![Tensor::<D>::identity(); n];
         s.f_dot_old = vec![Tensor::<D>::zeros(); n];
-        s.stress_old = vec![Tensor3::zeros(); n];
         s.heating = vec![0.0; n];
         self.scratch.saved = self.saved_range();
         self.scratch.state_start = vec![PointState::default(); self.scratch.saved.len()];
+        self.scratch.stress_start = vec![Tensor3::zeros(); self.scratch.saved.len()];
+        self.scratch.interface_stress_old = vec![Tensor3::zeros(); self.interface_particles.len()];
         self.planes.layer_offsets(&mut self.scratch.offsets);
         self.compute_forces(1.0);
         let heating = &self.scratch.heating;

@@ -32,8 +32,6 @@ pub struct StressInputs<'a, const D: usize> {
     pub materials: &'a [Material],
     /// Deformation gradient at the start of the step.
     pub f_old: &'a [Tensor<D>],
-    /// Total stress at the start of the step.
-    pub stress_old: &'a [Tensor3],
     /// Bonds.
     pub bonds: &'a Bonds,
     /// Openable planes (a bond across a contact plane joins the kinematic stencil even between
@@ -65,12 +63,13 @@ pub fn solid_position<const D: usize>(
 }
 
 /// New `F`, the constitutive update and the new `P K^T` of particle `i`, from its point state
-/// `old` at the start of the step (passed apart from the inputs, because the stress stage
-/// writes the new state in place).
+/// `old` and total stress `stress_old` at the start of the step (passed apart from the
+/// inputs, because the stress stage writes the new ones in place).
 pub fn update_particle<const D: usize>(
     inp: &StressInputs<D>,
     i: usize,
     old: &PointState,
+    stress_old: &Tensor3,
 ) -> (Tensor<D>, PointUpdate, Tensor<D>) {
     let f_new = deformation_gradient_solid(inp, i);
     let f_old = inp.f_old[i];
@@ -79,7 +78,7 @@ pub fn update_particle<const D: usize>(
     let material = &inp.materials[inp.material_of[i] as usize];
     let out = material.update(
         old,
-        &inp.stress_old[i],
+        stress_old,
         &embed(&f_old, 1.0),
         &embed(&f_new, 1.0),
         &r_mid,

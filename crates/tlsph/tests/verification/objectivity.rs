@@ -132,7 +132,6 @@ fn drive<const D: usize>(
             material_of: &material_of,
             materials: &materials,
             f_old: &f_old,
-            stress_old: stress,
             bonds: &l.bonds,
             planes: &planes,
             stencil: &[],
@@ -145,7 +144,7 @@ fn drive<const D: usize>(
             viscosity,
         };
         let out: Vec<_> = (0..n)
-            .map(|i| update_particle(&inp, i, &state[i]))
+            .map(|i| update_particle(&inp, i, &state[i], &stress[i]))
             .collect();
         for (i, (f, u, _pk)) in out.into_iter().enumerate() {
             f_old[i] = f;
