@@ -41,6 +41,7 @@ use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
+use tlsph::bonds::BondKernels;
 use tlsph::case::{self, Prepared};
 use tlsph::forces::{compute_forces, ForceInputs};
 use tlsph::stress::{deformation_gradient_solid, update_particle, StressInputs};
@@ -106,7 +107,8 @@ struct Measurement {
     hwm_build: u64,
     hwm: u64,
     rss: u64,
-    /// Bytes allocated (capacity) and used (length) by the CSR bonds and by the pairs.
+    /// Bytes allocated (capacity) and used (length) by the CSR bonds (with the kernel-table ids)
+    /// and by the pairs.
     bonds_cap: u64,
     bonds_len: u64,
     pairs_cap: u64,
@@ -311,6 +313,14 @@ fn bytes<T>(v: &Vec<T>, capacity: bool) -> u64 {
 }
 
 /// The child: build, warm up, time; prints one `RESULT` line.
+/// Bytes of the per-bond offset ids of the kernel table.
+fn kernel_ids(kernels: &BondKernels<3>, capacity: bool) -> u64 {
+    match kernels {
+        BondKernels::Lattice { id, .. } => bytes(id, capacity),
+        BondKernels::Computed { .. } => 0,
+    }
+}
+
 fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -377,10 +387,12 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
             status_kb("VmRSS:"),
             bytes(&sim.bonds.offsets, true)
                 + bytes(&sim.bonds.neighbour, true)
-                + bytes(&sim.bonds.pair, true),
+                + bytes(&sim.bonds.pair, true)
+                + kernel_ids(&sim.bond_kernels, true),
             bytes(&sim.bonds.offsets, false)
                 + bytes(&sim.bonds.neighbour, false)
-                + bytes(&sim.bonds.pair, false),
+                + bytes(&sim.bonds.pair, false)
+                + kernel_ids(&sim.bond_kernels, false),
             bytes(&sim.pairs.i, true)
                 + bytes(&sim.pairs.j, true)
                 + bytes(&sim.pairs.area, true)

@@ -54,7 +54,8 @@ pub struct ForceInputs<'a, const D: usize> {
     pub xi_dot: &'a [Vector<D>],
     /// Hourglass impedance `Z` of each particle (kg/(m^2 s)).
     pub impedance: &'a [f64],
-    /// Bond damage of each pair, 0 = intact.
+    /// Bond damage of each pair, 0 = intact; empty where there are no pairs (no bond damage
+    /// model).
     pub damage: &'a [f64],
     /// Bonds.
     pub bonds: &'a Bonds,
@@ -78,13 +79,17 @@ pub fn compute_forces<const D: usize>(
     acc: &mut [Vector<D>],
     heating: &mut [f64],
 ) {
-    match inp.kernels.lookup() {
-        Lookup::Table(lookup) => rows(inp, &lookup, acc, heating),
-        Lookup::Computed(lookup) => rows(inp, &lookup, acc, heating),
+    // Without pair damage (no bond damage model) the loop reads neither the pair index nor
+    // the damage of a bond.
+    match (inp.kernels.lookup(), inp.damage.is_empty()) {
+        (Lookup::Table(lookup), true) => rows::<D, false>(inp, &lookup, acc, heating),
+        (Lookup::Table(lookup), false) => rows::<D, true>(inp, &lookup, acc, heating),
+        (Lookup::Computed(lookup), true) => rows::<D, false>(inp, &lookup, acc, heating),
+        (Lookup::Computed(lookup), false) => rows::<D, true>(inp, &lookup, acc, heating),
     }
 }
 
-fn rows<const D: usize>(
+fn rows<const D: usize, const DAMAGE: bool>(
     inp: &ForceInputs<D>,
     lookup: &impl BondLookup<D>,
     acc: &mut [Vector<D>],
@@ -94,7 +99,7 @@ fn rows<const D: usize>(
         .zip(heating.par_iter_mut())
         .enumerate()
         .for_each(|(i, (a, q))| {
-            let (f, heat) = row_force(inp, lookup, i);
+            let (f, heat) = row_force::<D, DAMAGE>(inp, lookup, i);
             *a = f / inp.mass[i];
             *q = heat / inp.mass[i];
         });
@@ -106,7 +111,7 @@ fn rows<const D: usize>(
 /// in, `dt/2 (f_n + f_(n+1)) . v_ij`, so total energy is conserved; `f_n` is re-evaluated from
 /// the rates of the step before.
 #[inline]
-fn row_force<const D: usize>(
+fn row_force<const D: usize, const DAMAGE: bool>(
     inp: &ForceInputs<D>,
     lookup: &impl BondLookup<D>,
     i: usize,
@@ -126,13 +131,13 @@ fn row_force<const D: usize>(
     let v_i = inp.v[i];
     let row = inp.bonds.row(i);
     let start = row.start;
-    for (k, (&j, &p)) in inp.bonds.neighbour[row.clone()]
-        .iter()
-        .zip(&inp.bonds.pair[row])
-        .enumerate()
-    {
+    for (k, &j) in inp.bonds.neighbour[row].iter().enumerate() {
         let j = j as usize;
-        let damage = inp.damage[p as usize];
+        let damage = if DAMAGE {
+            inp.damage[inp.bonds.pair[start + k] as usize]
+        } else {
+            0.0
+        };
         let intact = 1.0 - damage;
         let bond = lookup.bond(start + k, inp.x0, i, j);
         let g = bond.grad_w0;

@@ -383,9 +383,20 @@ impl<const D: usize> Simulation<D> {
             .iter()
             .map(|&m| setup.materials[m as usize].density * cell_volume)
             .collect();
-        let (mut bonds, pairs) = bonds::build(&x0, &volume0, numerics.kernel, h, |i, j| {
+        let may_bond = |i: usize, j: usize| {
             (i < real || j < real) && connected[body_of[i] as usize * nb + body_of[j] as usize]
-        });
+        };
+        // The pairs (and the pair index of a bond) exist for the seed's literal bond damage
+        // only; every other model keeps its state on particles and planes.
+        let bond_damage_model = setup
+            .materials
+            .iter()
+            .any(|m| m.damage.as_ref().and_then(DamageModel::bond_law).is_some());
+        let (mut bonds, pairs) = if bond_damage_model {
+            bonds::build(&x0, &volume0, numerics.kernel, h, may_bond)
+        } else {
+            (bonds::build_csr(&x0, h, may_bond), bonds::Pairs::default())
+        };
         // Ghosts own no row: their bonds are the reverse bonds of real particles.
         let owned = bonds.offsets[real];
         bonds.neighbour.truncate(owned as usize);

@@ -77,7 +77,8 @@ pub struct Simulation<const D: usize> {
     pub bonds: Bonds,
     /// Kernel data of the bonds (a table by lattice offset).
     pub bond_kernels: BondKernels<D>,
-    /// Undirected pairs with their state.
+    /// Undirected pairs with their state (empty, and `bonds.pair` too, where no material has a
+    /// bond damage law).
     pub pairs: Pairs,
     /// Openable lattice planes normal to x.
     pub planes: Planes,

@@ -133,18 +133,14 @@ fn gradient_row<const D: usize>(
     let mut sum = Tensor::<D>::zeros();
     let row = inp.bonds.row(i);
     let start = row.start;
-    for (k, (&j, &p)) in inp.bonds.neighbour[row.clone()]
-        .iter()
-        .zip(&inp.bonds.pair[row])
-        .enumerate()
-    {
+    for (k, &j) in inp.bonds.neighbour[row].iter().enumerate() {
         let j = j as usize;
         let layer_j = inp.layer[j];
         if inp.material_of[j] != material_i && !inp.planes.crosses_cut(layer_i, layer_j) {
             continue;
         }
         // Failed bonds of the seed's literal bond damage leave the stencil (`damage::bond`).
-        if detached && inp.pair_damage[p as usize] >= 1.0 {
+        if detached && inp.pair_damage[inp.bonds.pair[start + k] as usize] >= 1.0 {
             continue;
         }
         let mut xi_j = inp.x[j];

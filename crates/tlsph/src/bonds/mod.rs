@@ -27,7 +27,8 @@ pub struct Bonds {
     pub offsets: Vec<u32>,
     /// Neighbour index of each directed bond.
     pub neighbour: Vec<u32>,
-    /// Undirected pair of each directed bond.
+    /// Undirected pair of each directed bond; empty where the pairs are not kept
+    /// ([`build_csr`]).
     pub pair: Vec<u32>,
 }
 
@@ -91,6 +92,18 @@ pub fn build<const D: usize>(
     h: f64,
     connected: impl Fn(usize, usize) -> bool + Sync,
 ) -> (Bonds, Pairs) {
+    let bonds = build_csr(x0, h, connected);
+    let pairs = pair_bonds(bonds, x0, volume0, kernel, h);
+    (pairs.0, pairs.1)
+}
+
+/// The CSR bonds alone (`pair` empty, no [`Pairs`]): what every model but the seed's bond
+/// damage needs (4 bytes per bond and 12 of the pair less).
+pub fn build_csr<const D: usize>(
+    x0: &[Vector<D>],
+    h: f64,
+    connected: impl Fn(usize, usize) -> bool + Sync,
+) -> Bonds {
     let radius = Kernel::SUPPORT * h;
     let lists = neighbour_lists(x0, radius, &connected);
     let n = x0.len();
@@ -103,6 +116,25 @@ pub fn build<const D: usize>(
         neighbour.extend_from_slice(&row);
         offsets.push(neighbour.len() as u32);
     }
+    Bonds {
+        offsets,
+        neighbour,
+        pair: Vec::new(),
+    }
+}
+
+/// Numbers the undirected pairs of `bonds` and fills `Bonds::pair`.
+fn pair_bonds<const D: usize>(
+    bonds: Bonds,
+    x0: &[Vector<D>],
+    volume0: &[f64],
+    kernel: Kernel,
+    h: f64,
+) -> (Bonds, Pairs) {
+    let Bonds {
+        offsets, neighbour, ..
+    } = bonds;
+    let n = x0.len();
     let pairs_total = (0..n)
         .map(|i| {
             neighbour[offsets[i] as usize..offsets[i + 1] as usize]

@@ -65,7 +65,7 @@ pub struct Summary {
     pub particles: usize,
     /// Directed bonds (neighbour entries).
     pub bonds: usize,
-    /// Undirected pairs.
+    /// Undirected pairs with per-pair state (0 where no material has a bond damage law).
     pub pairs: usize,
     /// Steps taken.
     pub steps: u64,

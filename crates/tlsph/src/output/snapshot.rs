@@ -19,11 +19,14 @@ impl<const D: usize> Simulation<D> {
                 if self.particles.thermo.state[i].failed {
                     return 1.0;
                 }
-                let bonds = self
-                    .bonds
-                    .row(i)
-                    .map(|k| self.pairs.damage[self.bonds.pair[k] as usize])
-                    .fold(0.0, f64::max);
+                let bonds = if self.pairs.damage.is_empty() {
+                    0.0
+                } else {
+                    self.bonds
+                        .row(i)
+                        .map(|k| self.pairs.damage[self.bonds.pair[k] as usize])
+                        .fold(0.0, f64::max)
+                };
                 let l = self.particles.reference.layer[i] as usize;
                 let before = if l > 0 {
                     self.planes.damage(l - 1)
