@@ -7,16 +7,18 @@
 use crate::dim::Vector;
 use rayon::prelude::*;
 
-/// For every particle, the sorted indices of the other particles within `radius` that
-/// `connected` allows.
-pub fn neighbour_lists<const D: usize>(
+/// The neighbours of every particle in CSR form `(offsets, neighbour)`: the sorted indices of
+/// the other particles within `radius` that `connected` allows are
+/// `neighbour[offsets[i]..offsets[i + 1]]`. Built by a count pass and a fill pass over the
+/// cell list, so the arrays are allocated once, at their exact size, with no list per particle.
+pub fn neighbour_csr<const D: usize>(
     x0: &[Vector<D>],
     radius: f64,
     connected: &(impl Fn(usize, usize) -> bool + Sync),
-) -> Vec<Vec<u32>> {
+) -> (Vec<u32>, Vec<u32>) {
     let n = x0.len();
     if n == 0 {
-        return Vec::new();
+        return (vec![0], Vec::new());
     }
     let mut lo = x0[0];
     let mut hi = x0[0];
@@ -53,40 +55,68 @@ pub fn neighbour_lists<const D: usize>(
         fill[c] += 1;
     }
     let r2 = radius * radius * (1.0 - 1e-12);
-    (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let c = cell_of(&x0[i]);
-            let mut out = Vec::new();
-            let mut offset = [0usize; D];
-            for _ in 0..3usize.pow(D as u32) {
-                let mut cell = [0usize; D];
-                let mut inside = true;
-                for a in 0..D {
-                    let v = c[a] as isize + offset[a] as isize - 1;
-                    if v < 0 || v >= dims[a] as isize {
-                        inside = false;
-                    }
-                    cell[a] = v.max(0) as usize;
+    // Calls `visit(j)` for every neighbour `j` of `i`, in cell order.
+    let for_neighbours = |i: usize, visit: &mut dyn FnMut(u32)| {
+        let c = cell_of(&x0[i]);
+        let mut offset = [0usize; D];
+        for _ in 0..3usize.pow(D as u32) {
+            let mut cell = [0usize; D];
+            let mut inside = true;
+            for a in 0..D {
+                let v = c[a] as isize + offset[a] as isize - 1;
+                if v < 0 || v >= dims[a] as isize {
+                    inside = false;
                 }
-                if inside {
-                    let l = linear(&cell);
-                    for &j in &sorted[start[l]..start[l + 1]] {
-                        if j != i && (x0[i] - x0[j]).norm_squared() < r2 && connected(i, j) {
-                            out.push(j as u32);
-                        }
+                cell[a] = v.max(0) as usize;
+            }
+            if inside {
+                let l = linear(&cell);
+                for &j in &sorted[start[l]..start[l + 1]] {
+                    if j != i && (x0[i] - x0[j]).norm_squared() < r2 && connected(i, j) {
+                        visit(j as u32);
                     }
-                }
-                for a in 0..D {
-                    offset[a] += 1;
-                    if offset[a] < 3 {
-                        break;
-                    }
-                    offset[a] = 0;
                 }
             }
-            out.sort_unstable();
-            out
+            for a in 0..D {
+                offset[a] += 1;
+                if offset[a] < 3 {
+                    break;
+                }
+                offset[a] = 0;
+            }
+        }
+    };
+    let counts: Vec<u32> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let mut count = 0u32;
+            for_neighbours(i, &mut |_| count += 1);
+            count
         })
-        .collect()
+        .collect();
+    let mut offsets = Vec::with_capacity(n + 1);
+    offsets.push(0u32);
+    let mut total = 0u32;
+    for &c in &counts {
+        total += c;
+        offsets.push(total);
+    }
+    drop(counts);
+    let mut neighbour = vec![0u32; total as usize];
+    let mut rows: Vec<&mut [u32]> = Vec::with_capacity(n);
+    let mut rest = neighbour.as_mut_slice();
+    for i in 0..n {
+        let (row, tail) = rest.split_at_mut((offsets[i + 1] - offsets[i]) as usize);
+        rows.push(row);
+        rest = tail;
+    }
+    rows.into_par_iter().enumerate().for_each(|(i, row)| {
+        let mut k = 0;
+        for_neighbours(i, &mut |j| {
+            row[k] = j;
+            k += 1;
+        });
+        row.sort_unstable();
+    });
+    (offsets, neighbour)
 }

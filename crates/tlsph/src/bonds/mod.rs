@@ -14,7 +14,7 @@
 mod cell_list;
 mod kernels;
 
-pub use cell_list::neighbour_lists;
+pub use cell_list::neighbour_csr;
 pub use kernels::{BondKernel, BondKernels, BondLookup, ComputedLookup, Lookup, TableLookup};
 
 use crate::dim::Vector;
@@ -104,18 +104,7 @@ pub fn build_csr<const D: usize>(
     h: f64,
     connected: impl Fn(usize, usize) -> bool + Sync,
 ) -> Bonds {
-    let radius = Kernel::SUPPORT * h;
-    let lists = neighbour_lists(x0, radius, &connected);
-    let n = x0.len();
-    let mut offsets = Vec::with_capacity(n + 1);
-    offsets.push(0u32);
-    // Exact capacities: the arrays live for the whole run.
-    let total: usize = lists.iter().map(Vec::len).sum();
-    let mut neighbour = Vec::with_capacity(total);
-    for row in lists {
-        neighbour.extend_from_slice(&row);
-        offsets.push(neighbour.len() as u32);
-    }
+    let (offsets, neighbour) = neighbour_csr(x0, Kernel::SUPPORT * h, &connected);
     Bonds {
         offsets,
         neighbour,
