@@ -2,13 +2,15 @@
 //!
 //! [`Bonds`] is a CSR list of *directed* bonds: the neighbours of particle `i` are
 //! `neighbour[offsets(i)..offsets(i + 1)]`, sorted by index, and `pair(k)` is the undirected
-//! pair of bond `k`. Both `i -> j` and `j -> i` exist, so a row loop over particles can write
-//! only its own particle: no atomics. [`Pairs`] holds the per-pair state (interaction area now,
-//! bond damage later), so the two directions share it by construction.
+//! pair of bond `k` (where pairs are kept). Both `i -> j` and `j -> i` exist, so a row loop
+//! over particles can write only its own particle: no atomics. [`Pairs`] holds the per-pair
+//! state (interaction area, bond damage), so the two directions share it by construction.
 //!
 //! The kernel gradient `grad_w0` of a bond is not stored: on the lattice it is read from a
 //! table by the bond's lattice offset (one byte per bond, [`BondKernels`]), elsewhere it is
-//! evaluated from the frozen reference positions ([`grad_w0`]). That keeps a bond at 9 bytes,
+//! evaluated from the frozen reference positions ([`grad_w0`]). The pair index of a bond and
+//! the [`Pairs`] exist only where a material has a bond damage law ([`build`]; else
+//! [`build_csr`]). That keeps a bond at 5 bytes (9, and 12 of its pair, with bond damage),
 //! which is what the memory target of the 3D benchmark allows (see ARCHITECTURE.md).
 
 mod cell_list;
