@@ -375,7 +375,7 @@ impl<const D: usize> Simulation<D> {
             let g = self.bond_kernels.bond(k, &r.x0, i, j).grad_w0;
             sum += (xi(j) - xi_i) * g.transpose() * r.volume0[j];
         }
-        sum * r.force_correction[i]
+        sum * r.force_correction.get(i, &r.correction)
     }
 
     /// At a bonded material interface the pair forces (all bonds) and the one-sided `F` of the

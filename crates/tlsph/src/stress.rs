@@ -8,6 +8,7 @@ use crate::bonds::{BondKernels, BondLookup, Bonds, Lookup};
 use crate::damage::bond::Stencil;
 use crate::dim::{det, embed, polar_rotation, project, Tensor, Tensor3, Vector};
 use crate::material::{BulkViscosity, Material, PointState, PointUpdate};
+use crate::particles::ForceCorrection;
 use crate::planes::Planes;
 
 /// Read-only inputs of the stress stage.
@@ -25,7 +26,7 @@ pub struct StressInputs<'a, const D: usize> {
     /// Kinematic correction matrices (own material).
     pub correction: &'a [Tensor<D>],
     /// Force correction matrices (all bonds).
-    pub force_correction: &'a [Tensor<D>],
+    pub force_correction: &'a ForceCorrection<D>,
     /// Material index of each particle.
     pub material_of: &'a [u16],
     /// Materials.
@@ -90,7 +91,7 @@ pub fn update_particle<const D: usize>(
     // forces too, so that the pair forces stay work-conjugate to its `F`.
     let force_correction = match inp.stencil.get(i) {
         Some(Stencil::Detached | Stencil::Isolated) => &inp.correction[i],
-        _ => &inp.force_correction[i],
+        _ => inp.force_correction.get(i, inp.correction),
     };
     let pk = pk_of(&out.stress, &f_new, force_correction);
     (f_new, out, pk)
