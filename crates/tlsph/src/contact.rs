@@ -113,7 +113,14 @@ impl<const D: usize> Simulation<D> {
     /// Return map of the openable planes (see the module docs). Planes are swept in colours
     /// (`k mod 2 reach`) so that planes sharing stencil particles are corrected one after the
     /// other (Gauss-Seidel); a plane's first correction in a step uses the tangent stiffness,
-    /// later ones the secant through the last two iterates.
+    /// later ones the secant through the last two iterates, but never a secant below the
+    /// tangent. Between two iterates of a plane its neighbours within the stencil have been
+    /// corrected too, so the change of its residual is not its own response alone; where
+    /// neighbouring planes are cut in the same step (critical opening 0) that change can
+    /// nearly cancel, and a secant close to 0 sent an opening to 0.13 m in one step (`J <= 0`
+    /// at dx = 10 um, 5.91 us). The tangent, with the bulk modulus alone where the deviator is
+    /// plastic, is the softest response of the stencil, so a smaller secant is not a
+    /// stiffness of the plane.
     pub(crate) fn resolve_openings(&mut self, dt: f64) {
         if self.planes.active.is_empty() {
             return;
@@ -183,7 +190,8 @@ impl<const D: usize> Simulation<D> {
             let s = -(residual - r0) / (d - d0);
             (d != d0 && s.is_finite() && s > 0.0).then_some(s)
         });
-        let slope = secant.unwrap_or_else(|| self.plane_stiffness(k) - slope_offset);
+        let tangent = self.plane_stiffness(k) - slope_offset;
+        let slope = secant.map_or(tangent, |s| s.max(tangent));
         *previous = Some((d, residual));
         if !(slope > 0.0) {
             // The softening outruns the elastic unloading: the plane snaps open.

@@ -20,8 +20,11 @@ pub struct DamageRecord {
 }
 
 fn run(spacing: &str) -> DamageRecord {
-    let set = format!("discretisation.spacing={spacing}");
-    let mut p = one_d(prepare("plate_impact_1d.toml", &[&set]));
+    run_with(&[&format!("discretisation.spacing={spacing}")])
+}
+
+fn run_with(overrides: &[&str]) -> DamageRecord {
+    let mut p = one_d(prepare("plate_impact_1d.toml", overrides));
     let gauge = Gauge {
         name: "g".into(),
         position: Vector::<1>::new(5.0e-3),
@@ -65,7 +68,7 @@ fn run(spacing: &str) -> DamageRecord {
     };
     let f = rec.gauge.features();
     eprintln!(
-        "damage dx = {:.0} um: cuts (X mm, t us) {:?}; pullback min {:.4} GPa at {:.3} us, \
+        "damage {overrides:?}: dx = {:.0} um: cuts (X mm, t us) {:?}; pullback min {:.4} GPa at {:.3} us, \
          recompressed {:.4} GPa, plateau {:.4} GPa, broken {}, energy error {:.2e}",
         rec.dx * 1e6,
         rec.cuts
@@ -170,4 +173,26 @@ fn spall_planes_at_5_um() {
             2.47 mm before it), where validation.md allows two"]
 fn spall_planes_at_10_um() {
     check_planes(10, 1, 0.25e-3);
+}
+
+/// The instant cut-off (`critical_opening = 0`) at dx = 10 um, where neighbouring planes are
+/// cut in the same step and leave fragments one to three layers thick: the run reaches the end
+/// of the case, conserves energy and breaks bonds only across cut planes. (The pullback is not
+/// asserted: with D_c = 0 there is no dip, physics.md 3.4 item 3.)
+#[test]
+fn instant_cut_off_runs_to_the_end() {
+    let r = run_with(&[
+        "discretisation.spacing=1e-5",
+        "material.copper.damage.critical_opening=0.0",
+    ]);
+    assert!(r.cuts.len() > 1, "cuts: {:?}", r.cuts);
+    assert_eq!(
+        r.broken_bonds, r.bonds_across_cuts,
+        "bonds broken elsewhere"
+    );
+    assert!(
+        r.energy_error.abs() < 0.005,
+        "energy drift {}",
+        r.energy_error
+    );
 }
