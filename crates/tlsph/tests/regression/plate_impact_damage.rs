@@ -169,8 +169,8 @@ fn spall_planes_at_5_um() {
 }
 
 #[test]
-#[ignore = "open defect (issue 3): at dx = 10 um a third plane is cut, at X = 2.31 mm (2.55 and \
-            2.47 mm before it), where validation.md allows two"]
+#[ignore = "open defect (issue 3): at dx = 10 um three planes are cut (X = 2.55, 2.31, 2.47 mm \
+            in that order), where validation.md allows two; docs/spall-study.md"]
 fn spall_planes_at_10_um() {
     check_planes(10, 1, 0.25e-3);
 }
