@@ -76,21 +76,38 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Undirected pairs fully broken: bond damage 1, or crossing a plane cut by damage.
-    pub fn broken_bonds(&self) -> usize {
+    /// Undirected bonds between real particles, once each: `(i, j, b)` with `i < j` and `b` the
+    /// index of the directed bond `i -> j` (mirror particles of symmetry planes left out).
+    pub fn undirected_bonds(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+        let n = self.len();
+        (0..n).flat_map(move |i| {
+            self.bonds
+                .row(i)
+                .map(move |b| (i, self.bonds.neighbour[b] as usize, b))
+                .filter(move |&(_, j, _)| i < j && j < n)
+        })
+    }
+
+    /// Whether the bond between particles `i` and `j` crosses a plane cut by damage (a spall
+    /// plane at `D_c`; the contact planes, cut from the start, do not count).
+    pub fn crosses_damage_cut(&self, i: usize, j: usize) -> bool {
         let layer = &self.particles.reference.layer;
-        let cut_by_damage = |a: u32, b: u32| {
-            let (lo, hi) = (a.min(b) as usize, a.max(b) as usize);
-            (lo..hi).any(|k| self.planes.cut[k])
+        let (a, b) = (
+            layer[i].min(layer[j]) as usize,
+            layer[i].max(layer[j]) as usize,
+        );
+        (a..b).any(|k| self.planes.cut[k])
+    }
+
+    /// Undirected bonds between real particles fully broken: seed-literal bond damage 1, or
+    /// crossing a plane cut by damage. Counted from the bonds, so it does not need the
+    /// per-pair arrays, which exist only where a material has a bond damage law.
+    pub fn broken_bonds(&self) -> usize {
+        let pair_failed = |b: usize| {
+            !self.bonds.pair.is_empty() && self.pairs.damage[self.bonds.pair[b] as usize] >= 1.0
         };
-        (0..self.pairs.i.len())
-            .filter(|&p| {
-                self.pairs.damage[p] >= 1.0
-                    || cut_by_damage(
-                        layer[self.pairs.i[p] as usize],
-                        layer[self.pairs.j[p] as usize],
-                    )
-            })
+        self.undirected_bonds()
+            .filter(|&(i, j, b)| pair_failed(b) || self.crosses_damage_cut(i, j))
             .count()
     }
 

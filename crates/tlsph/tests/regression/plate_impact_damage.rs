@@ -45,17 +45,9 @@ fn run_with(overrides: &[&str]) -> DamageRecord {
     let sim = &p.sim;
     let mut cuts: Vec<(f64, f64)> = sim.cut_planes().iter().map(|c| (c.1, c.2)).collect();
     cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let layer = &sim.particles.reference.layer;
-    let cut_k: Vec<usize> = sim.cut_planes().iter().map(|c| c.0).collect();
-    let bonds_across_cuts = (0..sim.pairs.i.len())
-        .filter(|&q| {
-            let (a, b) = (
-                layer[sim.pairs.i[q] as usize],
-                layer[sim.pairs.j[q] as usize],
-            );
-            let (lo, hi) = (a.min(b) as usize, a.max(b) as usize);
-            cut_k.iter().any(|&k| lo <= k && k < hi)
-        })
+    let bonds_across_cuts = sim
+        .undirected_bonds()
+        .filter(|&(i, j, _)| sim.crosses_damage_cut(i, j))
         .count();
     let e = sim.kinetic_energy() + sim.internal_energy();
     let rec = DamageRecord {
@@ -136,6 +128,21 @@ fn check_planes(dx_um: u32, extra: usize, window: f64) {
         r.broken_bonds, r.bonds_across_cuts,
         "dx {dx_um} um: bonds broken elsewhere"
     );
+    // With h = 1.2 dx a lattice plane is crossed by one first- and two second-neighbour
+    // bonds; cut planes at least 2 dx apart share none.
+    let apart = r.cuts.iter().enumerate().all(|(a, ca)| {
+        r.cuts[a + 1..]
+            .iter()
+            .all(|cb| (ca.0 - cb.0).abs() >= 1.5 * r.dx)
+    });
+    if apart {
+        assert_eq!(
+            r.broken_bonds,
+            3 * r.cuts.len(),
+            "dx {dx_um} um: bonds across {} cut planes",
+            r.cuts.len()
+        );
+    }
     assert!(
         r.energy_error.abs() < 0.005,
         "dx {dx_um} um: energy drift {}",
