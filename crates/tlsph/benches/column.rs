@@ -254,14 +254,10 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         material: &p.reference.material,
         pk: &p.deformation.pk,
         f_dot: &p.deformation.f_dot,
-        f_dot_old: &p.deformation.f_dot,
         f: &p.deformation.f,
-        f_old: &p.deformation.f,
         xi: &xi,
-        xi_old: &xi,
         v: &p.motion.v,
         xi_dot: &p.motion.v,
-        xi_dot_old: &p.motion.v,
         impedance: &sim.impedance,
         modulus: &sim.modulus,
         damage: &sim.pairs.damage,
@@ -276,7 +272,12 @@ fn time_stages(sim: &Simulation<3>) -> Split {
     let mut acc = vec![p.motion.acc[0]; n];
     let mut heating = vec![0.0; n];
     let t0 = Instant::now();
-    compute_forces(&finp, &mut acc, &mut heating);
+    compute_forces(
+        &finp,
+        &mut acc,
+        &mut heating,
+        &mut vec![tlsph::dim::Vector::<3>::zeros(); n],
+    );
     let forces = t0.elapsed().as_secs_f64();
     std::hint::black_box((&acc, &heating));
     let no_hg = ForceInputs {
@@ -284,7 +285,12 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         ..finp
     };
     let t0 = Instant::now();
-    compute_forces(&no_hg, &mut acc, &mut heating);
+    compute_forces(
+        &no_hg,
+        &mut acc,
+        &mut heating,
+        &mut vec![tlsph::dim::Vector::<3>::zeros(); n],
+    );
     let forces_no_hg = t0.elapsed().as_secs_f64();
     std::hint::black_box((&acc, &heating));
     Split {

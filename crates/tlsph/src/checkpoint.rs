@@ -19,7 +19,7 @@ use std::path::Path;
 /// File name of the checkpoint in the output directory.
 pub const CHECKPOINT: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"TLSPHCKP";
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 const SNAPSHOT_TIMES: &str = "driver.snapshot_times";
 
 /// One element of a state array, as 64-bit words.
@@ -159,11 +159,9 @@ fn state_arrays<const D: usize, V: Visitor>(
     v.array("scratch.offsets", &mut c.offsets)?;
     v.array("scratch.volumetric_rate", &mut c.volumetric_rate)?;
     v.array("scratch.xi_dot", &mut c.xi_dot)?;
-    v.array("scratch.xi_dot_old", &mut c.xi_dot_old)?;
     v.array("scratch.xi", &mut c.xi)?;
-    v.array("scratch.xi_old", &mut c.xi_old)?;
     v.array("scratch.f_old", &mut c.f_old)?;
-    v.array("scratch.f_dot_old", &mut c.f_dot_old)?;
+    v.array("scratch.hourglass_force", &mut c.hourglass_force)?;
     v.array("scratch.heating", &mut c.heating)?;
     v.array("pairs.damage", &mut s.pairs.damage)?;
     let p = &mut s.planes;

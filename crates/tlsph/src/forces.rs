@@ -32,18 +32,10 @@ pub struct ForceInputs<'a, const D: usize> {
     pub pk: &'a [Tensor<D>],
     /// `F_dot` of each particle over the last step.
     pub f_dot: &'a [Tensor<D>],
-    /// `F_dot` of the step before (for the work of the previous hourglass force).
-    pub f_dot_old: &'a [Tensor<D>],
-    /// `F` at the end and at the start of the last step.
+    /// `F` at the end of the last step.
     pub f: &'a [Tensor<D>],
-    /// `F` at the start of the last step.
-    pub f_old: &'a [Tensor<D>],
-    /// Solid positions at the end and at the start of the last step.
+    /// Solid positions at the end of the last step.
     pub xi: &'a [Vector<D>],
-    /// Solid positions at the start of the last step.
-    pub xi_old: &'a [Vector<D>],
-    /// Solid velocities of the step before.
-    pub xi_dot_old: &'a [Vector<D>],
     /// Material of each particle.
     pub material: &'a [u16],
     /// Ambient longitudinal modulus of each particle (Pa).
@@ -74,49 +66,69 @@ pub struct ForceInputs<'a, const D: usize> {
 }
 
 /// Computes accelerations and the hourglass heating rate (per unit mass) of every particle.
+///
+/// `hourglass_force` holds, per particle, the hourglass part of the force of the last
+/// evaluation (`f_n`, N); it is read for the heat booking and overwritten with `f_(n+1)`.
 pub fn compute_forces<const D: usize>(
     inp: &ForceInputs<D>,
     acc: &mut [Vector<D>],
     heating: &mut [f64],
+    hourglass_force: &mut [Vector<D>],
 ) {
     // Without pair damage (no bond damage model) the loop reads neither the pair index nor
     // the damage of a bond.
+    let out = (acc, heating, hourglass_force);
     match (inp.kernels.lookup(), inp.damage.is_empty()) {
-        (Lookup::Table(lookup), true) => rows::<D, false>(inp, &lookup, acc, heating),
-        (Lookup::Table(lookup), false) => rows::<D, true>(inp, &lookup, acc, heating),
-        (Lookup::Computed(lookup), true) => rows::<D, false>(inp, &lookup, acc, heating),
-        (Lookup::Computed(lookup), false) => rows::<D, true>(inp, &lookup, acc, heating),
+        (Lookup::Table(lookup), true) => rows::<D, false>(inp, &lookup, out),
+        (Lookup::Table(lookup), false) => rows::<D, true>(inp, &lookup, out),
+        (Lookup::Computed(lookup), true) => rows::<D, false>(inp, &lookup, out),
+        (Lookup::Computed(lookup), false) => rows::<D, true>(inp, &lookup, out),
     }
 }
+
+/// The outputs of the force rows: accelerations, heating rates, hourglass forces.
+type RowOutputs<'a, const D: usize> = (&'a mut [Vector<D>], &'a mut [f64], &'a mut [Vector<D>]);
 
 fn rows<const D: usize, const DAMAGE: bool>(
     inp: &ForceInputs<D>,
     lookup: &impl BondLookup<D>,
-    acc: &mut [Vector<D>],
-    heating: &mut [f64],
+    (acc, heating, hourglass_force): RowOutputs<D>,
 ) {
     acc.par_iter_mut()
         .zip(heating.par_iter_mut())
+        .zip(hourglass_force.par_iter_mut())
         .enumerate()
-        .for_each(|(i, (a, q))| {
-            let (f, heat) = row_force::<D, DAMAGE>(inp, lookup, i);
+        .for_each(|(i, ((a, q), hg))| {
+            let (f, f_hg, heat) = row_force::<D, DAMAGE>(inp, lookup, i);
+            // Completes the time-centred booking (see `row_force`): the pair sums booked
+            // `f_(n+1)` alone, this adds `1/2 (f_(n+1) - f_n) . v_i` of the particle's own
+            // hourglass force.
+            let centring = 0.5 * (f_hg - *hg).dot(&inp.v[i]);
+            *hg = f_hg;
             *a = f / inp.mass[i];
-            *q = heat / inp.mass[i];
+            *q = (heat + centring) / inp.mass[i];
         });
 }
 
-/// Total force on particle `i` and its hourglass heating rate (W).
+/// Total force on particle `i`, its hourglass part, and the pair part of its hourglass
+/// heating rate (W).
 ///
-/// The heating books the work of the hourglass force of a pair over the two half kicks it acts
-/// in, `dt/2 (f_n + f_(n+1)) . v_ij`, so total energy is conserved; `f_n` is re-evaluated from
-/// the rates of the step before.
+/// The heat books the work of the hourglass forces over the two half kicks they act in,
+/// time-centred: in total `-1/2 sum_i (f_i^n + f_i^(n+1)) . v_i^(n+1/2)` (`f_i` the hourglass
+/// force on particle `i`), so total energy is conserved. Per pair the row books
+/// `1/2 f_ij^(n+1) . v_ji`, the dissipation where it happens; since
+/// `sum_ij f_ij . v_ji = -2 sum_i f_i . v_i`, adding `1/2 (f_i^(n+1) - f_i^n) . v_i` per
+/// particle (`rows`) makes the total exactly the time-centred one, and needs only the
+/// particle's hourglass force of the step before, not a second evaluation of every pair
+/// force from the rates of the step before.
 #[inline]
 fn row_force<const D: usize, const DAMAGE: bool>(
     inp: &ForceInputs<D>,
     lookup: &impl BondLookup<D>,
     i: usize,
-) -> (Vector<D>, f64) {
+) -> (Vector<D>, Vector<D>, f64) {
     let mut f = Vector::<D>::zeros();
+    let mut f_hg = Vector::<D>::zeros();
     let mut heat = 0.0;
     let hg_scale = 1.0 / inp.h;
     let volume0_i = inp.volume0[i];
@@ -125,9 +137,7 @@ fn row_force<const D: usize, const DAMAGE: bool>(
     let layer_i = inp.layer[i];
     let z_i = inp.impedance[i];
     let f_dot_i = inp.f_dot[i];
-    let f_dot_old_i = inp.f_dot_old[i];
     let xi_dot_i = inp.xi_dot[i];
-    let xi_dot_old_i = inp.xi_dot_old[i];
     let v_i = inp.v[i];
     let row = inp.bonds.row(i);
     let start = row.start;
@@ -160,75 +170,39 @@ fn row_force<const D: usize, const DAMAGE: bool>(
         let weight = volumes * bond.w * hg_scale * intact;
         let z = 0.5 * (z_i + inp.impedance[j]);
         let xi_dot_ij = inp.xi_dot[j] - xi_dot_i;
-        let xi_dot_old_ij = inp.xi_dot_old[j] - xi_dot_old_i;
-        let (now, before) = if same_material {
-            (
-                hourglass::pair_force(
-                    inp.hourglass,
-                    z,
-                    weight,
-                    &f_dot_i,
-                    &inp.f_dot[j],
-                    &x0_ij,
-                    &xi_dot_ij,
-                ),
-                hourglass::pair_force(
-                    inp.hourglass,
-                    z,
-                    weight,
-                    &f_dot_old_i,
-                    &inp.f_dot_old[j],
-                    &x0_ij,
-                    &xi_dot_old_ij,
-                ),
+        let now = if same_material {
+            hourglass::pair_force(
+                inp.hourglass,
+                z,
+                weight,
+                &f_dot_i,
+                &inp.f_dot[j],
+                &x0_ij,
+                &xi_dot_ij,
             )
         } else {
             let modulus = inp.modulus[i].min(inp.modulus[j]);
-            let pair = |f_i: &Tensor<D>,
-                        f_j: &Tensor<D>,
-                        fd_i: &Tensor<D>,
-                        fd_j: &Tensor<D>,
-                        xi_ij: &Vector<D>,
-                        xi_dot_ij: &Vector<D>| {
-                hourglass::interface_pair_force(
-                    inp.interface_damping,
-                    inp.interface_stiffness,
-                    z,
-                    modulus,
-                    inp.h,
-                    weight,
-                    f_i,
-                    f_j,
-                    fd_i,
-                    fd_j,
-                    &x0_ij,
-                    xi_ij,
-                    xi_dot_ij,
-                )
-            };
-            (
-                pair(
-                    &inp.f[i],
-                    &inp.f[j],
-                    &f_dot_i,
-                    &inp.f_dot[j],
-                    &(inp.xi[j] - inp.xi[i]),
-                    &xi_dot_ij,
-                ),
-                pair(
-                    &inp.f_old[i],
-                    &inp.f_old[j],
-                    &f_dot_old_i,
-                    &inp.f_dot_old[j],
-                    &(inp.xi_old[j] - inp.xi_old[i]),
-                    &xi_dot_old_ij,
-                ),
+            hourglass::interface_pair_force(
+                inp.interface_damping,
+                inp.interface_stiffness,
+                z,
+                modulus,
+                inp.h,
+                weight,
+                &inp.f[i],
+                &inp.f[j],
+                &f_dot_i,
+                &inp.f_dot[j],
+                &x0_ij,
+                &(inp.xi[j] - inp.xi[i]),
+                &xi_dot_ij,
             )
         };
         f += now;
-        heat += 0.25 * (now + before).dot(&(inp.v[j] - v_i));
+        f_hg += now;
+        heat += 0.5 * now.dot(&(inp.v[j] - v_i));
     }
-    (f, heat)
+    (f, f_hg, heat)
 }
 
 /// The stress part of the force that particle `j` exerts on particle `i` (no hourglass).

@@ -495,11 +495,9 @@ impl<const D: usize> Simulation<D> {
             interface_stress_old: Vec::new(),
             volumetric_rate: vec![0.0; n],
             xi_dot: Vec::new(),
-            xi_dot_old: Vec::new(),
             xi: Vec::new(),
-            xi_old: Vec::new(),
             f_old: Vec::new(),
-            f_dot_old: Vec::new(),
+            hourglass_force: Vec::new(),
             heating: Vec::new(),
         };
         let bodies = setup

@@ -44,7 +44,7 @@ pub struct Body {
 /// Per-step work arrays, kept to avoid allocation in the loop.
 ///
 /// The stress stage writes the new state in place (`Deformation`, `Thermo`); the start-of-step
-/// `F` and `F_dot` are kept by swapping them into `f_old` and `f_dot_old` first, the
+/// `F` is kept by swapping it into `f_old` first, the
 /// start-of-step point state and stress only where they are read again: for the particles
 /// that the return map of the openable planes may update again (`saved`) and, the stress, for
 /// the interface particles (`interface_stress_old`).
@@ -60,11 +60,11 @@ pub(crate) struct Scratch<const D: usize> {
     pub interface_stress_old: Vec<Tensor3>,
     pub volumetric_rate: Vec<f64>,
     pub xi_dot: Vec<Vector<D>>,
-    pub xi_dot_old: Vec<Vector<D>>,
     pub xi: Vec<Vector<D>>,
-    pub xi_old: Vec<Vector<D>>,
     pub f_old: Vec<Tensor<D>>,
-    pub f_dot_old: Vec<Tensor<D>>,
+    /// Hourglass part of the force on each particle at the last force evaluation (N), for
+    /// the time-centred heat booking of `forces::compute_forces`.
+    pub hourglass_force: Vec<Vector<D>>,
     pub heating: Vec<f64>,
 }
 
@@ -237,7 +237,7 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Keeps the start-of-step state for the stress stage, which writes the new one in place:
-    /// `F` and `F_dot` by swapping buffers (the buffers swapped out are rewritten in full by
+    /// `F` by swapping buffers (`F_dot` and the buffer swapped out are rewritten in full by
     /// the stress stage before they are read), the point state and the stress by a copy for
     /// the particles of the plane stencils (`Scratch::saved`), the stress also for the
     /// interface particles (`add_interface_work`).
@@ -246,7 +246,6 @@ impl<const D: usize> Simulation<D> {
         let d = &mut self.particles.deformation;
         let t = &mut self.particles.thermo;
         std::mem::swap(&mut s.f_old, &mut d.f);
-        std::mem::swap(&mut s.f_dot_old, &mut d.f_dot);
         s.state_start.copy_from_slice(&t.state[s.saved.clone()]);
         s.stress_start.copy_from_slice(&t.stress[s.saved.clone()]);
         for (old, &i) in s
@@ -422,8 +421,6 @@ impl<const D: usize> Simulation<D> {
         let v = &p.motion.v;
         let x = &p.motion.x;
         let offsets = &s.offsets;
-        std::mem::swap(&mut s.xi_dot, &mut s.xi_dot_old);
-        std::mem::swap(&mut s.xi, &mut s.xi_old);
         s.xi_dot
             .par_iter_mut()
             .zip(s.xi.par_iter_mut())
@@ -443,14 +440,10 @@ impl<const D: usize> Simulation<D> {
             material: &p.reference.material,
             pk: &p.deformation.pk,
             f_dot: &p.deformation.f_dot,
-            f_dot_old: &s.f_dot_old,
             f: &p.deformation.f,
-            f_old: &s.f_old,
             xi: &s.xi,
-            xi_old: &s.xi_old,
             v: &p.motion.v,
             xi_dot: &s.xi_dot,
-            xi_dot_old: &s.xi_dot_old,
             impedance: &self.impedance,
             modulus: &self.modulus,
             damage: &self.pairs.damage,
@@ -464,7 +457,12 @@ impl<const D: usize> Simulation<D> {
         };
         // Row loops over the real particles only: ghosts are never integrated.
         let real = self.real;
-        compute_forces(&inp, &mut p.motion.acc[..real], &mut s.heating[..real]);
+        compute_forces(
+            &inp,
+            &mut p.motion.acc[..real],
+            &mut s.heating[..real],
+            &mut s.hourglass_force[..real],
+        );
     }
 
     /// End of a step in one pass: hourglass heat, half kick, and the stability scan of the
@@ -506,11 +504,9 @@ impl<const D: usize> Simulation<D> {
         let x0 = self.particles.reference.x0.clone();
         let s = &mut self.scratch;
         s.xi_dot = vec![Vector::<D>::zeros(); n];
-        s.xi_dot_old = vec![Vector::<D>::zeros(); n];
-        s.xi = x0.clone();
-        s.xi_old = x0;
+        s.xi = x0;
         s.f_old = vec![Tensor::<D>::identity(); n];
-        s.f_dot_old = vec![Tensor::<D>::zeros(); n];
+        s.hourglass_force = vec![Vector::<D>::zeros(); n];
         s.heating = vec![0.0; n];
         self.scratch.saved = self.saved_range();
         self.scratch.state_start = vec![PointState::default(); self.scratch.saved.len()];

@@ -105,8 +105,6 @@ fn mode_forces(n: usize, alpha: f64, w: f64) -> (Vec<f64>, Vec<f64>) {
     let layer: Vec<u32> = (0..n as u32).collect();
     let planes = Planes::new(vec![PlaneKind::Solid; n - 1], vec![1.0; n - 1]);
     let identity = vec![tlsph::dim::Tensor::<1>::identity(); n];
-    let zero_rate = vec![tlsph::dim::Tensor::<1>::zeros(); n];
-    let zero_v = vec![Vector::<1>::zeros(); n];
     let inp = ForceInputs {
         x0: &x0,
         volume0: &v0,
@@ -115,14 +113,10 @@ fn mode_forces(n: usize, alpha: f64, w: f64) -> (Vec<f64>, Vec<f64>) {
         material: &vec![0; n],
         pk: &vec![Default::default(); n],
         f_dot: &f_dot,
-        f_dot_old: &zero_rate,
         f: &identity,
-        f_old: &identity,
         xi: &x0,
-        xi_old: &x0,
         v: &v,
         xi_dot: &v,
-        xi_dot_old: &zero_v,
         impedance: &vec![cu.impedance0(); n],
         modulus: &vec![cu.density * cu.longitudinal_speed0().powi(2); n],
         damage: &vec![0.0; pairs.i.len()],
@@ -136,7 +130,12 @@ fn mode_forces(n: usize, alpha: f64, w: f64) -> (Vec<f64>, Vec<f64>) {
     };
     let mut acc = vec![Vector::<1>::zeros(); n];
     let mut heat = vec![0.0; n];
-    compute_forces(&inp, &mut acc, &mut heat);
+    compute_forces(
+        &inp,
+        &mut acc,
+        &mut heat,
+        &mut vec![Vector::<1>::zeros(); n],
+    );
     let force = (0..n).map(|i| acc[i][0] * mass[i]).collect();
     let vel = v.iter().map(|v| v[0]).collect();
     (force, vel)
