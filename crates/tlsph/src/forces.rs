@@ -97,6 +97,7 @@ fn rows<const D: usize, const DAMAGE: bool>(
     acc.par_iter_mut()
         .zip(heating.par_iter_mut())
         .zip(hourglass_force.par_iter_mut())
+        .with_max_len(crate::simulation::PARALLEL_GRAIN)
         .enumerate()
         .for_each(|(i, ((a, q), hg))| {
             let (f, f_hg, heat) = row_force::<D, DAMAGE>(inp, lookup, i);

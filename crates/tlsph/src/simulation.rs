@@ -28,6 +28,13 @@ use crate::stress::{update_particle, StressInputs};
 use crate::symmetry::Ghosts;
 use rayon::prelude::*;
 
+/// Most particles in one rayon task of the stress and force loops. Without a bound rayon
+/// splits a loop into a few large pieces (it splits further only when a piece is stolen), and
+/// when the machine takes a core away from a thread in the middle of one, the other thread has
+/// nothing left to steal and waits at the end of the loop. Pieces of 256 particles (about
+/// 14,000 bonds in 3D, a few tenths of a millisecond) leave it the rest of the work instead.
+pub(crate) const PARALLEL_GRAIN: usize = 256;
+
 /// A body of the simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Body {
@@ -316,6 +323,7 @@ impl<const D: usize> Simulation<D> {
                 volumetric_rate[r()].par_iter_mut(),
             )
                 .into_par_iter()
+                .with_max_len(crate::simulation::PARALLEL_GRAIN)
                 .enumerate()
                 .for_each(|(k, (f, fd, pk, state, stress, q, c, tangent, tr))| {
                     let (f_new, f_dot, pk_new, u, rate) = row(start + k, state, stress);
