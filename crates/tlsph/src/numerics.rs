@@ -21,7 +21,9 @@ pub struct Numerics {
     /// kernel (about 2h), so the rates in it are smaller and 0.06 leaves a post-shock ringing of
     /// 0.5 % in J (wavelength about 8 dx) that cycles copper through reverse yield and relaxes
     /// its deviator from 2Y/3 to about Y/10. With 0.3 the front is monotone and the shocked
-    /// state is the elastic-plastic Hugoniot state (5.698 GPa for the canonical case).
+    /// state is the elastic-plastic Hugoniot state (5.698 GPa for the canonical case). The
+    /// spall cut count is no reason for 0.06 either: it moves the extra cut from dx = 10 um to
+    /// 5 um (docs/spall-study.md).
     pub viscosity_linear: f64,
     /// Hourglass coefficient `alpha` of the viscous pair control (see `hourglass`); default
     /// 1.0. Zero switches the control off.
