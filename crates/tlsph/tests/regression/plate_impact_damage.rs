@@ -176,8 +176,10 @@ fn spall_planes_at_5_um() {
 }
 
 #[test]
-#[ignore = "open defect (issue 3): at dx = 10 um three planes are cut (X = 2.55, 2.31, 2.47 mm \
-            in that order), where validation.md allows two; docs/spall-study.md"]
+#[ignore = "open (issue 3): at dx = 10 um three planes are cut (X = 2.55, 2.31, 2.47 mm in \
+            that order), where validation.md allows two; the number of cuts after the first \
+            flips between two and four under 1 % changes of sigma_s, v or D_c \
+            (docs/spall-study.md)"]
 fn spall_planes_at_10_um() {
     check_planes(10, 1, 0.25e-3);
 }
