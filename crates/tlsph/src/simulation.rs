@@ -323,7 +323,7 @@ impl<const D: usize> Simulation<D> {
                 volumetric_rate[r()].par_iter_mut(),
             )
                 .into_par_iter()
-                .with_max_len(crate::simulation::PARALLEL_GRAIN)
+                .with_max_len(PARALLEL_GRAIN)
                 .enumerate()
                 .for_each(|(k, (f, fd, pk, state, stress, q, c, tangent, tr))| {
                     let (f_new, f_dot, pk_new, u, rate) = row(start + k, state, stress);
@@ -483,26 +483,27 @@ impl<const D: usize> Simulation<D> {
         let stress = &p.thermo.stress;
         let m = &mut p.motion;
         let x = &m.x;
-        let first =
-            m.v.par_iter_mut()
-                .zip(m.acc.par_iter())
-                .zip(p.thermo.state.par_iter_mut())
-                .enumerate()
-                .map(|(i, ((v, a), st))| {
-                    st.energy += dt * heating[i];
-                    *v += a * (0.5 * dt);
-                    let bad = !(det(&f[i]) > 0.0)
-                        || !x[i].iter().all(|c| c.is_finite())
-                        || !v.iter().all(|c| c.is_finite())
-                        || !stress[i].iter().all(|c| c.is_finite())
-                        || !st.energy.is_finite();
-                    if i < real && bad {
-                        i
-                    } else {
-                        usize::MAX
-                    }
-                })
-                .reduce(|| usize::MAX, usize::min);
+        // The real particles only: ghosts have no forces and are refreshed from their sources.
+        let first = m.v[..real]
+            .par_iter_mut()
+            .zip(m.acc[..real].par_iter())
+            .zip(p.thermo.state[..real].par_iter_mut())
+            .enumerate()
+            .map(|(i, ((v, a), st))| {
+                st.energy += dt * heating[i];
+                *v += a * (0.5 * dt);
+                let bad = !(det(&f[i]) > 0.0)
+                    || !x[i].iter().all(|c| c.is_finite())
+                    || !v.iter().all(|c| c.is_finite())
+                    || !stress[i].iter().all(|c| c.is_finite())
+                    || !st.energy.is_finite();
+                if bad {
+                    i
+                } else {
+                    usize::MAX
+                }
+            })
+            .reduce(|| usize::MAX, usize::min);
         (first < real).then_some(first)
     }
 

@@ -94,9 +94,7 @@ pub fn build<const D: usize>(
     h: f64,
     connected: impl Fn(usize, usize) -> bool + Sync,
 ) -> (Bonds, Pairs) {
-    let bonds = build_csr(x0, h, connected);
-    let pairs = pair_bonds(bonds, x0, volume0, kernel, h);
-    (pairs.0, pairs.1)
+    pair_bonds(build_csr(x0, h, connected), x0, volume0, kernel, h)
 }
 
 /// The CSR bonds alone (`pair` empty, no [`Pairs`]): what every model but the seed's bond
