@@ -1,4 +1,4 @@
-//! The `tlsph` command: `run`, `check`, `plot`, `materials` and `spall` (case-format.md).
+//! The `tlsph` command: `run`, `check`, `plot`, `materials` and `spall` (docs/case-format.md).
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -83,11 +83,18 @@ enum Command {
         scab_thickness: Option<f64>,
     },
     /// (Re)draw the figures of one run, or overlay the gauges of several runs.
+    ///
+    /// `tlsph plot RUN` redraws every figure of RUN in RUN (or in `--out`). With several runs,
+    /// or with `--reference`, it draws only the overlaid gauge figures (`gauges.png`,
+    /// `gauges_velocity.png`), into `--out` or by default into `RUN1/overlay/`: the runs' own
+    /// figures are never overwritten.
     Plot {
         /// Output directories of runs.
         #[arg(required = true)]
         runs: Vec<PathBuf>,
-        /// Where to write the overlay (default: the first run's directory).
+        /// Where to write the figures (default: the run's own directory for one run; for an
+        /// overlay of several runs or of a measured trace, `overlay/` in the first run's
+        /// directory). An overlay may not be written into a run's own directory.
         #[arg(long)]
         out: Option<PathBuf>,
         /// A measured trace to overlay on gauges.png: two columns, time (us) and stress (GPa,
@@ -163,9 +170,29 @@ fn execute(cli: Cli) -> Result<()> {
                 .iter()
                 .map(|r| tlsph::output::reference::read_reference(r))
                 .collect::<tlsph::Result<Vec<_>>>()?;
-            let into = out.unwrap_or_else(|| runs[0].clone());
-            std::fs::create_dir_all(&into).with_context(|| into.display().to_string())?;
-            let written = figures::draw_overlay(&runs, &into, &references)?;
+            let overlay = runs.len() > 1 || !references.is_empty();
+            let written = if overlay {
+                let into = out.unwrap_or_else(|| figures::default_overlay_dir(&runs[0]));
+                std::fs::create_dir_all(&into).with_context(|| into.display().to_string())?;
+                let target =
+                    std::fs::canonicalize(&into).with_context(|| into.display().to_string())?;
+                if let Some(run) = runs
+                    .iter()
+                    .find(|r| std::fs::canonicalize(r).is_ok_and(|r| r == target))
+                {
+                    anyhow::bail!(
+                        "an overlay would overwrite the figures of the run in {}; give another \
+                         `--out` (default: {})",
+                        run.display(),
+                        figures::default_overlay_dir(&runs[0]).display()
+                    );
+                }
+                figures::draw_overlay(&runs, &into, &references)?
+            } else {
+                let into = out.unwrap_or_else(|| runs[0].clone());
+                std::fs::create_dir_all(&into).with_context(|| into.display().to_string())?;
+                figures::draw_run_into(&runs[0], &into)?
+            };
             for w in written {
                 println!("{}", w.display());
             }

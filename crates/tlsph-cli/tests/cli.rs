@@ -207,3 +207,108 @@ fn spall_reads_a_measured_trace() {
     assert!(!o.status.success());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The figure files (`*.png`) directly in `dir`, sorted.
+fn figures_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn an_overlay_never_overwrites_the_first_runs_figures() {
+    let case = case();
+    let runs = [scratch("overlay-a"), scratch("overlay-b")];
+    for (run, velocity) in runs.iter().zip(["[304.0]", "[250.0]"]) {
+        let set = format!("body.flyer.velocity={velocity}");
+        let mut args = vec![
+            "run",
+            case.to_str().unwrap(),
+            "--out",
+            run.to_str().unwrap(),
+            "--quiet",
+            "--set",
+            &set,
+        ];
+        args.extend(SHORT);
+        let o = tlsph(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let own = figures_in(&runs[0]);
+    assert!(own.contains(&"gauges.png".to_string()), "{own:?}");
+    let before: Vec<Vec<u8>> = own
+        .iter()
+        .map(|f| std::fs::read(runs[0].join(f)).unwrap())
+        .collect();
+
+    let o = tlsph(&["plot", runs[0].to_str().unwrap(), runs[1].to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let after: Vec<Vec<u8>> = own
+        .iter()
+        .map(|f| std::fs::read(runs[0].join(f)).unwrap())
+        .collect();
+    assert_eq!(figures_in(&runs[0]), own, "the run's own figures changed");
+    assert!(before == after, "the run's own figures were overwritten");
+    let overlay = runs[0].join("overlay");
+    assert_eq!(
+        figures_in(&overlay),
+        ["gauges.png", "gauges_velocity.png"],
+        "the overlay directory holds only the overlaid figures"
+    );
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(stdout.lines().count(), 2, "{stdout}");
+
+    let o = tlsph(&[
+        "plot",
+        runs[0].to_str().unwrap(),
+        runs[1].to_str().unwrap(),
+        "--out",
+        runs[1].to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        !o.status.success(),
+        "an overlay into a run's directory was written"
+    );
+    assert!(
+        stderr.contains("would overwrite") && stderr.lines().count() == 1,
+        "{stderr}"
+    );
+
+    let o = tlsph(&["plot", "--help"]);
+    let help = String::from_utf8(o.stdout).unwrap();
+    assert!(help.contains("RUN1/overlay/"), "{help}");
+}
+
+#[test]
+fn check_names_the_contact_interfaces_and_the_spall_planes_apart() {
+    let cases = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
+    let check = |name: &str| {
+        let o = tlsph(&["check", cases.join(name).to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let spall = check("plate_impact_1d.toml");
+    assert!(
+        spall.contains("  1 contact interface(s) between bodies")
+            && spall.contains("  1498 spall plane(s)")
+            && !spall.contains("pairs"),
+        "{spall}"
+    );
+    let intact = check("plate_impact_1d_nodamage.toml");
+    assert!(
+        intact.contains("  1 contact interface(s)") && !intact.contains("spall plane"),
+        "{intact}"
+    );
+    let literal = check("plate_impact_1d_seed_literal.toml");
+    assert!(literal.contains("pairs with bond damage"), "{literal}");
+    let turned = check("plate_impact_2d_turned.toml");
+    assert!(
+        turned.contains("contact cell face(s)") && turned.contains("spall cell face(s)"),
+        "{turned}"
+    );
+}

@@ -387,17 +387,15 @@ fn a_short_run_writes_every_output() {
     let written =
         tlsph::output::figures::draw_overlay(std::slice::from_ref(&dir), &overlay, &[trace])
             .unwrap();
-    for f in [
-        "gauges.png",
-        "gauges_velocity.png",
-        "xt_stress.png",
-        "energy.png",
-    ] {
-        assert!(
-            written.contains(&overlay.join(f)),
-            "{f} not drawn: {written:?}"
-        );
-    }
+    // Only the overlaid figures: the x-t and energy figures belong to the run.
+    assert_eq!(
+        written,
+        [
+            overlay.join("gauges.png"),
+            overlay.join("gauges_velocity.png")
+        ],
+        "{written:?}"
+    );
 }
 
 #[test]

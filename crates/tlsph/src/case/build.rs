@@ -2,10 +2,12 @@
 
 use super::schema::{BoundaryKindCase, CaseFile, InterfaceKindCase, OutputCase};
 use super::LoadedCase;
+use crate::cracks::FaceKind;
 use crate::dim::{project, Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
 use crate::gauge::Gauge;
 use crate::numerics::Numerics;
+use crate::planes::PlaneKind;
 use crate::setup::{BodySetup, InterfaceKind, InterfaceSetup, PeriodicSetup, Setup, SymmetrySetup};
 use crate::simulation::Simulation;
 use toml::Table;
@@ -250,7 +252,7 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
     let s = &p.sim;
     let dt = s.stable_dt();
     let mut out = format!(
-        "{}\n  dimension {D}, {} particles, {} bonds ({:.1} per particle), {} pairs\n  \
+        "{}\n  dimension {D}, {} particles, {} bonds ({:.1} per particle){}\n  \
          spacing {:e} m, h {:e} m, {} lattice layers along x\n",
         if p.title.is_empty() {
             "(untitled)"
@@ -260,7 +262,14 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
         s.len(),
         s.bonds.len(),
         s.bonds.len() as f64 / s.len().max(1) as f64,
-        s.pairs.i.len(),
+        if s.pairs.i.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", {} pairs with bond damage (the seed's literal variant)",
+                s.pairs.i.len()
+            )
+        },
         s.lattice.spacing,
         s.h,
         s.lattice.layers,
@@ -281,21 +290,69 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
             s.ghost_count()
         ));
     }
-    if !s.cracks.is_empty() {
-        out.push_str(&format!(
-            "  {} openable cell face(s) or particle crack(s) (cracks in any direction)\n",
-            s.cracks.len()
-        ));
-    }
+    out.push_str(&openable(s));
     out.push_str(&format!(
-        "  {} contact plane(s); {} gauge(s)\n  first time step {:e} s; end time {:e} s (about {} \
-         steps)\n",
-        s.planes.active.len(),
+        "  {} gauge(s)\n  first time step {:e} s; end time {:e} s (about {} steps)\n",
         p.gauges.len(),
         dt,
         p.end_time,
         (p.end_time / dt).ceil()
     ));
+    out
+}
+
+/// What can open in a simulation, one line per kind: the contact interfaces between bodies
+/// (cut from the start: they carry compression and open freely in tension) and the openable
+/// spall surfaces inside damageable bodies (Cochran-Banner, docs/physics.md 3.7 and 3.8).
+fn openable<const D: usize>(s: &Simulation<D>) -> String {
+    let count = |kind: fn(&PlaneKind) -> bool| s.planes.kind.iter().filter(|k| kind(k)).count();
+    let contact_planes = count(|k| matches!(k, PlaneKind::Contact));
+    let spall_planes = count(|k| matches!(k, PlaneKind::Cohesive { .. }));
+    let embedded = s.cracks.embedded.iter().filter(|&&e| e).count();
+    let faces = |contact: bool| {
+        s.cracks
+            .kind
+            .iter()
+            .zip(&s.cracks.embedded)
+            .filter(|(k, &e)| !e && matches!(k, FaceKind::Contact) == contact)
+            .count()
+    };
+    let (contact_faces, spall_faces) = (faces(true), faces(false));
+    let mut out = String::new();
+    if contact_planes > 0 {
+        out.push_str(&format!(
+            "  {contact_planes} contact interface(s) between bodies, each a lattice plane cut from \
+             the start (carries compression, opens freely in tension)\n"
+        ));
+    }
+    if contact_faces > 0 {
+        out.push_str(&format!(
+            "  {contact_faces} contact cell face(s) between bodies on the turned lattice, cut from \
+             the start (carry compression, open freely in tension)\n"
+        ));
+    }
+    if spall_planes > 0 {
+        out.push_str(&format!(
+            "  {spall_planes} spall plane(s): the lattice planes normal to x inside damageable \
+             bodies, each can open above the spall strength and is cut at the critical opening\n"
+        ));
+    }
+    if spall_faces > 0 {
+        out.push_str(&format!(
+            "  {spall_faces} spall cell face(s) inside damageable bodies (cracks in any \
+             direction), each can open above the spall strength and is cut at the critical \
+             opening\n"
+        ));
+    }
+    if embedded > 0 {
+        out.push_str(&format!(
+            "  {embedded} particle(s) that can crack (embedded cracks, the comparison design of \
+             docs/cracks.md)\n"
+        ));
+    }
+    if out.is_empty() {
+        out.push_str("  nothing can open: no contact interface and no damageable body\n");
+    }
     out
 }
 

@@ -110,7 +110,21 @@ fn spall_notes(run: &Path) -> Option<(String, Notes)> {
 
 /// Draws every figure of one run into its directory; returns the files written.
 pub fn draw_run(dir: &Path) -> Result<Vec<PathBuf>> {
-    draw_overlay(&[dir.to_path_buf()], dir, &[])
+    draw_run_into(dir, dir)
+}
+
+/// Draws every figure of the run in `run` (gauges, x-t diagrams, damage map, energy) into
+/// `into`; returns the files written.
+pub fn draw_run_into(run: &Path, into: &Path) -> Result<Vec<PathBuf>> {
+    let mut written = draw_gauges(&[run.to_path_buf()], into, &[])?;
+    written.extend(draw_run_maps(run, into)?);
+    Ok(written)
+}
+
+/// The directory `tlsph plot` writes an overlay into when no `--out` is given: `overlay/` in
+/// the first run's directory, so that the run's own figures are never overwritten.
+pub fn default_overlay_dir(first_run: &Path) -> PathBuf {
+    first_run.join("overlay")
 }
 
 /// The unit of the energies of `energy.csv`, from the dimension of the case copy in `run`.
@@ -125,9 +139,19 @@ fn energy_unit(run: &Path) -> &'static str {
 }
 
 /// Draws the gauge traces of several runs overlaid (legend: run directory and gauge) with the
-/// measured `references` into `into`, plus the x-t, damage map and energy figures of the first
-/// run.
+/// measured `references` into `into`: `gauges.png` and, where a run has velocity gauges,
+/// `gauges_velocity.png`, and nothing else (the x-t, damage-map and energy figures belong to
+/// one run each and stay in its directory). Returns the files written.
 pub fn draw_overlay(
+    runs: &[PathBuf],
+    into: &Path,
+    references: &[ReferenceTrace],
+) -> Result<Vec<PathBuf>> {
+    draw_gauges(runs, into, references)
+}
+
+/// The gauge figures of `runs` overlaid, with the measured `references`, into `into`.
+fn draw_gauges(
     runs: &[PathBuf],
     into: &Path,
     references: &[ReferenceTrace],
@@ -220,6 +244,13 @@ pub fn draw_overlay(
         .map_err(plot_err(&path))?;
         written.push(path);
     }
+    Ok(written)
+}
+
+/// The x-t diagrams, the damage map and the energy figure of the run in `first`, into `into`.
+fn draw_run_maps(first: &Path, into: &Path) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let suffix = overrides_suffix(first);
     let xt = first.join("xt_stress.csv");
     if xt.exists() {
         let (header, rows) = read_csv(&xt)?;
