@@ -50,7 +50,7 @@ pub fn det<const D: usize>(a: &Tensor<D>) -> f64 {
 
 /// Inverse of a `D x D` tensor, or the Moore-Penrose pseudo-inverse (by SVD) where it is
 /// singular or badly conditioned. Used for the correction matrix, which is rank-deficient for
-/// particles with too few neighbours in some direction (physics.md 1.2).
+/// particles with too few neighbours in some direction (docs/physics.md 1.2).
 pub fn inverse_or_pseudo<const D: usize>(a: &Tensor<D>) -> Tensor<D> {
     let scale = a.norm();
     if scale > 0.0 {

@@ -5,7 +5,7 @@
 //! ```
 //! This is the seed's `F_i = sum_j (sigma_i rho_j/rho_i + sigma_j rho_i/rho_j) A_ij (1 - D_ij)`
 //! written in the reference configuration with the nominal stress (transposed into PK1) and the
-//! corrected gradient (physics.md 1.5; LAMMPS `pair_smd_tlsph` writes the same). The pair term
+//! corrected gradient (docs/physics.md 1.5; LAMMPS `pair_smd_tlsph` writes the same). The pair term
 //! is antisymmetric, so linear momentum is conserved to round-off, and its power is exactly
 //! `-sum_i V0_i P_i : F_dot_i`, the rate of the stress work in the energy equation. The factor
 //! `(1 - D_ij)` multiplies the whole pair term, both halves. Each row writes only its own

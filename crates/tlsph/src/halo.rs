@@ -1,6 +1,6 @@
 //! The halo: mirror ("ghost") particles across symmetry planes and translated images across
 //! periodic boundaries, so that a particle next to a lateral face sees a complete kernel
-//! (physics.md 1.10).
+//! (docs/physics.md 1.10).
 //!
 //! **Periodic axes.** Along a periodic axis `a` every body spans the same range, of length `L`
 //! (the period), and the images of a particle are its translates `X + k L e_a`, `k != 0`,

@@ -2,9 +2,9 @@
 //! velocity of a pair.
 //!
 //! The corrected TLSPH stencil cannot see the odd-even mode `u_i = eps (-1)^i` (test T5): `F`
-//! stays `I`, so no stress resists it, and a shock excites it strongly (physics.md 1.8, 3.6).
-//! Following Ganzenmueller's pair error vector (S6), but viscous and measured against the
-//! *average* velocity gradient of the pair, the rate error of pair `ij` is
+//! stays `I`, so no stress resists it, and a shock excites it strongly (docs/physics.md 1.8, 3.6).
+//! Following Ganzenmueller's pair error vector (Ganzenmueller 2015), but viscous and measured
+//! against the *average* velocity gradient of the pair, the rate error of pair `ij` is
 //!
 //! ```text
 //! gamma_dot_ij = 1/2 (F_dot_i + F_dot_j) X_ij - xi_dot_ij        (X_ij = X_j - X_i)

@@ -6,7 +6,7 @@
 //! ```
 //! The time step is `dt = C min_i h / (Q_i + sqrt(Q_i^2 + c_i^2))` with `c_i` the longitudinal
 //! wave speed and `Q_i = C_Q l |tr d_i| + C_L c_i` the signal speed of the bulk viscosity (the
-//! hydrocode form; physics.md 1.9). The bulk velocity `|v|` is left out on purpose: in a
+//! hydrocode form; docs/physics.md 1.9). The bulk velocity `|v|` is left out on purpose: in a
 //! Lagrangian method only relative motion limits the step, and a flyer's speed must not.
 
 use crate::dim::Vector;

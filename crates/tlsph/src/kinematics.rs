@@ -1,4 +1,4 @@
-//! Kinematics: correction matrix, deformation gradient and its rate (physics.md 1.2-1.3).
+//! Kinematics: correction matrix, deformation gradient and its rate (docs/physics.md 1.2-1.3).
 //!
 //! ```text
 //! B_i = sum_j V0_j X_ij (x) grad_w0_ij,   K_i = B_i^-1 (pseudo-inverse where singular)

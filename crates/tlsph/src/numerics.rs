@@ -14,7 +14,7 @@ pub struct Numerics {
     pub smoothing_ratio: f64,
     /// Kernel; default cubic spline.
     pub kernel: Kernel,
-    /// Quadratic bulk-viscosity coefficient `C_Q`; default 1.5 (LS-DYNA, physics.md 1.7).
+    /// Quadratic bulk-viscosity coefficient `C_Q`; default 1.5 (LS-DYNA, docs/physics.md 1.7).
     pub viscosity_quadratic: f64,
     /// Linear bulk-viscosity coefficient `C_L`; default 0.3. LS-DYNA uses 0.06 on a staggered
     /// grid, whose shock front is two to three cells wide; a TLSPH front is spread over the

@@ -10,10 +10,9 @@
 //!
 //! A plane of kind [`PlaneKind::Contact`] is cut from the start: it transmits compression
 //! through the ordinary bonds while closed and opens freely under tension, which is contact
-//! without switching any bond (physics.md 3.7 item 1). A [`PlaneKind::Cohesive`] plane (inside a
-//! body whose material has Cochran-Banner damage) carries tension up to
-//! `sigma_s (1 - delta/D_c)` and is cut once `delta` reaches `D_c`. [`PlaneKind::Solid`] planes
-//! never open.
+//! without switching any bond (docs/physics.md 3.7 item 1). A [`PlaneKind::Cohesive`] plane (inside
+//! a body whose material has Cochran-Banner damage) carries tension up to `sigma_s (1 - delta/D_c)`
+//! and is cut once `delta` reaches `D_c`. [`PlaneKind::Solid`] planes never open.
 
 /// What a lattice plane can do.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,6 +1,6 @@
 //! `Simulation<D>` owns the state and advances it; `step()` reads like the algorithm.
 //!
-//! Stage order of one step (velocity Verlet, physics.md 1.9):
+//! Stage order of one step (velocity Verlet, docs/physics.md 1.9):
 //! 1. `dt` from the CFL condition;
 //! 2. half kick `v += dt/2 a`, drift `x += dt v`; ghosts (symmetry planes) follow their
 //!    sources;

@@ -1,7 +1,7 @@
 //! The stress stage: new deformation gradient and constitutive update of one particle.
 //!
 //! Rotations come from the polar decomposition in `D` dimensions and are embedded in 3 x 3;
-//! the first Piola-Kirchhoff stress is `P = J sigma F^-T` (physics.md 1.4), of which the force
+//! the first Piola-Kirchhoff stress is `P = J sigma F^-T` (docs/physics.md 1.4), of which the force
 //! stage needs `P K^T` in `D x D`.
 
 use crate::bonds::{BondKernels, BondLookup, Bonds, Lookup};

@@ -1,7 +1,7 @@
-//! Verification tests with closed-form answers: validation.md section 1, tests T1-T17.
+//! Verification tests with closed-form answers: docs/validation.md section 1, tests T1-T17.
 //!
 //! One integration-test binary, one module per topic. Every test states the closed form it
-//! compares with and the tolerance, taken from `validation.md`; a test that fails is
+//! compares with and the tolerance, taken from `docs/validation.md`; a test that fails is
 //! information about the code or the reference, never a reason to widen the tolerance.
 
 #[path = "verification/support.rs"]

@@ -2,7 +2,7 @@
 //!
 //! Cells have the search radius as edge, so the neighbours of a particle lie in its own cell
 //! and the `3^D - 1` cells around it. A hand-written cell list beat kd-tree crates for this
-//! one-time search (architecture.md).
+//! one-time search (ARCHITECTURE.md, "Choices and their reasons").
 
 use crate::dim::Vector;
 use rayon::prelude::*;

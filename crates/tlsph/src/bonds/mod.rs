@@ -42,7 +42,7 @@ pub struct Pairs {
     /// Second particle.
     pub j: Vec<u32>,
     /// Magnitude of the reference interaction area `|A0_ij| = V0_i V0_j |W'(R_ij)|`
-    /// (m^(D-1)) (physics.md 3.2).
+    /// (m^(D-1)) (docs/physics.md 3.2).
     pub area: Vec<f64>,
     /// Bond damage `D_ij` in \[0, 1\]; the pair force carries `(1 - D_ij)`. Zero unless a bond
     /// damage model is active.

@@ -1,4 +1,4 @@
-//! The serde schema of a case file (case-format.md). Unknown keys are rejected everywhere.
+//! The serde schema of a case file (docs/case-format.md). Unknown keys are rejected everywhere.
 
 use crate::gauge::Quantity;
 use crate::kernel::Kernel;
@@ -149,7 +149,7 @@ pub struct RegionCase {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BoundaryKindCase {
-    /// A symmetry plane (mirror particles, physics.md 1.10).
+    /// A symmetry plane (mirror particles, docs/physics.md 1.10).
     Symmetry,
     /// A periodic lateral axis (translated images).
     Periodic,

@@ -1,6 +1,6 @@
 //! The seed's Cochran-Banner bond damage, applied literally (`variant = "seed_literal"`,
-//! physics.md 3.2-3.5). It is kept for comparison: in 1D it does not cut clean spall planes
-//! and gives a pullback of the wrong shape (physics.md 3.6); the default variant is the plane
+//! docs/physics.md 3.2-3.5). It is kept for comparison: in 1D it does not cut clean spall planes
+//! and gives a pullback of the wrong shape (docs/physics.md 3.6); the default variant is the plane
 //! opening of `planes` and `contact`.
 //!
 //! Per pair `ij` of a damageable body (both particles of one material with this variant, the
@@ -11,24 +11,24 @@
 //! trigger:  sigma_ij = n . (sigma_i + sigma_j)/2 . n  >  sigma_s (1 - D^_ij),  n = x_ij/|x_ij|
 //! dV_ij = dt/2 (V_i tr(eps_dot_i) + V_j tr(eps_dot_j)),   V = J V0,  tr(eps_dot) = tr(F_dot F^-1)
 //! D_ij += dV_ij / |A_ij|            when the trigger holds and dV_ij > 0 (D_ij is a length)
-//! D^_ij = min(D_ij / D_c, 1)        (physics.md 3.4; D_c = 0: D^ = 1 at the first increment)
+//! D^_ij = min(D_ij / D_c, 1)        (docs/physics.md 3.4; D_c = 0: D^ = 1 at the first increment)
 //! pair force (stress and hourglass) x (1 - D^_ij)
 //! ```
 //!
-//! The trigger is the bond-normal stress (physics.md 3.5, first option) with the threshold
+//! The trigger is the bond-normal stress (docs/physics.md 3.5, first option) with the threshold
 //! degradation of 3.5; `D_ij` never decreases.
 //!
 //! **Where the factor acts.** As in the seed, `(1 - D^)` multiplies the pair terms of the
 //! momentum equation only (`forces`); the correction matrix and `F` keep every bond that has
 //! not failed at full weight. Putting `(1 - D^)` into the correction and `F` sums as well would
-//! renormalise uniform damage away (physics.md 3.6). A bond that has *failed* (`D^ = 1`, by its
-//! own damage or by a neighbour criterion) leaves the kinematic stencil of both particles, with
+//! renormalise uniform damage away (docs/physics.md 3.6). A bond that has *failed* (`D^ = 1`, by
+//! its own damage or by a neighbour criterion) leaves the kinematic stencil of both particles, with
 //! their kinematic correction recomputed over the remaining bonds (a one-sided, still linearly
-//! exact stencil): kept in `F`, its separation would put the growing crack opening into the
-//! stress of the particles beside the crack, and the halves could never separate. A particle
-//! that has lost every kinematic bond keeps its `F`. A failed bond carries no force at all, not
-//! even in compression (no contact between separated particles: a scab that came back could
-//! pass through the target; it does not happen in the canonical case, whose scab flies off).
+//! exact stencil): kept in `F`, its separation would put the growing crack opening into the stress
+//! of the particles beside the crack, and the halves could never separate. A particle that has lost
+//! every kinematic bond keeps its `F`. A failed bond carries no force at all, not even in
+//! compression (no contact between separated particles: a scab that came back could pass through
+//! the target; it does not happen in the canonical case, whose scab flies off).
 //!
 //! **Energy.** With kinematics at full weight and the force at `(1 - D^)`, the stress work
 //! `P : F_dot` no longer equals the power of the pair forces; the difference,
@@ -36,7 +36,7 @@
 //! partly damaged bonds do not create or destroy energy. When a bond fails, `F` of its
 //! particles jumps (the stencil changes) and the energy of that jump is not booked.
 //!
-//! **Neighbour criteria** (physics.md 3.3, [`NeighbourCriterion`]) act on the bonds along x
+//! **Neighbour criteria** (docs/physics.md 3.3, [`NeighbourCriterion`]) act on the bonds along x
 //! (no lateral offset): the first-neighbour bond of `i` in `+x` is `(i, i + 1)`, the second
 //! `(i, i + 2)`. Rule 1 removes `(a, a + 2)` when `(a, a + 1)` or `(a + 1, a + 2)` failed by its
 //! own damage; rule 2 removes `(a, a + 1)` when `(a, a + 2)` or `(a - 1, a + 1)` did. Rules fire

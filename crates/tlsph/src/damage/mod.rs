@@ -1,22 +1,22 @@
 //! Damage models, selected per material by `damage = { model = "...", ... }`.
 //!
-//! * [`DamageModel::CochranBanner`] (physics.md 3.1): Cochran & Banner (J. Appl. Phys. 48
+//! * [`DamageModel::CochranBanner`] (docs/physics.md 3.1): Cochran & Banner (J. Appl. Phys. 48
 //!   (1977) 2729) spall with a linear loss of strength, `sigma_lim = sigma_s (1 - D/D_c)`,
 //!   where the damage `D` is the accumulated void opening per unit area (a length). Two
 //!   variants:
-//!   - [`CochranBannerVariant::Opening`] (the default, physics.md 3.7): the opening lives on
+//!   - [`CochranBannerVariant::Opening`] (the default, docs/physics.md 3.7): the opening lives on
 //!     the lattice planes between particles (`planes`): a plane opens when the traction across
 //!     it exceeds `sigma_lim`, the opening is kept out of the solid strain, and the plane is cut
 //!     (carries compression only) at `D = D_c`. The interaction-area factor of the seed,
 //!     `(1 - D/D_c)`, thus bounds the tension carried across the plane.
-//!   - [`CochranBannerVariant::Facets`] (physics.md 3.8): the opening lives on the faces of
+//!   - [`CochranBannerVariant::Facets`] (docs/physics.md 3.8): the opening lives on the faces of
 //!     the lattice's cells (`cracks`), with a jump along the crack's own normal, so that a
 //!     crack can run in any direction through a lattice turned any way; the default on a
 //!     turned lattice, where no lattice plane is normal to x.
-//!   - [`CochranBannerVariant::SeedLiteral`] (physics.md 3.2-3.5, the seed's method as
+//!   - [`CochranBannerVariant::SeedLiteral`] (docs/physics.md 3.2-3.5, the seed's method as
 //!     written): damage `D_ij` on every bond, `(1 - D_ij/D_c)` multiplying the pair force, with
 //!     the seed's 1D neighbour criteria ([`NeighbourCriterion`]); see [`bond`]. It does not
-//!     reproduce the reference (physics.md 3.6) and is kept for comparison.
+//!     reproduce the reference (docs/physics.md 3.6) and is kept for comparison.
 //! * [`DamageModel::ParticleFailure`]: the classical particle-level baseline the seed compares
 //!   against: a particle whose largest principal stress exceeds `sigma_s` fails and carries no
 //!   tension (and no shear) from then on, only compression (see `material::update`).
@@ -29,12 +29,12 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CochranBannerVariant {
-    /// Openings on lattice planes, kept out of the solid strain (physics.md 3.7).
+    /// Openings on lattice planes, kept out of the solid strain (docs/physics.md 3.7).
     #[default]
     Opening,
-    /// The seed's bond damage, applied literally (physics.md 3.2-3.5).
+    /// The seed's bond damage, applied literally (docs/physics.md 3.2-3.5).
     SeedLiteral,
-    /// Openings on the faces of the lattice's cells, in any direction (physics.md 3.8; see
+    /// Openings on the faces of the lattice's cells, in any direction (docs/physics.md 3.8; see
     /// `cracks`).
     Facets,
     /// An embedded crack per particle ("cracking particles"), the comparison design of
@@ -43,7 +43,7 @@ pub enum CochranBannerVariant {
 }
 
 /// The seed's 1D rules coupling the first- and second-neighbour bonds of a particle in one
-/// direction (physics.md 3.3). They fire only on bonds that failed by their own damage.
+/// direction (docs/physics.md 3.3). They fire only on bonds that failed by their own damage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum NeighbourCriterion {
@@ -76,7 +76,7 @@ impl NeighbourCriterion {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "DamageCase", into = "DamageCase")]
 pub enum DamageModel {
-    /// Cochran-Banner spall (physics.md 3.1), on lattice planes (default) or on bonds.
+    /// Cochran-Banner spall (docs/physics.md 3.1), on lattice planes (default) or on bonds.
     CochranBanner {
         /// Spall strength `sigma_s` (Pa): the tension at which damage starts.
         spall_strength: f64,

@@ -1,4 +1,5 @@
-//! Cubic B-spline (M4) kernel, in the form used by PySPH (physics.md 1.1, S7):
+//! Cubic B-spline (M4) kernel, in the form used by PySPH (docs/physics.md 1.1; Monaghan &
+//! Lattanzio 1985):
 //!
 //! ```text
 //! W(q) = sigma_d / h^d * { 1 - 1.5 q^2 + 0.75 q^3   0 <= q < 1

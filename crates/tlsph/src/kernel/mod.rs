@@ -1,8 +1,8 @@
 //! Smoothing kernels `W(r, h)` with compact support `2h`, normalised in 1D, 2D and 3D.
 //!
 //! Both kernels take `q = r / h`. The normalisation constant depends on the dimension `D` and is
-//! chosen so that the integral of `W` over the whole space is 1 (physics.md 1.1; checked by the
-//! tests to 1e-10).
+//! chosen so that the integral of `W` over the whole space is 1 (docs/physics.md 1.1; checked by
+//! the tests to 1e-10).
 
 mod cubic_spline;
 mod wendland_c2;

@@ -1,4 +1,4 @@
-//! Wendland C2 kernel with support `2h` (physics.md 1.1, S8):
+//! Wendland C2 kernel with support `2h` (docs/physics.md 1.1):
 //!
 //! ```text
 //! 1D:  W = 5/(8h)          (1 - q/2)^3 (1.5 q + 1)

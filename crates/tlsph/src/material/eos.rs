@@ -1,6 +1,6 @@
 //! Equations of state: pressure from density and specific internal energy.
 //!
-//! Mie-Gruneisen with a linear `Us = C0 + s up` Hugoniot reference (physics.md 2.1; S9, S10):
+//! Mie-Gruneisen with a linear `Us = C0 + s up` Hugoniot reference (docs/physics.md 2.1):
 //!
 //! ```text
 //! mu = rho/rho0 - 1,  E = rho0 e  (internal energy per reference volume)

@@ -1,7 +1,8 @@
 //! Deviatoric strength models, written in the unrotated (corotational) frame, 3 x 3.
 //!
 //! All models integrate the hypo-elastic trial deviator `s* = s_n + 2 G dt dev(d)` and, where a
-//! yield stress exists, map it back radially onto the von Mises surface (physics.md 2.2, S4):
+//! yield stress exists, map it back radially onto the von Mises surface (docs/physics.md 2.2;
+//! Wilkins 1964, as LAMMPS's MACHDYN writes it):
 //!
 //! ```text
 //! sigma_eq* = sqrt(3/2 s*:s*);  if sigma_eq* > Y:  s = (Y/sigma_eq*) s*,  d eps_p = (sigma_eq* - Y)/(3G)

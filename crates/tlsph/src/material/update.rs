@@ -1,12 +1,12 @@
 //! The constitutive point update: old state + old and new deformation gradient -> new stress.
 //!
-//! Objectivity by polar decomposition (physics.md 2.2, S3): the deviator `s_hat` is stored in
-//! the unrotated frame, `F = R U`; the rate of deformation `d = sym(F_dot F^-1)` (at mid-step) is
-//! rotated into that frame, `d_hat = R^T d R`, the strength model advances `s_hat`, and the
-//! Cauchy stress is `sigma = R s_hat R^T - (p + q) I`. A rigid rotation therefore carries a
-//! stress exactly (test T4).
+//! Objectivity by polar decomposition (docs/physics.md 2.2, the default of LAMMPS's TLSPH): the
+//! deviator `s_hat` is stored in the unrotated frame, `F = R U`; the rate of deformation
+//! `d = sym(F_dot F^-1)` (at mid-step) is rotated into that frame, `d_hat = R^T d R`, the strength
+//! model advances `s_hat`, and the Cauchy stress is `sigma = R s_hat R^T - (p + q) I`. A rigid
+//! rotation therefore carries a stress exactly (test T4).
 //!
-//! Energy (physics.md 1.6): `rho0 e_dot = P : F_dot` integrated with the trapezoidal rule,
+//! Energy (docs/physics.md 1.6): `rho0 e_dot = P : F_dot` integrated with the trapezoidal rule,
 //! `e_{n+1} = e_n + dt/(2 rho0) (P_n + P_{n+1}) : F_dot`. Because the Mie-Gruneisen pressure is
 //! linear in `e`, the implicit end-of-step term is solved in closed form. `P_n` is the stored
 //! total stress of the previous step (viscous pressure included), so the energy the forces take
@@ -15,12 +15,12 @@
 //! Particle failure (`damage = { model = "particle_failure", spall_strength }`): once the
 //! largest principal stress of the trial update exceeds `sigma_s`, the point is failed for
 //! good; its stress is then `-(max(p, 0) + q) I` (no deviator, no tension: the pressure
-//! cut-off of Radioss' spall option, physics.md 3.1) and the energy step is taken with that
+//! cut-off of Radioss' spall option, docs/physics.md 3.1) and the energy step is taken with that
 //! stress, so the work stays consistent. In 1D strain the largest principal stress in tension
 //! is `sigma_xx` (it exceeds the mean stress by `2Y/3`), the same quantity the plane model's
 //! traction compares with `sigma_s`.
 //!
-//! Artificial bulk viscosity (physics.md 1.7 B, von Neumann-Richtmyer/Landshoff, LS-DYNA
+//! Artificial bulk viscosity (docs/physics.md 1.7 B, von Neumann-Richtmyer/Landshoff, LS-DYNA
 //! form): `q = rho l (C_Q l (tr d)^2 - C_L c tr d)` in compression (`tr d < 0`) only, else 0.
 
 use super::strength::Conditions;

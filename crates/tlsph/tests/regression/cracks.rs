@@ -1,4 +1,4 @@
-//! Cracks in any direction (validation.md section 3): the canonical impact in a periodic 2D
+//! Cracks in any direction (docs/validation.md section 3): the canonical impact in a periodic 2D
 //! column on a lattice turned by 0, atan(1/2) and 45 degrees (`cases/plate_impact_2d_turned.toml`,
 //! Cochran-Banner openings on the cell faces), at dx = 20 um, against tlsph's own 1D run at
 //! the same dx (which section 2 validates):

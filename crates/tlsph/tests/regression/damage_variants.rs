@@ -2,10 +2,10 @@
 //! criteria) and with particle failure, at dx = 20 um (coarse, for CI time; sigma_s = 1.4 GPa,
 //! D_c = 5 um as in `cases/plate_impact_1d.toml`).
 //!
-//! The literal variant does not reproduce the reference (physics.md 3.6, docs/spall-study.md);
+//! The literal variant does not reproduce the reference (docs/physics.md 3.6, docs/spall-study.md);
 //! what is asserted is that it runs to the end of the case with every criterion (no
 //! instability, finite gauge), that what breaks lies inside the target, and that the rules
-//! behave as physics.md 3.6 describes (`second_fails_first` and `either` fragment the target
+//! behave as docs/physics.md 3.6 describes (`second_fails_first` and `either` fragment the target
 //! over a wide zone). Particle failure is asserted on its first failure, which for a stress
 //! cut-off lies where the release waves first put the target in tension above sigma_s.
 
@@ -90,7 +90,7 @@ fn seed_literal_runs_every_criterion_to_the_end() {
         );
         widths.push(hi - lo);
     }
-    // physics.md 3.6: rule 2 (and `either`) over-cut, fragmenting the target over a wide
+    // docs/physics.md 3.6: rule 2 (and `either`) over-cut, fragmenting the target over a wide
     // zone (0.5-0.8 mm in the prototype); here at least 0.2 mm.
     assert!(
         widths[2] > 0.2e-3 && widths[3] > 0.2e-3,
@@ -128,7 +128,7 @@ fn particle_failure_first_fails_at_the_spall_plane() {
         failed[0] * 1e3,
         failed[failed.len() - 1] * 1e3
     );
-    // validation.md section 2: the reference's first damage at X = 2.548 mm, t = 1.81 us;
+    // docs/validation.md section 2: the reference's first damage at X = 2.548 mm, t = 1.81 us;
     // the spall plane at 2.54 +- 0.1 mm.
     assert!(
         (x - 2.54e-3).abs() <= 0.1e-3,

@@ -1,4 +1,4 @@
-//! Gauge-trace features exactly as validation.md section 2 defines them, and a runner that
+//! Gauge-trace features exactly as docs/validation.md section 2 defines them, and a runner that
 //! records what the tests need from a plate-impact run.
 
 use std::path::Path;
@@ -11,7 +11,7 @@ pub struct Trace {
     pub gpa: Vec<f64>,
 }
 
-/// Features of a gauge trace (times in us, stresses in GPa), as validation.md defines them.
+/// Features of a gauge trace (times in us, stresses in GPa), as docs/validation.md defines them.
 #[derive(Debug, Clone, Copy)]
 pub struct Features {
     pub arrival_us: f64,
@@ -39,7 +39,7 @@ impl Trace {
         out
     }
 
-    /// The features of validation.md section 2.
+    /// The features of docs/validation.md section 2.
     pub fn features(&self) -> Features {
         let s = self.smoothed();
         let us: Vec<f64> = self.t.iter().map(|t| t * 1e6).collect();

@@ -1,5 +1,5 @@
 //! The canonical 1D plate impact with Cochran-Banner damage (`cases/plate_impact_1d.toml`,
-//! sigma_s = 1.4 GPa, D_c = 5 um) at dx = 20, 10 and 5 um, against validation.md section 2.
+//! sigma_s = 1.4 GPa, D_c = 5 um) at dx = 20, 10 and 5 um, against docs/validation.md section 2.
 
 use super::features::{one_d, prepare, Trace};
 use std::sync::OnceLock;
@@ -103,7 +103,7 @@ fn check_pullback(dx_um: u32) {
     );
 }
 
-/// Where the target breaks (the row of validation.md section 2): the first cut at
+/// Where the target breaks (the row of docs/validation.md section 2): the first cut at
 /// X = 2.54 +- 0.1 mm; every further one at most 0.3 mm towards the impact face and at most
 /// 0.1 mm behind the first, at most `extra` of them; every broken bond crosses a cut plane.
 fn check_planes(dx_um: u32, extra: usize) {
@@ -187,7 +187,7 @@ fn spall_planes_at_10_um() {
 /// The instant cut-off (`critical_opening = 0`) at dx = 10 um, where neighbouring planes are
 /// cut in the same step and leave fragments one to three layers thick: the run reaches the end
 /// of the case, conserves energy and breaks bonds only across cut planes. (The pullback is not
-/// asserted: with D_c = 0 there is no dip, physics.md 3.4 item 3.)
+/// asserted: with D_c = 0 there is no dip, docs/physics.md 3.4 item 3.)
 #[test]
 fn instant_cut_off_runs_to_the_end() {
     let r = run_with(&[

@@ -1,4 +1,4 @@
-//! 2D and 3D plate impact with symmetry planes against the 1D trace (validation.md section 2,
+//! 2D and 3D plate impact with symmetry planes against the 1D trace (docs/validation.md section 2,
 //! last paragraph): `cases/plate_impact_2d.toml` (a plane-strain slab) and
 //! `cases/plate_impact_3d.toml` (a square column), with Cochran-Banner spall, at the 1D test's
 //! dx = 20 um, on narrow columns (2 particles across in 2D, 1 in 3D) to keep the run short.

@@ -1,5 +1,5 @@
 //! The canonical 1D plate impact without damage (`cases/plate_impact_1d_nodamage.toml`,
-//! dx = 10 um) against validation.md section 2 and tests T13-T14.
+//! dx = 10 um) against docs/validation.md section 2 and tests T13-T14.
 
 use super::features::{odd_even, one_d, prepare, Features, Trace};
 use std::sync::OnceLock;
@@ -367,8 +367,8 @@ fn rms(a: &Trace, b: &Trace) -> f64 {
     (sum / n.max(1) as f64).sqrt()
 }
 
-/// validation.md section 2, convergence: halving dx (h/dx fixed) brings the gauge trace closer,
-/// RMS(10 um vs 5 um) < RMS(20 um vs 10 um).
+/// docs/validation.md section 2, convergence: halving dx (h/dx fixed) brings the gauge trace
+/// closer, RMS(10 um vs 5 um) < RMS(20 um vs 10 um).
 #[test]
 fn gauge_trace_converges_as_dx_is_halved() {
     let coarse = run(&["discretisation.spacing=2e-5"]);

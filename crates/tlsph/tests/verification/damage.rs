@@ -1,5 +1,5 @@
 //! T15-T17: damage bookkeeping, the seed's 1D crack criteria and the spall-plane position
-//! (validation.md section 1).
+//! (docs/validation.md section 1).
 //!
 //! * T15 uses the seed's literal bond damage (`variant = "seed_literal"`): the increment
 //!   `dD_ij = dt (V_i + V_j) tr(eps_dot) / (2 |A_ij|)` under a uniform expansion rate, a failed

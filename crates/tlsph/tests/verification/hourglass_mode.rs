@@ -3,11 +3,11 @@
 //! The control implemented in `tlsph::hourglass` is **viscous**: it acts on the non-affine part
 //! of the pair *velocities*, `f_i = -alpha Z V0_i V0_j W_ij / h (1/2 (F_dot_i + F_dot_j) X_ij -
 //! v_ij)`, proportional to `alpha` and the longitudinal impedance `Z = rho0 c_L`. A stiffness form
-//! (force opposite to the displacement `u_i`, proportional to `alpha E eps`, as validation.md T5
-//! words it) was rejected: physics.md 3.6 reports that it carries static load at a displacement
-//! kink such as the bonded Cu/PMMA interface and pulled the gauge plateau down by 4-6 %. So here
-//! the force must oppose a *velocity* mode `v_i = w (-1)^i`, be proportional to `alpha Z w`, and
-//! a static displacement mode must stay force-free (it is a true zero-energy mode).
+//! (force opposite to the displacement `u_i`, proportional to `alpha E eps`) was rejected:
+//! docs/physics.md 3.6 reports that it carries static load at a displacement kink such as the
+//! bonded Cu/PMMA interface and pulled the gauge plateau down by 4-6 %. So here (docs/validation.md
+//! T5) the force must oppose a *velocity* mode `v_i = w (-1)^i`, be proportional to
+//! `alpha Z w`, and a static displacement mode must stay force-free (a true zero-energy mode).
 
 use crate::support::{copper_elastic, impedance, setup1};
 use tlsph::bonds;

@@ -1,4 +1,4 @@
-//! T1: kernel normalisation, continuous and discrete (physics.md 1.1-1.2).
+//! T1: kernel normalisation, continuous and discrete (docs/physics.md 1.1-1.2).
 
 use crate::support::centred_lattice;
 use tlsph::bonds;
@@ -77,7 +77,7 @@ fn lattice_sum<const D: usize>(k: Kernel, ratio: f64) -> f64 {
     s
 }
 
-/// The kernels of physics.md 1.1, written out again here so that the library's values are
+/// The kernels of docs/physics.md 1.1, written out again here so that the library's values are
 /// checked against an independent transcription of the formulas.
 fn w_reference(k: Kernel, d: usize, r: f64, h: f64) -> f64 {
     use std::f64::consts::PI;
@@ -125,7 +125,7 @@ fn lattice_sum_reference(k: Kernel, d: usize, ratio: f64) -> f64 {
 
 /// T1b: the interior lattice sum `sum_j V_j W_ij = 1` within 1 % for `h >= 1.2 dx` in 1D, 2D
 /// and 3D, for the cubic spline (the default kernel). Also checks every library sum against an
-/// independent brute-force evaluation of the physics.md 1.1 formulas (1e-12).
+/// independent brute-force evaluation of the docs/physics.md 1.1 formulas (1e-12).
 #[test]
 fn interior_lattice_sum_is_one_within_one_percent() {
     for k in KERNELS {
@@ -144,7 +144,7 @@ fn interior_lattice_sum_is_one_within_one_percent() {
                 // Wendland C2 in 2D and 3D misses the 1 % band below h = 1.5 dx (1.8 % at
                 // h = 1.2 dx): a property of that kernel on a coarse lattice, not of the code
                 // (the value equals the brute-force sum of the formula above, and the kernel
-                // integrates to 1). validation.md T1 states the band for h >= 1.2 dx without
+                // integrates to 1). docs/validation.md T1 states the band for h >= 1.2 dx without
                 // naming the kernel; it holds for the cubic spline only.
                 if k == Kernel::WendlandC2 && d >= 2 && ratio < 1.5 {
                     continue;
@@ -159,7 +159,7 @@ fn interior_lattice_sum_is_one_within_one_percent() {
 }
 
 /// The uncorrected 1D moment `B = sum_j V_j X_ij dW/dX_i` of a uniform cubic-spline lattice:
-/// 1.0224 (h = 1.2 dx), 0.9877 (h = 1.5 dx), 1.0000 (h = 2 dx) (physics.md 1.2), to the quoted
+/// 1.0224 (h = 1.2 dx), 0.9877 (h = 1.5 dx), 1.0000 (h = 2 dx) (docs/physics.md 1.2), to the quoted
 /// four decimals.
 #[test]
 fn uncorrected_first_moment_in_1d() {

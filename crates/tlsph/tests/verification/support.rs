@@ -4,7 +4,7 @@ use tlsph::dim::{Tensor, Vector};
 use tlsph::particles::fill_box;
 use tlsph::{BodySetup, Eos, InterfaceKind, InterfaceSetup, Material, Numerics, Setup, Strength};
 
-/// OFHC copper (physics.md 2.1-2.2) with a linear elastic deviator (no yield).
+/// OFHC copper (docs/physics.md 2.1-2.2) with a linear elastic deviator (no yield).
 pub fn copper_elastic() -> Material {
     Material {
         preset: None,
@@ -21,7 +21,7 @@ pub fn copper_elastic() -> Material {
     }
 }
 
-/// PMMA (physics.md 2.3), hydrodynamic: at small amplitude an acoustic (elastic) fluid.
+/// PMMA (docs/physics.md 2.3), hydrodynamic: at small amplitude an acoustic (elastic) fluid.
 pub fn pmma() -> Material {
     Material {
         preset: None,

@@ -1,4 +1,5 @@
-//! Symmetry planes (physics.md 1.10): a particle next to a symmetry plane sees the bulk kernel.
+//! Symmetry planes (docs/physics.md 1.10): a particle next to a symmetry plane sees the bulk
+//! kernel.
 //!
 //! * the correction matrix, the neighbour count and the lattice (Shepard) sum
 //!   `V0 W(0) + sum_j V0_j W_ij` of a particle next to one, two or four symmetry planes are

@@ -1,6 +1,6 @@
-//! Thread-count determinism (architecture.md): row loops write only their own particle, pair
-//! loops only their own pair, and reductions do not depend on how the work is split, so a run
-//! on 1 thread and on 2 threads gives the same bits.
+//! Thread-count determinism (ARCHITECTURE.md, "Determinism"): row loops write only their own
+//! particle, pair loops only their own pair, and reductions do not depend on how the work is split,
+//! so a run on 1 thread and on 2 threads gives the same bits.
 //!
 //! The run: a small 3D column (PMMA backing 3 + Cu flyer 3 + Cu target 12 layers, 5 x 5
 //! across, 450 particles, 138 steps) with a bonded Cu/PMMA interface (one-sided kinematics and

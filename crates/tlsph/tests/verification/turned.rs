@@ -82,7 +82,7 @@ fn uniform_stress_equilibrium_on_a_turned_lattice() {
 /// sends a front that reaches x = 0.3 mm and 0.6 mm past the step, at half its plateau,
 /// within h / c_L0 of x / c_L0 (uniaxial strain: c_L0 = 4759 m/s), at every angle; the RMS of
 /// the lateral velocity over the particles stays below 1e-2 of the step at every step (as the
-/// turned-column rows of validation.md section 3 ask: the step is a staircase of the turned
+/// turned-column rows of docs/validation.md section 3 ask: the step is a staircase of the turned
 /// lattice, which moves its particles sideways a little).
 #[test]
 fn elastic_wave_speed_on_a_turned_lattice() {

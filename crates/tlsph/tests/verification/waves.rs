@@ -9,7 +9,7 @@
 //! velocities is therefore tight enough to catch any error of the kind that matters here (a
 //! halved contact stress, a wrong impedance, the 4-6 % plateau shift of a stiffness-type
 //! hourglass control) while leaving room for the nonlinearity and the averaging of the
-//! numerical ringing. Arrival times are held to h / c (validation.md T8).
+//! numerical ringing. Arrival times are held to h / c (docs/validation.md T8).
 
 use crate::support::{
     aluminium_elastic, body1, c_l, copper_elastic, impedance, pmma, setup1, Trace,
