@@ -1,5 +1,5 @@
 //! Cracks in any direction: Cochran-Banner openings on the faces of the lattice's cells
-//! (physics.md 3.8, the "facet openings" design; `docs/cracks.md` compares it with the others).
+//! (docs/physics.md 3.8, the "facet openings" design; `docs/cracks.md` compares it with the others).
 //!
 //! **Faces.** Two face-adjacent lattice sites share a cell face `f` with normal `N_f` (a lattice
 //! axis, in the case's frame). A face inside a body whose material has the facet variant of
@@ -26,12 +26,12 @@
 //! pair once from each side; `f_k` the pair stress force on `i`). Under a uniform stress with a
 //! principal direction `n_f` it is `sigma_1 (n_f . N_f) dx^(D-1)`: the face's area projected on
 //! the crack plane, so that the traction `T_f = G_f / (A_f n_f . N_f)` is `sigma_1` on every
-//! face of a staircase and the criterion has no orientation bias (physics.md 3.8 2(iii)). The
+//! face of a staircase and the criterion has no orientation bias (docs/physics.md 3.8 2(iii)). The
 //! Cochran-Banner law holds `T_f <= sigma_s (1 - delta_f/D_c)`; the face is cut at `D_c` and
 //! then carries compression only (it closes first); a contact face is cut from the start.
 //!
 //! **A unique step.** Faces that share particles couple, and the coupling is singular for some
-//! patterns of openings (physics.md 3.8 2(ii)), so the per-step problem with a softening law has
+//! patterns of openings (docs/physics.md 3.8 2(ii)), so the per-step problem with a softening law has
 //! many solutions, and a sweep order would pick one. The opening law therefore carries a
 //! viscous term that vanishes as `dt -> 0`:
 //! ```text

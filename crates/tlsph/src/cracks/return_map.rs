@@ -190,7 +190,7 @@ impl<const D: usize> Cracks<D> {
     /// the particles of the changed faces updated once. Solving the coupled problem to
     /// convergence, rather than sweeping the faces with a stress update each, is what makes the
     /// result the step's one solution: near-null patterns of openings (alternating ones,
-    /// physics.md 3.8 2(ii)) converge in Gauss-Seidel by about `(kappa - 1) sigma_s / (D_c K)` per
+    /// docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about `(kappa - 1) sigma_s / (D_c K)` per
     /// sweep, which takes hundreds of sweeps. Returns whether an opening changed by more than
     /// `tol`.
     fn coupled_correction(
