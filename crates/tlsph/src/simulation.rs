@@ -655,8 +655,23 @@ impl<const D: usize> CrackHost<D> for StepHost<'_, D> {
     fn tangent(&self, i: usize) -> f64 {
         // An opening unloads its stencil elastically: a plastic tangent (the bulk modulus alone)
         // would underestimate the face's stiffness, and the Newton step of a face would
-        // overshoot and set coupled faces oscillating.
-        self.sim.particles.thermo.tangent[i].max(self.sim.modulus[i])
+        // overshoot and set coupled faces oscillating. A particle under compression adds the
+        // stiffness of its bulk viscosity within the step: a face that closes onto a fragment
+        // meets several times the elastic stiffness, and a Newton step from the elastic one
+        // alone overshoots by that factor and diverges.
+        let p = &self.sim.particles;
+        let elastic = p.thermo.tangent[i].max(self.sim.modulus[i]);
+        let q = p.thermo.viscous_pressure[i];
+        if !(q > 0.0) {
+            return elastic;
+        }
+        let r = &p.reference;
+        let density = r.mass[i] / (r.volume0[i] * crate::dim::det(&p.deformation.f[i]));
+        elastic
+            + self
+                .sim
+                .viscosity()
+                .stiffness(density, p.thermo.sound_speed[i], q, self.dt)
     }
 
     fn stress(&self, i: usize) -> Tensor3 {

@@ -66,6 +66,26 @@ pub struct BulkViscosity {
     pub length: f64,
 }
 
+impl BulkViscosity {
+    /// The stiffness of the viscous pressure against a change of the volumetric strain within a
+    /// step of `dt` (Pa): with `q = rho l (C_Q l (tr d)^2 - C_L c tr d)` for `tr d < 0` and
+    /// `tr d` the change of the strain over `dt`,
+    /// `dq/d eps = |dq/d tr d| / dt = sqrt(b^2 + 4 a q) / dt`, `a = C_Q rho l^2`,
+    /// `b = C_L rho l c`, written from the current `q` (0 where the particle expands). A return
+    /// map that changes a particle's strain within the step (the crack openings) sees this
+    /// stiffness on top of the elastic one: at `dt` near the stability limit it is a few times
+    /// the elastic modulus.
+    pub fn stiffness(&self, density: f64, sound_speed: f64, q: f64, dt: f64) -> f64 {
+        if !(q > 0.0) || !(dt > 0.0) {
+            return 0.0;
+        }
+        let l = self.length;
+        let a = self.quadratic * density * l * l;
+        let b = self.linear * density * l * sound_speed;
+        (b * b + 4.0 * a * q).sqrt() / dt
+    }
+}
+
 /// What the point update returns.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointUpdate {
@@ -197,6 +217,29 @@ impl Material {
 mod tests {
     use super::*;
     use crate::material::{Eos, Strength};
+
+    /// The viscous stiffness is the derivative of `q` with respect to the strain of a step,
+    /// from `q` alone: against a central difference of the closed form of `q(tr d)`.
+    #[test]
+    fn bulk_viscosity_stiffness_is_dq_by_the_strain_of_a_step() {
+        let v = BulkViscosity {
+            quadratic: 1.5,
+            linear: 0.3,
+            length: 2e-5,
+        };
+        let (rho, c, dt) = (8930.0, 4700.0, 2e-9);
+        let q = |tr: f64| rho * v.length * (v.quadratic * v.length * tr * tr - v.linear * c * tr);
+        for tr in [-1e5_f64, -1e6, -1e7] {
+            let h = 1e-6 * tr.abs();
+            let dq_dstrain = (q(tr - h) - q(tr + h)) / (2.0 * h) / dt;
+            let k = v.stiffness(rho, c, q(tr), dt);
+            assert!(
+                (k / dq_dstrain - 1.0).abs() < 1e-6,
+                "tr d {tr}: {k} vs {dq_dstrain}"
+            );
+        }
+        assert_eq!(v.stiffness(rho, c, 0.0, dt), 0.0);
+    }
 
     fn copper() -> Material {
         Material {
