@@ -1,4 +1,5 @@
-//! The `tlsph` command: `run`, `check`, `plot`, `materials` and `spall` (case-format.md).
+//! The `tlsph` command: `run`, `check`, `plot`, `materials`, `spall` and `validate`
+//! (case-format.md).
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -95,14 +96,72 @@ enum Command {
         #[arg(long, value_name = "FILE.csv")]
         reference: Vec<PathBuf>,
     },
+    /// Run the validation cases (docs/validation.md sections 2 and 3) and write report.md,
+    /// report.html and their figures; exit status 2 if a check fails.
+    Validate {
+        /// The 1D rows at dx = 20 um and a narrow 2D slab (minutes); without it, the sections
+        /// at their documented resolutions.
+        #[arg(long)]
+        quick: bool,
+        /// Run only this part of the suite (may be given more than once); the columns compare
+        /// with the 1D damage run at 20 um, which runs for them.
+        #[arg(long, value_enum, value_name = "GROUP")]
+        only: Vec<Group>,
+        /// Where to write the report and its figures.
+        #[arg(long, default_value = "out/validate")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
 }
+
+/// The parts of `tlsph validate` (`tlsph::validation::Group`).
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Group {
+    /// 1D without damage: the shocked state, the gauge plateau and timing, energy, odd-even
+    /// mode.
+    Shock,
+    /// 1D with Cochran-Banner damage: pullback, recompression, the cut planes.
+    Spall,
+    /// The 2D/3D columns with symmetry planes against 1D.
+    Columns,
+    /// The periodic columns on turned lattices (full mode only).
+    Turned,
+}
+
+impl From<Group> for tlsph::validation::Group {
+    fn from(g: Group) -> Self {
+        match g {
+            Group::Shock => tlsph::validation::Group::Shock,
+            Group::Spall => tlsph::validation::Group::Spall,
+            Group::Columns => tlsph::validation::Group::Columns,
+            Group::Turned => tlsph::validation::Group::Turned,
+        }
+    }
+}
+
+/// Exit status of `tlsph validate` when a check fails (1 is an error).
+const CHECK_FAILED: i32 = 2;
 
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = execute(cli) {
-        eprintln!("tlsph: {}", one_line(&e));
-        std::process::exit(1);
+    match execute(cli) {
+        Ok(Outcome::Done) => {}
+        Ok(Outcome::ChecksFailed) => std::process::exit(CHECK_FAILED),
+        Err(e) => {
+            eprintln!("tlsph: {}", one_line(&e));
+            std::process::exit(1);
+        }
     }
+}
+
+/// How a command that did not fail with an error ended.
+enum Outcome {
+    /// Done.
+    Done,
+    /// `tlsph validate` ran, and a check failed.
+    ChecksFailed,
 }
 
 /// The error and its causes on one line, leaving out a cause its parent already quotes.
@@ -120,8 +179,14 @@ fn one_line(e: &anyhow::Error) -> String {
     out
 }
 
-fn execute(cli: Cli) -> Result<()> {
-    match cli.command {
+fn execute(cli: Cli) -> Result<Outcome> {
+    let done = match cli.command {
+        Command::Validate {
+            quick,
+            only,
+            out,
+            threads,
+        } => return validate(quick, &only, &out, threads),
         Command::Check { case, set } => {
             let loaded = case::load(&case, &set)?;
             let prepared = case::build(&loaded)?;
@@ -199,7 +264,71 @@ fn execute(cli: Cli) -> Result<()> {
                 false,
             ),
         },
+    };
+    done.map(|()| Outcome::Done)
+}
+
+/// Starts the global worker pool with `threads` (default: all cores).
+fn start_threads(threads: Option<usize>) -> Result<usize> {
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if threads == 0 {
+        anyhow::bail!("--threads must be at least 1");
     }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build_global()
+        .context("could not start the worker threads")?;
+    Ok(threads)
+}
+
+/// `tlsph validate`: the suite of `tlsph::validation`, its report written into `out`; the
+/// failed checks on stderr, the one-line summary on stdout.
+fn validate(
+    quick: bool,
+    only: &[Group],
+    out: &std::path::Path,
+    threads: Option<usize>,
+) -> Result<Outcome> {
+    start_threads(threads)?;
+    let mode = if quick {
+        tlsph::validation::Mode::Quick
+    } else {
+        tlsph::validation::Mode::Full
+    };
+    if out.exists() && !out.is_dir() {
+        anyhow::bail!("--out {}: not a directory", out.display());
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("--out {}", out.display()))?;
+    let started = Instant::now();
+    let mut observer = |run: &str| {
+        eprintln!(
+            "validate: {run} (at {:.0} s)",
+            started.elapsed().as_secs_f64()
+        );
+    };
+    let groups: Vec<tlsph::validation::Group> = only.iter().map(|&g| g.into()).collect();
+    if quick && groups == [tlsph::validation::Group::Turned] {
+        anyhow::bail!("--only turned: the turned columns run only in the full mode (no --quick)");
+    }
+    let report = tlsph::validation::run(mode, &groups, &mut observer)?;
+    tlsph::validation::report::write(&report, out)?;
+    for c in report.checks.iter().filter(|c| !c.pass) {
+        eprintln!(
+            "FAIL {}: {}: measured {}, target {} ({})",
+            c.run, c.quantity, c.measured, c.target, c.tolerance
+        );
+    }
+    println!(
+        "{} -> {}",
+        tlsph::validation::report::summary(&report),
+        out.join(tlsph::validation::report::REPORT_MD).display()
+    );
+    Ok(if report.failed() == 0 {
+        Outcome::Done
+    } else {
+        Outcome::ChecksFailed
+    })
 }
 
 /// `tlsph spall`: the free-surface analysis of `tlsph::spall` on a measured trace.
@@ -295,15 +424,7 @@ fn run(
     no_plots: bool,
     restart: bool,
 ) -> Result<()> {
-    let threads =
-        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads == 0 {
-        anyhow::bail!("--threads must be at least 1");
-    }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build_global()
-        .context("could not start the worker threads")?;
+    let threads = start_threads(threads)?;
     let loaded = case::load(&case_path, &set)?;
     let mut prepared = case::build(&loaded)?;
     let out_dir = out.unwrap_or_else(|| PathBuf::from(prepared.output_directory()));

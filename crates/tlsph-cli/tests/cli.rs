@@ -207,3 +207,84 @@ fn spall_reads_a_measured_trace() {
     assert!(!o.status.success());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `tlsph validate` on one short part of the suite (the 1D run without damage at 10 um):
+/// report.md and report.html with one row per check (check, target, tolerance, measured,
+/// result, figure), the figures they name written next to them, the one-line summary, and the
+/// exit status that the checks decide.
+#[test]
+fn validate_writes_the_report_with_its_figures() {
+    let out = scratch("validate");
+    let o = tlsph(&[
+        "validate",
+        "--quick",
+        "--only",
+        "shock",
+        "--threads",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    assert!(stdout.starts_with("validation (quick): "), "{stdout}");
+    let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    let checks = md.split("## Runs").next().unwrap();
+    let rows: Vec<&str> = checks
+        .lines()
+        .filter(|l| l.starts_with("| 1D no damage"))
+        .collect();
+    assert!(rows.len() >= 15, "{md}");
+    for row in &rows {
+        let cells: Vec<&str> = row.split(" | ").collect();
+        assert_eq!(cells.len(), 7, "{row}");
+        assert!(cells[5] == "pass" || cells[5] == "FAIL", "{row}");
+        let figure = cells[6].trim_end_matches(" |");
+        let name = figure
+            .strip_prefix('[')
+            .and_then(|f| f.split(']').next())
+            .expect("a figure link");
+        assert!(out.join(name).is_file(), "{name} not written");
+    }
+    for q in [
+        "gauge plateau",
+        "gauge arrival",
+        "Lagrangian shock speed",
+        "odd-even",
+    ] {
+        assert!(md.contains(q), "`{q}` missing from report.md");
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
+    assert!(
+        html.contains("<img src=\"gauge_1d_nodamage_dx10.png\""),
+        "{html}"
+    );
+    assert_eq!(
+        html.matches("<tr class=").count(),
+        rows.len(),
+        "one HTML row per check"
+    );
+    let failed = rows.iter().filter(|r| r.contains("| FAIL |")).count();
+    assert_eq!(o.status.code() == Some(0), failed == 0, "{stdout} {stderr}");
+    assert_eq!(
+        stderr.lines().filter(|l| l.starts_with("FAIL ")).count(),
+        failed
+    );
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn validate_refuses_an_out_that_is_a_file() {
+    let dir = scratch("validate-file");
+    let file = dir.join("report");
+    std::fs::write(&file, "x").unwrap();
+    let o = tlsph(&["validate", "--quick", "--out", file.to_str().unwrap()]);
+    let stderr = String::from_utf8(o.stderr).unwrap();
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("not a directory"), "{stderr}");
+    let o = tlsph(&["validate", "--only", "cracks"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("shock"));
+}

@@ -93,6 +93,7 @@ pub mod setup;
 pub mod simulation;
 pub mod spall;
 pub mod stress;
+pub mod validation;
 
 pub use error::{Error, Result};
 pub use gauge::{Gauge, Quantity};

@@ -15,132 +15,18 @@
 //!
 //! and the same rows for the 3D column turned about z by atan(1/2).
 
-use super::features::{prepare, rms_difference, Trace};
+use super::features::{prepare, rms_difference};
 use super::plate_impact_damage::at;
 use std::sync::OnceLock;
 use tlsph::case::Prepared;
-use tlsph::Simulation;
+use tlsph::validation::turned::{record_turned, TurnedRecord};
 
 const V0: f64 = 304.0;
-const T_END: f64 = 5.0e-6;
+const T_END: f64 = tlsph::validation::column::COLUMN_END;
 
-/// What a turned-column run yields.
-#[derive(Debug, Clone)]
-pub struct TurnedRecord {
-    pub gauge: Trace,
-    /// Cut faces: reference centre X (m) and time of the cut (s), in the order cut.
-    pub cuts: Vec<(f64, f64)>,
-    /// Largest RMS lateral velocity over the samples (m/s).
-    pub lateral: f64,
-    pub energy_error: f64,
-    /// Whether the target particles behind the spall zone (X > 2.7 mm) and those before it
-    /// (X < 2.1 mm) are joined by a path of bonds that cross no cut face.
-    pub joined: bool,
-    /// Smallest current distance over the samples of two particles whose bond crosses a cut
-    /// face, over dx (fragments must not pass through each other).
-    pub closest: f64,
-}
-
-/// Smallest current distance of two particles whose bond crosses a cut face (m).
-pub fn closest_across_cuts<const D: usize>(s: &Simulation<D>) -> f64 {
-    let cut = s.cracks.damage_cut_bonds();
-    let x = &s.particles.motion.x;
-    let mut closest = f64::INFINITY;
-    for i in 0..s.len() {
-        for k in s.bonds.row(i) {
-            if cut.contains(&(k as u32)) {
-                let j = s.bonds.neighbour[k] as usize;
-                closest = closest.min((x[j] - x[i]).norm());
-            }
-        }
-    }
-    closest
-}
-
-/// Whether the particles of `body` with reference X below `lo` and above `hi` are joined by
-/// bonds that cross no cut face (a ghost stands for its source).
-fn joined_across<const D: usize>(s: &Simulation<D>, body: u16, lo: f64, hi: f64) -> bool {
-    let r = &s.particles.reference;
-    let n = s.len();
-    let cut = s.cracks.damage_cut_bonds();
-    let real = |j: usize| {
-        if j < n {
-            j
-        } else {
-            s.ghosts.source[j - n] as usize
-        }
-    };
-    let mut seen = vec![false; n];
-    let mut stack: Vec<usize> = (0..n)
-        .filter(|&i| r.body[i] == body && r.x0[i][0] < lo)
-        .collect();
-    for &i in &stack {
-        seen[i] = true;
-    }
-    while let Some(i) = stack.pop() {
-        if r.x0[i][0] > hi {
-            return true;
-        }
-        for k in s.bonds.row(i) {
-            let j = real(s.bonds.neighbour[k] as usize);
-            if r.body[j] == body && !seen[j] && !cut.contains(&(k as u32)) {
-                seen[j] = true;
-                stack.push(j);
-            }
-        }
-    }
-    false
-}
-
-/// Runs a prepared turned column to `T_END` and records what the checks need.
-fn record<const D: usize>(mut p: tlsph::case::PreparedCase<D>, degrees: f64) -> TurnedRecord {
-    let gauge = p.gauges.iter().find(|g| g.name == "gauge").unwrap().clone();
-    let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
-    let mut trace = Trace::default();
-    let mut next = 0.0;
-    let mut lateral = 0.0f64;
-    let mut closest = f64::INFINITY;
-    while p.sim.time < T_END {
-        p.sim.step().expect("stable run");
-        let s = &p.sim;
-        if s.time >= next {
-            trace.t.push(s.time);
-            trace.gpa.push(-s.gauge_value(&gauge) * 1e-9);
-            let v = &s.particles.motion.v[..s.len()];
-            let sum: f64 = v
-                .iter()
-                .map(|v| (1..D).map(|a| v[a] * v[a]).sum::<f64>())
-                .sum();
-            lateral = lateral.max((sum / s.len() as f64).sqrt());
-            if s.cracks.cut.iter().any(|&c| c) {
-                closest = closest.min(closest_across_cuts(s) / s.lattice.spacing);
-            }
-            next += 5e-9;
-        }
-    }
-    let s = &p.sim;
-    let x0 = &s.particles.reference.x0;
-    let mut cuts: Vec<(f64, f64)> = (0..s.cracks.len())
-        .filter(|&f| s.cracks.cut[f])
-        .map(|f| {
-            let [a, b] = s.cracks.sides[f];
-            (
-                0.5 * (x0[a as usize][0] + x0[b as usize][0]),
-                s.cracks.cut_time[f],
-            )
-        })
-        .collect();
-    cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let e = s.kinetic_energy() + s.internal_energy();
-    let target = s.bodies.iter().position(|b| b.name == "target").unwrap() as u16;
-    let rec = TurnedRecord {
-        gauge: trace,
-        cuts,
-        lateral,
-        energy_error: (e - e0) / e0,
-        joined: joined_across(s, target, 2.1e-3, 2.7e-3),
-        closest,
-    };
+/// Runs a prepared turned column to `T_END` (`tlsph::validation::turned`).
+fn record<const D: usize>(p: tlsph::case::PreparedCase<D>, degrees: f64) -> TurnedRecord {
+    let rec = record_turned(p).expect("stable run");
     let f = rec.gauge.features();
     eprintln!(
         "turned {D}D {degrees} deg: {} cut faces over X = {:.3}-{:.3} mm, first at {:.3} mm \

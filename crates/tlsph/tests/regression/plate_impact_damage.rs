@@ -1,64 +1,19 @@
 //! The canonical 1D plate impact with Cochran-Banner damage (`cases/plate_impact_1d.toml`,
 //! sigma_s = 1.4 GPa, D_c = 5 um) at dx = 20, 10 and 5 um, against validation.md section 2.
 
-use super::features::{one_d, prepare, Trace};
+use super::features::{one_d, prepare};
 use std::sync::OnceLock;
-use tlsph::dim::Vector;
-use tlsph::{Gauge, Quantity};
-
-/// What a damage run yields.
-#[derive(Debug, Clone)]
-pub struct DamageRecord {
-    pub dx: f64,
-    pub gauge: Trace,
-    /// Cut planes: reference position (m) and time of the cut (s), in the order they were cut.
-    pub cuts: Vec<(f64, f64)>,
-    pub broken_bonds: usize,
-    /// Bonds that cross one of the cut planes (so `broken_bonds - this` broke elsewhere).
-    pub bonds_across_cuts: usize,
-    pub energy_error: f64,
-}
+pub use tlsph::validation::spalled::SpallRecord as DamageRecord;
 
 fn run(spacing: &str) -> DamageRecord {
     run_with(&[&format!("discretisation.spacing={spacing}")])
 }
 
+/// One run of the damage case with `overrides` (`tlsph::validation::spalled`).
 fn run_with(overrides: &[&str]) -> DamageRecord {
-    let mut p = one_d(prepare("plate_impact_1d.toml", overrides));
-    let gauge = Gauge {
-        name: "g".into(),
-        position: Vector::<1>::new(5.0e-3),
-        body: 2,
-        quantity: Quantity::StressXx,
-        region: None,
-    };
-    let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
-    let mut trace = Trace::default();
-    let mut next = 0.0;
-    while p.sim.time < p.end_time {
-        p.sim.step().expect("stable run");
-        if p.sim.time >= next {
-            trace.t.push(p.sim.time);
-            trace.gpa.push(-p.sim.gauge_value(&gauge) * 1e-9);
-            next += 5e-9;
-        }
-    }
-    let sim = &p.sim;
-    let mut cuts: Vec<(f64, f64)> = sim.cut_planes().iter().map(|c| (c.1, c.2)).collect();
-    cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let bonds_across_cuts = sim
-        .undirected_bonds()
-        .filter(|&(i, j, _)| sim.crosses_damage_cut(i, j))
-        .count();
-    let e = sim.kinetic_energy() + sim.internal_energy();
-    let rec = DamageRecord {
-        dx: sim.lattice.spacing,
-        gauge: trace,
-        cuts,
-        broken_bonds: sim.broken_bonds(),
-        bonds_across_cuts,
-        energy_error: (e - e0) / e0,
-    };
+    let rec =
+        tlsph::validation::spalled::record_spall(one_d(prepare("plate_impact_1d.toml", overrides)))
+            .expect("stable run");
     let f = rec.gauge.features();
     eprintln!(
         "damage {overrides:?}: dx = {:.0} um: cuts (X mm, t us) {:?}; pullback min {:.4} GPa at {:.3} us, \

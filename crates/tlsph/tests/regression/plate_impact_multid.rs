@@ -10,65 +10,23 @@
 //!
 //! The same slab with a periodic y axis in place of the two symmetry planes must do the same.
 
-use super::features::{prepare, rms_difference, Trace};
+use super::features::{prepare, rms_difference};
 use super::plate_impact_damage::{at, DamageRecord};
 use std::sync::OnceLock;
 use tlsph::case::{Prepared, PreparedCase};
+use tlsph::validation::column::{record_column, ColumnRecord};
 
 /// Impact velocity of the canonical case (m/s).
 const V0: f64 = 304.0;
 /// Particle spacing of the comparison (m).
 const DX: f64 = 2.0e-5;
 /// End of the compared window (s).
-const T_END: f64 = 5.0e-6;
+const T_END: f64 = tlsph::validation::column::COLUMN_END;
 
-/// What a 2D/3D run yields.
-#[derive(Debug, Clone)]
-struct ColumnRecord {
-    gauge: Trace,
-    /// Cut planes: reference position (m) and time of the cut (s), in the order they were cut.
-    cuts: Vec<(f64, f64)>,
-    /// Largest |v_y|, |v_z| of any particle at any step (m/s).
-    lateral: f64,
-    energy_error: f64,
-}
-
-fn run<const D: usize>(mut p: PreparedCase<D>) -> ColumnRecord {
+/// Runs a column to `T_END` (`tlsph::validation::column`).
+fn run<const D: usize>(p: PreparedCase<D>) -> ColumnRecord {
     assert!(p.sim.ghost_count() > 0, "the column has lateral ghosts");
-    let gauge = p
-        .gauges
-        .iter()
-        .find(|g| g.name == "gauge")
-        .expect("the case has a stress gauge")
-        .clone();
-    let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
-    let mut trace = Trace::default();
-    let mut next = 0.0;
-    let mut lateral = 0.0f64;
-    while p.sim.time < T_END {
-        p.sim.step().expect("stable run");
-        let s = &p.sim;
-        for v in &s.particles.motion.v[..s.len()] {
-            for a in 1..D {
-                lateral = lateral.max(v[a].abs());
-            }
-        }
-        if s.time >= next {
-            trace.t.push(s.time);
-            trace.gpa.push(-s.gauge_value(&gauge) * 1e-9);
-            next += 5e-9;
-        }
-    }
-    let s = &p.sim;
-    let mut cuts: Vec<(f64, f64)> = s.cut_planes().iter().map(|c| (c.1, c.2)).collect();
-    cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let e = s.kinetic_energy() + s.internal_energy();
-    ColumnRecord {
-        gauge: trace,
-        cuts,
-        lateral,
-        energy_error: (e - e0) / e0,
-    }
+    record_column(p).expect("stable run")
 }
 
 fn two_d() -> &'static ColumnRecord {
