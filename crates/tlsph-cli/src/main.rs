@@ -99,8 +99,8 @@ enum Command {
     /// Run the validation cases (docs/validation.md sections 2 and 3) and write report.md,
     /// report.html and their figures; exit status 2 if a check fails.
     Validate {
-        /// The 1D rows at dx = 20 um and a narrow 2D slab (minutes); without it, the sections
-        /// at their documented resolutions.
+        /// 1D without damage at dx = 10 um, with damage at 20 um, and a narrow 2D slab against
+        /// 1D (about a minute); without it, the sections at their documented resolutions.
         #[arg(long)]
         quick: bool,
         /// Run only this part of the suite (may be given more than once); the columns compare
