@@ -1,5 +1,5 @@
-//! Gauge-trace features exactly as validation.md section 2 defines them (the library's
-//! `tlsph::validation::features`, which `tlsph validate` reads with too), and the loading of
+//! Gauge-trace features exactly as docs/validation.md section 2 defines them (the library's
+//! `tlsph::validation::features`, which `tlsph validate` uses too), and the loading of
 //! the cases the tests run.
 
 use std::path::Path;
