@@ -7,7 +7,8 @@
 //! relative to the directory of the citing file or one of the directories above it, up to the
 //! repository root (a path from the root, a Markdown link between two documents of `docs/`, a
 //! path from a crate's manifest directory). URLs (`https://...`) are not citations of the
-//! repository.
+//! repository, and neither is the Markdown file that `tlsph validate` writes
+//! (`report.md`, [`tlsph::validation::report::REPORT_MD`]), with or without a directory.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -100,6 +101,12 @@ fn every_cited_document_is_in_the_repository() {
         let dir = file.parent().unwrap_or(Path::new(""));
         for (line, name) in citations(&text) {
             checked += 1;
+            let written = Path::new(&name)
+                .file_name()
+                .is_some_and(|f| f == tlsph::validation::report::REPORT_MD);
+            if written {
+                continue;
+            }
             let found = dir.ancestors().any(|d| root.join(d).join(&name).is_file());
             if !found {
                 missing.push(format!("{}:{line}: {name}", file.display()));
