@@ -28,6 +28,8 @@ pub struct BodySetup<const D: usize> {
     pub lo: Vector<D>,
     /// Upper corner of the box (m).
     pub hi: Vector<D>,
+    /// 3D: the body is the part of the box within this distance of the x axis (m).
+    pub radius: Option<f64>,
     /// Initial velocity (m/s).
     pub velocity: Vector<D>,
 }
@@ -395,6 +397,19 @@ impl<const D: usize> Simulation<D> {
                 }
                 fill_box(&b.lo, counts, dx)
             };
+            let mut pts = pts;
+            if let (Some(r), 3) = (b.radius, D) {
+                pts.retain(|x| x[1] * x[1] + x[2] * x[2] < r * r);
+                if pts.is_empty() {
+                    return Err(Error::invalid(
+                        format!("body.{}.radius", b.name),
+                        format!(
+                            "no lattice site of the box lies within {r:e} m of the x axis (the \
+                             body would be empty)"
+                        ),
+                    ));
+                }
+            }
             body_of.extend(std::iter::repeat_n(bi as u16, pts.len()));
             velocity.extend(std::iter::repeat_n(b.velocity, pts.len()));
             x0.extend(pts);

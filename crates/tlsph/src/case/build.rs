@@ -114,6 +114,7 @@ fn build_in<const D: usize>(loaded: &LoadedCase) -> Result<PreparedCase<D>> {
                 .unwrap_or(0),
             lo: vector::<D>(&b.region.min),
             hi: vector::<D>(&b.region.max),
+            radius: b.radius,
             velocity: b
                 .velocity
                 .as_deref()

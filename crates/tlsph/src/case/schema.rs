@@ -95,6 +95,10 @@ pub struct BodyCase {
     /// The box the body fills.
     #[serde(rename = "box")]
     pub region: BoxCase,
+    /// Radius (m), 3D only: the body is the part of its box within this distance of the x
+    /// axis, so that a box from the axis outwards with the radius as its lateral extent is a
+    /// quarter of a disc (with symmetry planes at y = 0 and z = 0).
+    pub radius: Option<f64>,
     /// Initial velocity (m/s), `dimension` components (default zero).
     pub velocity: Option<Vec<f64>>,
 }

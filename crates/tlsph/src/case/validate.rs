@@ -203,6 +203,22 @@ pub fn validate(c: &CaseFile) -> Result<()> {
         if let Some(v) = &b.velocity {
             components(&format!("{key}.velocity"), v, d)?;
         }
+        if let Some(r) = b.radius {
+            if d != 3 {
+                return Err(Error::invalid(
+                    format!("{key}.radius"),
+                    format!(
+                        "a radius about the x axis needs dimension = 3 (this case has {d});                          a 2D body is its box"
+                    ),
+                ));
+            }
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Error::invalid(
+                    format!("{key}.radius"),
+                    format!("must be a finite length > 0 m (got {r:e})"),
+                ));
+            }
+        }
     }
     for (n, f) in c.interface.iter().enumerate() {
         for b in &f.bodies {

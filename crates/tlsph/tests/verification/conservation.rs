@@ -55,6 +55,7 @@ fn run<const D: usize>(numerics: Numerics, steps: usize, seed: u64) -> Run {
             material: 0,
             lo: Vector::<D>::repeat(-half),
             hi: Vector::<D>::repeat(half),
+            radius: None,
             velocity: Vector::<D>::zeros(),
         }],
         interfaces: vec![],

@@ -21,6 +21,7 @@ fn block<const D: usize>(n: usize, dx: f64) -> Simulation<D> {
             material: 0,
             lo: Vector::<D>::repeat(-half),
             hi: Vector::<D>::repeat(half),
+            radius: None,
             velocity: Vector::<D>::zeros(),
         }],
         interfaces: vec![],

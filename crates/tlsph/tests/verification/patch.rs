@@ -176,6 +176,7 @@ fn affine_step<const D: usize>() {
             material: 0,
             lo: Vector::<D>::repeat(-half),
             hi: Vector::<D>::repeat(half),
+            radius: None,
             velocity: Vector::<D>::zeros(),
         }],
         interfaces: vec![],

@@ -121,6 +121,7 @@ pub fn body1(name: &str, material: usize, lo: f64, hi: f64, v: f64) -> BodySetup
         material,
         lo: Vector::<1>::new(lo),
         hi: Vector::<1>::new(hi),
+        radius: None,
         velocity: Vector::<1>::new(v),
     }
 }

@@ -46,6 +46,7 @@ fn block<const D: usize>(
             material: 0,
             lo: Vector::<D>::zeros(),
             hi,
+            radius: None,
             velocity: Vector::<D>::zeros(),
         }],
         interfaces: vec![],
@@ -222,6 +223,7 @@ fn lateral_speed<const D: usize>(ny: usize, with_planes: bool) -> f64 {
         material: 0,
         lo,
         hi,
+        radius: None,
         velocity,
     };
     lo[0] = 0.0;
@@ -231,6 +233,7 @@ fn lateral_speed<const D: usize>(ny: usize, with_planes: bool) -> f64 {
         material: 0,
         lo,
         hi,
+        radius: None,
         velocity: Vector::<D>::zeros(),
     };
     let faces: Vec<SymmetrySetup<D>> = if with_planes {
@@ -294,6 +297,7 @@ fn rejected_key<const D: usize>(plane: SymmetrySetup<D>) -> String {
             material: 0,
             lo: Vector::<D>::zeros(),
             hi,
+            radius: None,
             velocity: Vector::<D>::zeros(),
         }],
         interfaces: vec![],
@@ -341,6 +345,7 @@ fn bad_symmetry_planes_are_rejected() {
             material: 0,
             lo: Vector::<2>::zeros(),
             hi,
+            radius: None,
             velocity: Vector::<2>::zeros(),
         }],
         interfaces: vec![],

@@ -25,6 +25,7 @@ fn column(theta: f64, dx: f64, length: f64, periods: f64, numerics: Numerics) ->
             material: 0,
             lo: Vector::<2>::zeros(),
             hi: Vector::<2>::new(length, width),
+            radius: None,
             velocity: Vector::<2>::zeros(),
         }],
         interfaces: vec![],
