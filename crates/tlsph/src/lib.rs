@@ -36,6 +36,7 @@
 //!     material: 0,
 //!     lo: Vector::<1>::new(lo),
 //!     hi: Vector::<1>::new(hi),
+//!     radius: None,
 //!     velocity: Vector::<1>::new(velocity),
 //! };
 //! let mut sim = Simulation::<1>::new(Setup {
