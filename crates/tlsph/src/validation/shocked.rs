@@ -88,6 +88,18 @@ fn mean_over(p: &PreparedCase<1>, lo: f64, hi: f64, f: impl Fn(usize) -> f64) ->
     idx.iter().map(|&i| f(i)).sum::<f64>() / idx.len() as f64
 }
 
+/// The canonical gauge: the stress across the target/window plane (X = 5 mm) of body 2, the
+/// window.
+pub(super) fn window_gauge() -> Gauge<1> {
+    Gauge {
+        name: "g".into(),
+        position: Vector::<1>::new(5.0e-3),
+        body: 2,
+        quantity: Quantity::StressXx,
+        region: None,
+    }
+}
+
 /// Runs the canonical case without damage (flyer -2.5..0 mm, target 0..5 mm, window from 5
 /// mm, bodies in that order) to its end time and records it.
 ///
@@ -95,13 +107,7 @@ fn mean_over(p: &PreparedCase<1>, lo: f64, hi: f64, f: impl Fn(usize) -> f64) ->
 ///
 /// An unstable step.
 pub fn record_shock(mut p: PreparedCase<1>) -> Result<ShockRecord> {
-    let gauge = Gauge {
-        name: "g".into(),
-        position: Vector::<1>::new(5.0e-3),
-        body: 2,
-        quantity: Quantity::StressXx,
-        region: None,
-    };
+    let gauge = window_gauge();
     let gauge_v = Gauge {
         quantity: Quantity::VelocityX,
         ..gauge.clone()

@@ -4,11 +4,9 @@
 //! section 2).
 
 use super::features::Trace;
-use super::shocked::SAMPLE_INTERVAL;
+use super::shocked::{window_gauge, SAMPLE_INTERVAL};
 use crate::case::PreparedCase;
-use crate::dim::Vector;
 use crate::error::Result;
-use crate::{Gauge, Quantity};
 
 /// What a 1D damage run yields.
 #[derive(Debug, Clone)]
@@ -34,13 +32,7 @@ pub struct SpallRecord {
 ///
 /// An unstable step.
 pub fn record_spall(mut p: PreparedCase<1>) -> Result<SpallRecord> {
-    let gauge = Gauge {
-        name: "g".into(),
-        position: Vector::<1>::new(5.0e-3),
-        body: 2,
-        quantity: Quantity::StressXx,
-        region: None,
-    };
+    let gauge = window_gauge();
     let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
     let mut trace = Trace::default();
     let mut next = 0.0;
