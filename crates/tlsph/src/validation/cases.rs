@@ -46,6 +46,35 @@ const CASES: [(&str, &str); 6] = [
     ),
 ];
 
+/// Overrides of `plate_impact_3d.toml` for a column one particle across at dx = 20 um (the case
+/// file has two): every particle is at all four symmetry planes.
+pub const ONE_ACROSS_3D: [&str; 8] = [
+    "discretisation.spacing=2e-5",
+    "body.flyer.box.max=[0.0, 2e-5, 2e-5]",
+    "body.target.box.max=[5e-3, 2e-5, 2e-5]",
+    "body.window.box.max=[17e-3, 2e-5, 2e-5]",
+    "boundary.1.point=[0.0, 2e-5, 0.0]",
+    "boundary.3.point=[0.0, 0.0, 2e-5]",
+    "gauge.gauge.position=[5e-3, 1e-5, 1e-5]",
+    "gauge.interface_velocity.position=[5e-3, 1e-5, 1e-5]",
+];
+
+/// Overrides of `plate_impact_2d_turned.toml` for the periodic column on a lattice turned by
+/// `angle` (degrees) and `width` (m) wide, the gauges at its middle.
+pub fn turned_2d_overrides(angle: f64, width: f64) -> Vec<String> {
+    vec![
+        format!("discretisation.lattice_rotation.angle={angle:.17e}"),
+        format!("body.flyer.box.max=[0.0, {width:.17e}]"),
+        format!("body.target.box.max=[5e-3, {width:.17e}]"),
+        format!("body.window.box.max=[17e-3, {width:.17e}]"),
+        format!("gauge.gauge.position=[5e-3, {:.17e}]", 0.5 * width),
+        format!(
+            "gauge.interface_velocity.position=[5e-3, {:.17e}]",
+            0.5 * width
+        ),
+    ]
+}
+
 /// The text of a validation case by its file name in `cases/`.
 ///
 /// # Errors

@@ -90,7 +90,7 @@ fn mean_over(p: &PreparedCase<1>, lo: f64, hi: f64, f: impl Fn(usize) -> f64) ->
 
 /// The canonical gauge: the stress across the target/window plane (X = 5 mm) of body 2, the
 /// window.
-pub(super) fn window_gauge() -> Gauge<1> {
+pub fn window_gauge() -> Gauge<1> {
     Gauge {
         name: "g".into(),
         position: Vector::<1>::new(5.0e-3),

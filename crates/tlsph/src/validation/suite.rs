@@ -349,19 +349,8 @@ impl Column {
             Column::Slab => cases::prepare(SLAB_2D, &dx_set)?,
             Column::PeriodicSlab => cases::prepare_periodic_slab(&dx_set)?,
             Column::Square3d => {
-                let sets: Vec<String> = [
-                    "discretisation.spacing=2e-5",
-                    "body.flyer.box.max=[0.0, 2e-5, 2e-5]",
-                    "body.target.box.max=[5e-3, 2e-5, 2e-5]",
-                    "body.window.box.max=[17e-3, 2e-5, 2e-5]",
-                    "boundary.1.point=[0.0, 2e-5, 0.0]",
-                    "boundary.3.point=[0.0, 0.0, 2e-5]",
-                    "gauge.gauge.position=[5e-3, 1e-5, 1e-5]",
-                    "gauge.interface_velocity.position=[5e-3, 1e-5, 1e-5]",
-                ]
-                .iter()
-                .map(|s| s.to_string())
-                .collect();
+                let sets: Vec<String> =
+                    cases::ONE_ACROSS_3D.iter().map(|s| s.to_string()).collect();
                 cases::prepare(COLUMN_3D, &sets)?
             }
         };
@@ -426,17 +415,7 @@ fn turned_2d(degrees: f64) -> Result<TurnedRecord> {
         45 => 8.0 * 2f64.sqrt() * dx,
         _ => 5.0 * 5f64.sqrt() * dx,
     };
-    let sets = vec![
-        format!("discretisation.lattice_rotation.angle={degrees:.17e}"),
-        format!("body.flyer.box.max=[0.0, {width:.17e}]"),
-        format!("body.target.box.max=[5e-3, {width:.17e}]"),
-        format!("body.window.box.max=[17e-3, {width:.17e}]"),
-        format!("gauge.gauge.position=[5e-3, {:.17e}]", 0.5 * width),
-        format!(
-            "gauge.interface_velocity.position=[5e-3, {:.17e}]",
-            0.5 * width
-        ),
-    ];
+    let sets = cases::turned_2d_overrides(degrees, width);
     match cases::prepare(TURNED_2D, &sets)? {
         Prepared::Two(p) => record_turned(*p),
         _ => Err(Error::invalid("dimension", "the turned column must be 2D")),

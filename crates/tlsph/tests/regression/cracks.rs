@@ -74,17 +74,7 @@ fn run(degrees: f64) -> TurnedRecord {
         45 => (45.0, 8.0 * 2f64.sqrt() * dx),
         _ => (0.5f64.atan().to_degrees(), 5.0 * 5f64.sqrt() * dx),
     };
-    let sets = [
-        format!("discretisation.lattice_rotation.angle={angle:.17e}"),
-        format!("body.flyer.box.max=[0.0, {width:.17e}]"),
-        format!("body.target.box.max=[5e-3, {width:.17e}]"),
-        format!("body.window.box.max=[17e-3, {width:.17e}]"),
-        format!("gauge.gauge.position=[5e-3, {:.17e}]", 0.5 * width),
-        format!(
-            "gauge.interface_velocity.position=[5e-3, {:.17e}]",
-            0.5 * width
-        ),
-    ];
+    let sets = tlsph::validation::cases::turned_2d_overrides(angle, width);
     let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
     let Prepared::Two(p) = prepare("plate_impact_2d_turned.toml", &sets) else {
         panic!("a 2D case");

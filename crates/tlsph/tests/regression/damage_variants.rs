@@ -10,17 +10,10 @@
 //! cut-off lies where the release waves first put the target in tension above sigma_s.
 
 use super::features::{one_d, prepare, Trace};
-use tlsph::dim::Vector;
-use tlsph::{Gauge, Quantity};
+use tlsph::Gauge;
 
 fn gauge() -> Gauge<1> {
-    Gauge {
-        name: "g".into(),
-        position: Vector::<1>::new(5.0e-3),
-        body: 2,
-        quantity: Quantity::StressXx,
-        region: None,
-    }
+    tlsph::validation::shocked::window_gauge()
 }
 
 /// Runs the literal variant with `criterion` at dx = 20 um; returns the gauge trace and the

@@ -64,17 +64,7 @@ fn two_d_periodic() -> &'static ColumnRecord {
 
 fn three_d() -> &'static ColumnRecord {
     static R: OnceLock<ColumnRecord> = OnceLock::new();
-    // One particle across (the case file has two): every particle is at all four planes.
-    let sets = [
-        "discretisation.spacing=2e-5",
-        "body.flyer.box.max=[0.0, 2e-5, 2e-5]",
-        "body.target.box.max=[5e-3, 2e-5, 2e-5]",
-        "body.window.box.max=[17e-3, 2e-5, 2e-5]",
-        "boundary.1.point=[0.0, 2e-5, 0.0]",
-        "boundary.3.point=[0.0, 0.0, 2e-5]",
-        "gauge.gauge.position=[5e-3, 1e-5, 1e-5]",
-        "gauge.interface_velocity.position=[5e-3, 1e-5, 1e-5]",
-    ];
+    let sets = tlsph::validation::cases::ONE_ACROSS_3D;
     R.get_or_init(|| match prepare("plate_impact_3d.toml", &sets) {
         Prepared::Three(p) => run(*p),
         _ => panic!("expected a 3D case"),
