@@ -40,8 +40,9 @@
 //! (`Numerics::opening_regularisation`, `kappa = 1.5` by default: an over-stress of 1.5 sigma_s
 //! times the fraction of `D_c` opened in one step). With `kappa > 1` the law of a step is
 //! increasing in `delta_f`, the problem of a step is strongly monotone and has one solution,
-//! which the Gauss-Seidel sweeps (in face order, so also independent of the thread count)
-//! converge to.
+//! which the coupled Newton iteration of `return_map` converges to (projected Gauss-Seidel on
+//! the linearised coupling, Anderson-accelerated across iterations; in face order, so also
+//! independent of the thread count).
 //!
 //! **One opening per band (1D).** Two faces stacked on one lattice line within the bonds' reach
 //! are crossed by nearly the same bonds, so the kinematics cannot tell their openings apart;
@@ -61,6 +62,7 @@
 //! The step reaches the state through [`CrackHost`]; the stress and force stages read the jumps
 //! of the bonds through [`Jumps`].
 
+mod anderson;
 mod embedded;
 mod faces;
 mod return_map;

@@ -1,7 +1,11 @@
 //! The return map of the faces for one step: initiation, the coupled complementarity problem
 //! of the step's law (see the module docs of `cracks`), cuts, rates and the opening work.
 
+use super::anderson::Anderson;
 use super::{bound, principal, CrackHost, Cracks, Crossing, FaceKind, MIN_PROJECTION};
+
+/// The depth of the Anderson mixing of the faces' Newton iteration (`anderson`).
+const ANDERSON_DEPTH: usize = 5;
 use crate::dim::Vector;
 use std::collections::{HashMap, HashSet};
 
@@ -200,10 +204,26 @@ impl<const D: usize> Cracks<D> {
         // An instant cut-off (D_c = 0): a face above sigma_s is cut at once.
         self.cut_where(&active, time, |_, dc| dc <= 0.0);
         self.step_tangent.clear();
+        // The Newton iteration of the faces, accelerated by Anderson mixing (`anderson`): the
+        // same fixed point, reached in fewer iterations where the particles' stiffness model is
+        // stiffer than their response (plastic flow, the bulk viscosity).
+        let mut mixing = Anderson::new(ANDERSON_DEPTH);
         for _ in 0..sweeps {
-            if !self.coupled_correction(&active, tol, host) {
+            let current: Vec<f64> = active.iter().map(|&f| self.opening[f as usize]).collect();
+            let target = self.newton_target(&active, tol, host);
+            let residual = target
+                .iter()
+                .zip(&current)
+                .fold(0.0f64, |m, (g, x)| m.max((g - x).abs()));
+            if residual <= tol {
+                self.apply_openings(&active, &target, host);
                 break;
             }
+            let mut next = mixing.next(&current, &target);
+            for (a, &f) in active.iter().enumerate() {
+                next[a] = self.accelerated(f as usize, next[a], target[a]);
+            }
+            self.apply_openings(&active, &next, host);
         }
         // Cuts, rates, the faces whose traction is current.
         self.cut_where(&active, time, |d, dc| d > 0.0 && d >= dc);
@@ -222,27 +242,22 @@ impl<const D: usize> Cracks<D> {
         }
     }
 
-    /// One Newton correction of the openings of all `active` faces together: the tractions at
-    /// the current openings and the coupling `K_fg = -dT_f/d delta_g` through the particles the
-    /// faces share (from the elastic stiffness of each particle, `CrackHost::tangent`) give a
-    /// linear complementarity problem of the step's law, which is solved to `tol` by projected
-    /// Gauss-Seidel on the matrix (no stress update per face); then the openings are applied and
-    /// the particles of the changed faces updated once. Solving the coupled problem to
+    /// The openings of all `active` faces after one Newton correction together: the tractions
+    /// at the current openings and the coupling `K_fg = -dT_f/d delta_g` through the particles
+    /// the faces share (from the elastic stiffness of each particle, `CrackHost::tangent`) give
+    /// a linear complementarity problem of the step's law, which is solved by projected
+    /// Gauss-Seidel on the matrix (no stress update per face). Solving the coupled problem to
     /// convergence, rather than sweeping the faces with a stress update each, is what makes the
     /// result the step's one solution: near-null patterns of openings (alternating ones,
     /// docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about `(kappa - 1) sigma_s / (D_c K)` per
-    /// sweep, which takes hundreds of sweeps. Returns whether an opening changed by more than
-    /// `tol`.
-    fn coupled_correction(
+    /// sweep, which takes hundreds of sweeps.
+    fn newton_target(
         &mut self,
         active: &[u32],
         tol: f64,
         host: &mut impl CrackHost<D>,
-    ) -> bool {
+    ) -> Vec<f64> {
         let n = active.len();
-        if n == 0 {
-            return false;
-        }
         // Tractions, projected areas, and the weight vectors b_if = sum c V0_i V0_j K_i^T g of
         // each face's owners.
         let mut t0 = vec![0.0; n];
@@ -356,19 +371,22 @@ impl<const D: usize> Cracks<D> {
                 break;
             }
         }
-        // Apply, and update the particles of the changed faces once.
+        d
+    }
+
+    /// Sets the openings of the `active` faces to `d` and updates the particles of the changed
+    /// faces once.
+    fn apply_openings(&mut self, active: &[u32], d: &[f64], host: &mut impl CrackHost<D>) {
         let mut stencil: Vec<u32> = Vec::new();
         let mut part = Vec::new();
-        let mut moved = false;
-        for a in 0..n {
-            let f = active[a] as usize;
+        for (a, &f) in active.iter().enumerate() {
+            let f = f as usize;
             let dd = d[a] - self.opening[f];
             if dd != 0.0 {
                 self.opening[f] = d[a];
                 self.scatter(f, dd, false);
                 self.stencil(f, &mut part);
                 stencil.extend_from_slice(&part);
-                moved |= dd.abs() > tol;
             }
         }
         if !stencil.is_empty() {
@@ -376,7 +394,27 @@ impl<const D: usize> Cracks<D> {
             stencil.dedup();
             host.restress(&self.jumps, &stencil);
         }
-        moved
+    }
+
+    /// The accelerated opening `x` of face `f` kept where the law allows it, `g` its Newton
+    /// target: never negative, and for an intact cohesive face never past `D_c` by
+    /// extrapolation (it goes at most half of the way from the target to `D_c`, and a target
+    /// at or past `D_c`, a face that snaps open, is taken as it is), so that the acceleration
+    /// cuts no face that the law would not.
+    fn accelerated(&self, f: usize, x: f64, g: f64) -> f64 {
+        let x = x.max(0.0);
+        match self.kind[f] {
+            FaceKind::Cohesive {
+                critical_opening, ..
+            } if !self.is_cut(f) => {
+                if g >= critical_opening {
+                    g
+                } else {
+                    x.min(g + 0.5 * (critical_opening - g))
+                }
+            }
+            _ => x,
+        }
     }
 
     /// Cuts the intact cohesive faces of `active` for which `cut(delta, D_c)` holds, at `time`,
