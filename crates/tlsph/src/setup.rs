@@ -496,6 +496,23 @@ impl<const D: usize> Simulation<D> {
             }
         }
 
+        // Mirror and periodic images, after the real particles.
+        let symmetry = symmetry_planes(&setup, &origin, tol)?;
+        // A body is bounded laterally when each of its lateral faces is a symmetry plane or
+        // periodic: a plane normal to x across it is then a plane across the column, which is
+        // what the plane model of spall represents. A body with a free lateral edge (a plate,
+        // a disc) can only crack on the cell faces.
+        let bounded = |b: &BodySetup<D>| {
+            (1..D).all(|k| {
+                let at = |x: f64| {
+                    symmetry
+                        .iter()
+                        .any(|s| s.axis == k && (s.position - x).abs() <= tol)
+                };
+                setup.periodic.iter().any(|p| p.axis == k) || (at(b.lo[k]) && at(b.hi[k]))
+            })
+        };
+        let planes_fit: Vec<bool> = setup.bodies.iter().map(|b| !turned && bounded(b)).collect();
         // Planes inside a body whose material has Cochran-Banner damage (plane variant) can
         // open and be cut.
         for (bi, b) in setup.bodies.iter().enumerate() {
@@ -506,21 +523,34 @@ impl<const D: usize> Simulation<D> {
             else {
                 continue;
             };
-            if turned {
-                // No lattice plane is normal to x: the default variant is the cell faces'
-                // (below); the plane variant asked for by name cannot be set up.
+            if !planes_fit[bi] {
+                // No lattice plane normal to x spans the column (a turned lattice, or a body
+                // with a free lateral edge): the default variant is the cell faces' (below);
+                // the plane variant asked for by name cannot be set up.
                 if let Some(DamageModel::CochranBanner {
                     variant: Some(CochranBannerVariant::Opening),
                     ..
                 }) = setup.materials[b.material].damage
                 {
+                    let why = if turned {
+                        "needs an unturned lattice".to_string()
+                    } else {
+                        format!(
+                            "needs a column bounded laterally (symmetry planes or periodic \
+                             boundaries on both sides of every lateral axis), and body `{}` \
+                             has a free lateral edge",
+                            b.name
+                        )
+                    };
                     return Err(Error::invalid(
                         format!(
                             "material.{}.damage.variant",
                             setup.material_names[b.material]
                         ),
-                        "`opening` (spall on lattice planes normal to x) needs an unturned \
-                         lattice; leave `variant` out or use `facets` (the cell faces)",
+                        format!(
+                            "`opening` (spall on lattice planes normal to x) {why}; leave \
+                             `variant` out or use `facets` (the cell faces)"
+                        ),
                     ));
                 }
                 continue;
@@ -543,8 +573,6 @@ impl<const D: usize> Simulation<D> {
         }
         let numerics = setup.numerics;
         let h = numerics.smoothing_ratio * dx;
-        // Mirror and periodic images, after the real particles.
-        let symmetry = symmetry_planes(&setup, &origin, tol)?;
         if turned && !symmetry.is_empty() {
             return Err(Error::invalid(
                 "boundary",
@@ -607,7 +635,7 @@ impl<const D: usize> Simulation<D> {
             let damage = setup.materials[setup.bodies[b].material].damage.as_ref()?;
             damage
                 .facet_law()
-                .or_else(|| damage.plane_law().filter(|_| turned))
+                .or_else(|| damage.plane_law().filter(|_| !planes_fit[b]))
         };
         let cracks = Cracks::build(
             &CrackGeometry {

@@ -503,3 +503,45 @@ fn damage_options_are_selectable_and_validated() {
         Err(e) => assert!(e.to_string().contains("material.copper.damage")),
     }
 }
+
+#[test]
+fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
+    let text = std::fs::read_to_string(root.join("plate_impact_2d_plate.toml")).unwrap();
+    // The plate coarse enough to set up quickly; without a variant the faces are the default
+    // in bodies with free lateral edges.
+    let coarse = text.replace("spacing = 2.0e-05", "spacing = 2.5e-04");
+    assert_ne!(coarse, text);
+    let default = coarse.replace(", variant = \"facets\" }", " }");
+    assert_ne!(default, coarse);
+    let loaded = case::load_str(&default, "t", &[]).unwrap();
+    let tlsph::case::Prepared::Two(p) = case::build(&loaded).unwrap() else {
+        panic!("a 2D case");
+    };
+    assert!(p.sim.cracks.len() > 1000, "{} faces", p.sim.cracks.len());
+    // The one plane left is the contact plane between flyer and target.
+    let cohesive = |planes: &tlsph::planes::Planes| {
+        planes
+            .active
+            .iter()
+            .filter(|&&k| matches!(planes.kind[k], tlsph::planes::PlaneKind::Cohesive { .. }))
+            .count()
+    };
+    assert_eq!(cohesive(&p.sim.planes), 0);
+    // The plane variant by name is refused, naming the key and the body with the free edge.
+    let planes = coarse.replace("variant = \"facets\"", "variant = \"opening\"");
+    let loaded = case::load_str(&planes, "t", &[]).unwrap();
+    let e = case::build(&loaded).unwrap_err().to_string();
+    assert!(
+        e.contains("material.copper.damage.variant") && e.contains("free lateral edge"),
+        "{e}"
+    );
+    // A column bounded by symmetry planes keeps the plane model as its default.
+    let column = std::fs::read_to_string(root.join("plate_impact_2d.toml")).unwrap();
+    let loaded = case::load_str(&column, "t", &[]).unwrap();
+    let tlsph::case::Prepared::Two(p) = case::build(&loaded).unwrap() else {
+        panic!("a 2D case");
+    };
+    assert!(p.sim.cracks.is_empty());
+    assert!(cohesive(&p.sim.planes) > 100);
+}

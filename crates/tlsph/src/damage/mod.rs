@@ -4,7 +4,8 @@
 //!   (1977) 2729) spall with a linear loss of strength, `sigma_lim = sigma_s (1 - D/D_c)`,
 //!   where the damage `D` is the accumulated void opening per unit area (a length). Two
 //!   variants:
-//!   - [`CochranBannerVariant::Opening`] (the default, docs/physics.md 3.7): the opening lives on
+//!   - [`CochranBannerVariant::Opening`] (the default in 1D and in laterally bounded columns,
+//!     docs/physics.md 3.7): the opening lives on
 //!     the lattice planes between particles (`planes`): a plane opens when the traction across
 //!     it exceeds `sigma_lim`, the opening is kept out of the solid strain, and the plane is cut
 //!     (carries compression only) at `D = D_c`. The interaction-area factor of the seed,
@@ -12,7 +13,8 @@
 //!   - [`CochranBannerVariant::Facets`] (docs/physics.md 3.8): the opening lives on the faces of
 //!     the lattice's cells (`cracks`), with a jump along the crack's own normal, so that a
 //!     crack can run in any direction through a lattice turned any way; the default on a
-//!     turned lattice, where no lattice plane is normal to x.
+//!     turned lattice, where no lattice plane is normal to x, and in a body with a free lateral
+//!     edge, where no plane normal to x spans the column.
 //!   - [`CochranBannerVariant::SeedLiteral`] (docs/physics.md 3.2-3.5, the seed's method as
 //!     written): damage `D_ij` on every bond, `(1 - D_ij/D_c)` multiplying the pair force, with
 //!     the seed's 1D neighbour criteria ([`NeighbourCriterion`]); see [`bond`]. It does not

@@ -3,7 +3,7 @@
 //! so a run on 1 thread and on 2 threads gives the same bits.
 //!
 //! The run: a small 3D column (PMMA backing 3 + Cu flyer 3 + Cu target 12 layers, 5 x 5
-//! across, 450 particles, 138 steps) with a bonded Cu/PMMA interface (one-sided kinematics and
+//! across between symmetry planes, 450 particles, 138 steps) with a bonded Cu/PMMA interface (one-sided kinematics and
 //! the gap control), a contact plane (flyer/target) and Cochran-Banner spall planes in the
 //! target with a low spall strength, so that the release waves open some of them (damage up to
 //! 0.6); every particle's position, velocity, stress and energy, every plane's opening and the
@@ -54,6 +54,22 @@ kind = "bonded"
 [[interface]]
 bodies = ["flyer", "target"]
 kind = "contact"
+[[boundary]]
+kind = "symmetry"
+normal = [0.0, 1.0, 0.0]
+point = [0.0, 0.0, 0.0]
+[[boundary]]
+kind = "symmetry"
+normal = [0.0, 1.0, 0.0]
+point = [0.0, 1.0e-4, 0.0]
+[[boundary]]
+kind = "symmetry"
+normal = [0.0, 0.0, 1.0]
+point = [0.0, 0.0, 0.0]
+[[boundary]]
+kind = "symmetry"
+normal = [0.0, 0.0, 1.0]
+point = [0.0, 0.0, 1.0e-4]
 [output]
 directory = "out/threads"
 history_interval = 1.0e-8
