@@ -208,9 +208,10 @@ impl<const D: usize> Cracks<D> {
         // same fixed point, reached in fewer iterations where the particles' stiffness model is
         // stiffer than their response (plastic flow, the bulk viscosity).
         let mut mixing = Anderson::new(ANDERSON_DEPTH);
+        let coupling = self.coupling(&active, host);
         for _ in 0..sweeps {
             let current: Vec<f64> = active.iter().map(|&f| self.opening[f as usize]).collect();
-            let target = self.newton_target(&active, tol, host);
+            let target = self.newton_target(&active, &coupling, tol, host);
             let residual = target
                 .iter()
                 .zip(&current)
@@ -242,32 +243,18 @@ impl<const D: usize> Cracks<D> {
         }
     }
 
-    /// The openings of all `active` faces after one Newton correction together: the tractions
-    /// at the current openings and the coupling `K_fg = -dT_f/d delta_g` through the particles
-    /// the faces share (from the elastic stiffness of each particle, `CrackHost::tangent`) give
-    /// a linear complementarity problem of the step's law, which is solved by projected
-    /// Gauss-Seidel on the matrix (no stress update per face). Solving the coupled problem to
-    /// convergence, rather than sweeping the faces with a stress update each, is what makes the
-    /// result the step's one solution: near-null patterns of openings (alternating ones,
-    /// docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about `(kappa - 1) sigma_s / (D_c K)` per
-    /// sweep, which takes hundreds of sweeps.
-    fn newton_target(
-        &mut self,
-        active: &[u32],
-        tol: f64,
-        host: &mut impl CrackHost<D>,
-    ) -> Vec<f64> {
+    /// The coupling of the `active` faces through the particles their bonds share: the weight
+    /// vectors `b_if = sum c V0_i V0_j K_i^T g` of each face's owners give, per owner, the
+    /// terms `b_if . b_ig (n_f . n_g)` of `K_fg`, scaled by the owner's stiffness in each
+    /// Newton iteration. The faces, their directions and the bonds' areas do not change within
+    /// a step, so this is built once per step.
+    fn coupling(&self, active: &[u32], host: &impl CrackHost<D>) -> Coupling {
         let n = active.len();
-        // Tractions, projected areas, and the weight vectors b_if = sum c V0_i V0_j K_i^T g of
-        // each face's owners.
-        let mut t0 = vec![0.0; n];
         let mut projected = vec![0.0; n];
         let mut owners: Vec<(u32, u32, Vector<D>)> = Vec::new();
         for (a, &f) in active.iter().enumerate() {
             let f = f as usize;
-            let (t, p) = self.traction_along(f, &self.direction[f], host);
-            t0[a] = t;
-            projected[a] = p;
+            projected[a] = self.area * self.direction[f].dot(&self.normal[f]);
             let list = self.crossings(f);
             let mut k = 0;
             while k < list.len() {
@@ -283,9 +270,13 @@ impl<const D: usize> Cracks<D> {
         }
         // Grouped by owner (a counting sort by a dense index of the owners).
         let mut index: HashMap<u32, u32> = HashMap::with_capacity(owners.len());
+        let mut dense: Vec<u32> = Vec::new();
         for &(o, _, _) in &owners {
             let next = index.len() as u32;
-            index.entry(o).or_insert(next);
+            index.entry(o).or_insert_with(|| {
+                dense.push(o);
+                next
+            });
         }
         let mut start = vec![0usize; index.len() + 1];
         for &(o, _, _) in &owners {
@@ -301,45 +292,106 @@ impl<const D: usize> Cracks<D> {
             grouped[fill[g]] = e;
             fill[g] += 1;
         }
-        // The coupling, row by row (sparse: faces that share an owner); `column[b]` is where
+        // The pattern, row by row (sparse: faces that share an owner); `column[b]` is where
         // face b sits in the row being assembled.
-        let mut rows: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+        let mut pattern: Vec<Vec<u32>> = vec![Vec::new(); n];
+        let mut terms: Vec<Term> = Vec::new();
         let mut column = vec![u32::MAX; n];
         for g in 0..index.len() {
             let group = &grouped[start[g]..start[g + 1]];
-            let o = group[0].0;
-            // The stiffness of a particle only grows within a step: its tangent switches with
-            // its state (the bulk viscosity's while it is compressed), and Newton steps from
-            // the two tangents in turn would cycle (docs/cracks.md, the free-edge plate).
-            let m = host.tangent(o as usize) / host.volume0(o as usize);
-            let m = *self
-                .step_tangent
-                .entry(o)
-                .and_modify(|v| *v = v.max(m))
-                .or_insert(m);
             for x in group {
-                let row = &mut rows[x.1 as usize];
-                for e in row.iter() {
-                    column[e.0 as usize] = u32::MAX;
-                }
-                for (c, e) in row.iter().enumerate() {
-                    column[e.0 as usize] = c as u32;
+                let row = &mut pattern[x.1 as usize];
+                for (c, &e) in row.iter().enumerate() {
+                    column[e as usize] = c as u32;
                 }
                 for y in group {
                     let (fa, fb) = (active[x.1 as usize] as usize, active[y.1 as usize] as usize);
-                    let along = self.direction[fa].dot(&self.direction[fb]);
-                    let v = x.2.dot(&y.2) * m * along / projected[x.1 as usize];
-                    match column[y.1 as usize] {
+                    let (pos, first) = match column[y.1 as usize] {
                         u32::MAX => {
                             column[y.1 as usize] = row.len() as u32;
-                            row.push((y.1, v));
+                            row.push(y.1);
+                            (row.len() as u32 - 1, true)
                         }
-                        c => row[c as usize].1 += v,
-                    }
+                        c => (c, false),
+                    };
+                    terms.push(Term {
+                        row: x.1,
+                        pos,
+                        group: g as u32,
+                        dot: x.2.dot(&y.2),
+                        along: self.direction[fa].dot(&self.direction[fb]),
+                        first,
+                    });
                 }
-                for e in row.iter() {
-                    column[e.0 as usize] = u32::MAX;
+                for &e in row.iter() {
+                    column[e as usize] = u32::MAX;
                 }
+            }
+        }
+        Coupling {
+            projected,
+            owners: dense,
+            pattern,
+            terms,
+        }
+    }
+
+    /// The openings of all `active` faces after one Newton correction together: the tractions
+    /// at the current openings and the coupling `K_fg = -dT_f/d delta_g` through the particles
+    /// the faces share (from the elastic stiffness of each particle, `CrackHost::tangent`) give
+    /// a linear complementarity problem of the step's law, which is solved by projected
+    /// Gauss-Seidel on the matrix (no stress update per face). Solving the coupled problem to
+    /// convergence, rather than sweeping the faces with a stress update each, is what makes the
+    /// result the step's one solution: near-null patterns of openings (alternating ones,
+    /// docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about `(kappa - 1) sigma_s / (D_c K)` per
+    /// sweep, which takes hundreds of sweeps.
+    fn newton_target(
+        &mut self,
+        active: &[u32],
+        coupling: &Coupling,
+        tol: f64,
+        host: &mut impl CrackHost<D>,
+    ) -> Vec<f64> {
+        let n = active.len();
+        let Coupling {
+            projected,
+            owners,
+            pattern,
+            terms,
+        } = coupling;
+        // Tractions at the current openings, and the stiffness of each owner.
+        let t0: Vec<f64> = active
+            .iter()
+            .map(|&f| {
+                self.traction_along(f as usize, &self.direction[f as usize], host)
+                    .0
+            })
+            .collect();
+        // The stiffness of a particle only grows within a step: its tangent switches with its
+        // state (the bulk viscosity's while it is compressed), and Newton steps from the two
+        // tangents in turn would cycle (docs/cracks.md, the free-edge plate).
+        let m: Vec<f64> = owners
+            .iter()
+            .map(|&o| {
+                let m = host.tangent(o as usize) / host.volume0(o as usize);
+                *self
+                    .step_tangent
+                    .entry(o)
+                    .and_modify(|v| *v = v.max(m))
+                    .or_insert(m)
+            })
+            .collect();
+        let mut rows: Vec<Vec<(u32, f64)>> = pattern
+            .iter()
+            .map(|r| r.iter().map(|&b| (b, 0.0)).collect())
+            .collect();
+        for t in terms {
+            let v = t.dot * m[t.group as usize] * t.along / projected[t.row as usize];
+            let e = &mut rows[t.row as usize][t.pos as usize].1;
+            if t.first {
+                *e = v;
+            } else {
+                *e += v;
             }
         }
         let diagonal: Vec<f64> = (0..n)
@@ -472,4 +524,29 @@ impl<const D: usize> Cracks<D> {
             }
         }
     }
+}
+
+/// The coupling of a step's active faces (`Cracks::coupling`): what does not change between
+/// its Newton iterations.
+struct Coupling {
+    /// The projected area `A_f n_f . N_f` of each active face (m^(D-1)).
+    projected: Vec<f64>,
+    /// The owners (particles whose bonds cross an active face), in the order of their terms.
+    owners: Vec<u32>,
+    /// The columns (active faces) of each row's entries.
+    pattern: Vec<Vec<u32>>,
+    /// The terms of the entries, in the order they are summed.
+    terms: Vec<Term>,
+}
+
+/// One owner's term `b_f . b_g (n_f . n_g)` of an entry `K_fg` (before its stiffness and the
+/// row's projected area).
+struct Term {
+    row: u32,
+    pos: u32,
+    group: u32,
+    dot: f64,
+    along: f64,
+    /// The first term of its entry (which it sets rather than adds to).
+    first: bool,
 }
