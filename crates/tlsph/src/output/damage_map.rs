@@ -48,6 +48,8 @@ const Y_LABELS: u32 = 120;
 const MAX_WIDEN: f64 = 3.0;
 /// Characters per line of the case title.
 const TITLE_WRAP: usize = 100;
+/// Characters of the first title line (the larger font) before the overrides wrap.
+const HEAD_WRAP: usize = 100;
 const BLACK_FACE: RGBColor = RGBColor(0, 0, 0);
 
 /// What the map needs from the case copy `case.toml`.
@@ -251,20 +253,39 @@ fn title_lines(
     if (stretch - 1.0).abs() > 1e-3 {
         head.push_str(&format!("; Y stretched x{stretch:.2}"));
     }
-    head.push_str(suffix);
+    wrapped(head, suffix, &case.title)
+}
+
+/// The title's lines: `head` (in the larger font), followed by the words of `suffix` (the
+/// `--set` overrides) while the line stays within [`HEAD_WRAP`] characters, then the rest of
+/// `suffix` and the case's `title`, each wrapped at [`TITLE_WRAP`].
+fn wrapped(mut head: String, suffix: &str, title: &str) -> Vec<String> {
+    let mut words = suffix.split_whitespace().peekable();
+    while let Some(w) = words.peek() {
+        if head.len() + 1 + w.len() > HEAD_WRAP {
+            break;
+        }
+        if !head.is_empty() {
+            head.push(' ');
+        }
+        head.push_str(w);
+        words.next();
+    }
     let mut lines = vec![head];
-    let mut line = String::new();
-    for word in case.title.split_whitespace() {
-        if !line.is_empty() && line.len() + word.len() + 1 > TITLE_WRAP {
-            lines.push(std::mem::take(&mut line));
+    for text in [words.collect::<Vec<_>>().join(" "), title.to_string()] {
+        let mut line = String::new();
+        for word in text.split_whitespace() {
+            if !line.is_empty() && line.len() + word.len() + 1 > TITLE_WRAP {
+                lines.push(std::mem::take(&mut line));
+            }
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
         }
         if !line.is_empty() {
-            line.push(' ');
+            lines.push(line);
         }
-        line.push_str(word);
-    }
-    if !line.is_empty() {
-        lines.push(line);
     }
     lines
 }
@@ -456,6 +477,35 @@ fn draw_overview<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_overrides_wrap_instead_of_running_off_the_figure() {
+        let head = "Damage at t = 2.500 us; black: 3678 cut faces; Y stretched x0.40".to_string();
+        let suffix = " (--set discretisation.spacing=5e-5, time.end=2.5e-6, \
+                      body.window.box.max=[9e-3, 15e-3], output.snapshot_interval=5e-7)";
+        let title = "Cu flyer at 304 m/s on Cu target, PMMA window, 2D plates 30 mm wide";
+        let lines = wrapped(head.clone(), suffix, title);
+        assert!(
+            lines[0].starts_with(&head) && lines[0].len() <= HEAD_WRAP,
+            "{lines:?}"
+        );
+        assert!(
+            lines[1..].iter().all(|l| l.len() <= TITLE_WRAP),
+            "{lines:?}"
+        );
+        let all: Vec<&str> = lines.iter().flat_map(|l| l.split_whitespace()).collect();
+        let expected: Vec<&str> = head
+            .split_whitespace()
+            .chain(suffix.split_whitespace())
+            .chain(title.split_whitespace())
+            .collect();
+        assert_eq!(all, expected);
+        assert!(lines.len() >= 3, "{lines:?}");
+        // A short suffix stays on the first line.
+        let short = wrapped(head.clone(), " (--set time.end=2e-6)", title);
+        assert_eq!(short.len(), 2);
+        assert!(short[0].ends_with("(--set time.end=2e-6)"));
+    }
 
     #[test]
     fn the_window_is_to_scale_unless_too_thin() {
