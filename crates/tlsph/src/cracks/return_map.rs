@@ -6,6 +6,11 @@ use super::{bound, principal, CrackHost, Cracks, Crossing, FaceKind, MIN_PROJECT
 
 /// The depth of the Anderson mixing of the faces' Newton iteration (`anderson`).
 const ANDERSON_DEPTH: usize = 5;
+
+/// The linearised problem of a Newton iteration is solved to this fraction of the previous
+/// iteration's residual (an inexact Newton iteration), and to a tenth of the tolerance once that
+/// is smaller.
+const INNER_RATIO: f64 = 0.01;
 use crate::dim::Vector;
 use std::collections::{HashMap, HashSet};
 
@@ -209,9 +214,15 @@ impl<const D: usize> Cracks<D> {
         // stiffer than their response (plastic flow, the bulk viscosity).
         let mut mixing = Anderson::new(ANDERSON_DEPTH);
         let coupling = self.coupling(&active, host);
+        let mut previous = f64::INFINITY;
         for _ in 0..sweeps {
             let current: Vec<f64> = active.iter().map(|&f| self.opening[f as usize]).collect();
-            let target = self.newton_target(&active, &coupling, tol, host);
+            let inner = if previous.is_finite() {
+                (INNER_RATIO * previous).max(0.1 * tol)
+            } else {
+                0.1 * tol
+            };
+            let target = self.newton_target(&active, &coupling, inner, host);
             let residual = target
                 .iter()
                 .zip(&current)
@@ -220,6 +231,7 @@ impl<const D: usize> Cracks<D> {
                 self.apply_openings(&active, &target, host);
                 break;
             }
+            previous = residual;
             let mut next = mixing.next(&current, &target);
             for (a, &f) in active.iter().enumerate() {
                 next[a] = self.accelerated(f as usize, next[a], target[a]);
@@ -419,7 +431,7 @@ impl<const D: usize> Cracks<D> {
                 change = change.max((nd - d[a]).abs());
                 d[a] = nd;
             }
-            if change <= 0.1 * tol {
+            if change <= tol {
                 break;
             }
         }
