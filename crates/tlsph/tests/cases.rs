@@ -259,6 +259,15 @@ fn periodic_boundaries_are_checked() {
     assert!(case::build(&loaded).is_ok());
 }
 
+/// Builds the 2D case in `text`.
+fn build_2d(text: &str) -> tlsph::case::PreparedCase<2> {
+    let loaded = case::load_str(text, "t", &[]).unwrap();
+    let tlsph::case::Prepared::Two(p) = case::build(&loaded).unwrap() else {
+        panic!("a 2D case");
+    };
+    *p
+}
+
 #[test]
 fn spall_on_a_turned_lattice_is_on_the_cell_faces() {
     let path =
@@ -267,10 +276,7 @@ fn spall_on_a_turned_lattice_is_on_the_cell_faces() {
     // Without a variant the faces are the default there.
     let default = text.replace(", variant = \"facets\" }", " }");
     assert_ne!(default, text);
-    let loaded = case::load_str(&default, "t", &[]).unwrap();
-    let tlsph::case::Prepared::Two(p) = case::build(&loaded).unwrap() else {
-        panic!("a 2D case");
-    };
+    let p = build_2d(&default);
     assert!(p.sim.cracks.len() > 1000, "{} faces", p.sim.cracks.len());
     assert!(p.sim.planes.active.is_empty());
     // The plane variant by name is refused, with the key.
@@ -514,10 +520,7 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
     assert_ne!(coarse, text);
     let default = coarse.replace(", variant = \"facets\" }", " }");
     assert_ne!(default, coarse);
-    let loaded = case::load_str(&default, "t", &[]).unwrap();
-    let tlsph::case::Prepared::Two(p) = case::build(&loaded).unwrap() else {
-        panic!("a 2D case");
-    };
+    let p = build_2d(&default);
     assert!(p.sim.cracks.len() > 1000, "{} faces", p.sim.cracks.len());
     // The one plane left is the contact plane between flyer and target.
     let cohesive = |planes: &tlsph::planes::Planes| {
@@ -538,10 +541,7 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
     );
     // A column bounded by symmetry planes keeps the plane model as its default.
     let column = std::fs::read_to_string(root.join("plate_impact_2d.toml")).unwrap();
-    let loaded = case::load_str(&column, "t", &[]).unwrap();
-    let tlsph::case::Prepared::Two(p) = case::build(&loaded).unwrap() else {
-        panic!("a 2D case");
-    };
+    let p = build_2d(&column);
     assert!(p.sim.cracks.is_empty());
     assert!(cohesive(&p.sim.planes) > 100);
 }

@@ -3,6 +3,8 @@
 
 use super::anderson::Anderson;
 use super::{bound, principal, CrackHost, Cracks, Crossing, FaceKind, MIN_PROJECTION};
+use crate::dim::Vector;
+use std::collections::{HashMap, HashSet};
 
 /// The depth of the Anderson mixing of the faces' Newton iteration (`anderson`).
 const ANDERSON_DEPTH: usize = 5;
@@ -11,8 +13,6 @@ const ANDERSON_DEPTH: usize = 5;
 /// iteration's residual (an inexact Newton iteration), and to a tenth of the tolerance once that
 /// is smaller.
 const INNER_RATIO: f64 = 0.01;
-use crate::dim::Vector;
-use std::collections::{HashMap, HashSet};
 
 impl<const D: usize> Cracks<D> {
     /// `G_f / (A_f n_f . N_f)` along the direction `n` (Pa), and the projected area.
