@@ -496,7 +496,7 @@ impl<const D: usize> Simulation<D> {
             }
         }
 
-        // Mirror and periodic images, after the real particles.
+        // The symmetry planes (their mirror images follow the real particles, below).
         let symmetry = symmetry_planes(&setup, &origin, tol)?;
         // A body is bounded laterally when each of its lateral faces is a symmetry plane or
         // periodic: a plane normal to x across it is then a plane across the column, which is

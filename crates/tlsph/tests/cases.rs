@@ -259,6 +259,12 @@ fn periodic_boundaries_are_checked() {
     assert!(case::build(&loaded).is_ok());
 }
 
+/// The message with which the case in `text` loads but does not build.
+fn build_error(text: &str) -> String {
+    let loaded = case::load_str(text, "t", &[]).unwrap();
+    case::build(&loaded).unwrap_err().to_string()
+}
+
 /// Builds the 2D case in `text`.
 fn build_2d(text: &str) -> tlsph::case::PreparedCase<2> {
     let loaded = case::load_str(text, "t", &[]).unwrap();
@@ -281,8 +287,7 @@ fn spall_on_a_turned_lattice_is_on_the_cell_faces() {
     assert!(p.sim.planes.active.is_empty());
     // The plane variant by name is refused, with the key.
     let planes = text.replace("variant = \"facets\"", "variant = \"opening\"");
-    let loaded = case::load_str(&planes, "t", &[]).unwrap();
-    let e = case::build(&loaded).unwrap_err().to_string();
+    let e = build_error(&planes);
     assert!(
         e.contains("material.copper.damage.variant") && e.contains("unturned"),
         "{e}"
@@ -533,8 +538,7 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
     assert_eq!(cohesive(&p.sim.planes), 0);
     // The plane variant by name is refused, naming the key and the body with the free edge.
     let planes = coarse.replace("variant = \"facets\"", "variant = \"opening\"");
-    let loaded = case::load_str(&planes, "t", &[]).unwrap();
-    let e = case::build(&loaded).unwrap_err().to_string();
+    let e = build_error(&planes);
     assert!(
         e.contains("material.copper.damage.variant") && e.contains("free lateral edge"),
         "{e}"
