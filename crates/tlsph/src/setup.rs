@@ -645,6 +645,7 @@ impl<const D: usize> Simulation<D> {
                 ghost_source: &ghosts.source,
                 ghost_sign: &ghosts.sign,
                 bonds: &bonds,
+                periods: &periods,
             },
             numerics.opening_regularisation,
             |p, q| {

@@ -44,17 +44,15 @@
 //! the linearised coupling, Anderson-accelerated across iterations; in face order, so also
 //! independent of the thread count).
 //!
-//! **One opening per band (1D).** Two faces stacked on one lattice line within the bonds' reach
+//! **One opening per band.** Two faces stacked along a crack's normal within the bonds' reach
 //! are crossed by nearly the same bonds, so the kinematics cannot tell their openings apart;
 //! left free, a crack's opening spreads over two or three of them, each has to reach `D_c` by
 //! itself, and the crack is that much tougher than the law (docs/cracks.md measures it in 1D: a
-//! cut 0.03 us late and a crack too many). In 1D a face therefore starts to open only where no
-//! cohesive face of its band (the faces of its line whose crossing bonds share a particle with
-//! its own) is open or cut; of faces that reach the criterion in the same step, the largest
-//! excess `T_f - sigma_lim` wins, then the lowest index. In 2D and 3D the same rule, applied per
-//! lattice line, lets the lines of a turned lattice pick faces at different depths, so the
-//! staircases do not close (docs/cracks.md); it is not applied there until it keeps them
-//! coherent.
+//! cut 0.03 us late and a crack too many). A face therefore starts to open only where the crack
+//! plane of every cohesive face open or cut within its band separates the face's two sites
+//! (`band`): the crack that opens first decides the staircase its neighbours may open on, so
+//! that a staircase on a turned lattice is picked as a whole. In 1D this is the band of a
+//! lattice line.
 //!
 //! **Energy.** The opening work `1/2 (G_f^n + G_f^(n+1)) d delta_f` goes to heat in the
 //! particles whose bonds cross the face, in proportion to their weight in `G_f`.
@@ -63,6 +61,7 @@
 //! of the bonds through [`Jumps`].
 
 mod anderson;
+mod band;
 mod embedded;
 mod faces;
 mod return_map;
@@ -71,7 +70,9 @@ pub use faces::{crossed_faces, CrossedFace};
 
 use crate::bonds::Bonds;
 use crate::dim::{Tensor3, Vector};
+use crate::halo::Period;
 use crate::particles::Lattice;
+use band::Band;
 use std::collections::HashMap;
 
 /// Smallest `n_f . N_f` of a face that opens along `n_f`: a face nearly parallel to the crack
@@ -211,6 +212,8 @@ pub struct CrackGeometry<'a, const D: usize> {
     pub ghost_sign: &'a [Vector<D>],
     /// The bonds (rows of the real particles).
     pub bonds: &'a Bonds,
+    /// The periodic axes.
+    pub periods: &'a [Period],
 }
 
 /// The faces of a simulation and their state.
@@ -253,12 +256,8 @@ pub struct Cracks<const D: usize> {
     geometry: (Vec<Vector<D>>, Vec<u32>, Vec<Vector<D>>),
     /// Spacing (m).
     spacing: f64,
-    /// The band of each face in 1D: the other faces of its lattice line whose crossing bonds
-    /// share a particle with its own (within `2 r - 1` lattice steps for bonds that reach `r`),
-    /// `band[band_range[f].0..band_range[f].1]`; empty in 2D and 3D. A face starts to open only
-    /// where no cohesive face of its band is open or cut (see `Cracks::resolve`).
-    band_range: Vec<(u32, u32)>,
-    band: Vec<u32>,
+    /// The band rule of the faces' initiation (`band`).
+    band: Band<D>,
     /// The largest stiffness `tangent / V0` of each particle in the Newton iterations of the
     /// current step (see `Cracks::resolve`).
     step_tangent: HashMap<u32, f64>,
@@ -388,30 +387,22 @@ impl<const D: usize> Cracks<D> {
             }
         }
         let faces = cracks.kind.len();
-        // The bands (see `Cracks::band`; 1D only): the faces of the line that share a
-        // particle with a face, `2 r - 1` lattice steps for bonds that reach `r` steps.
-        if D == 1 {
-            let reach = (0..g.real)
-                .flat_map(|i| g.bonds.row(i).map(move |k| (i, k)))
-                .filter_map(|(i, k)| {
-                    lattice.offset_of(&(g.x0[g.bonds.neighbour[k] as usize] - g.x0[i]))
-                })
-                .map(|o| o[0].abs())
-                .max()
-                .unwrap_or(0);
-            let width = 2 * reach - 1;
-            for f in 0..faces {
-                let begin = cracks.band.len() as u32;
-                for k in (-width..=width).filter(|&k| k != 0) {
-                    let mut s = sites[cracks.sides[f][0] as usize];
-                    s[0] += k;
-                    if let Some(&h) = index.get(&s).and_then(|&r| face_of.get(&(r, 0))) {
-                        cracks.band.push(h);
-                    }
-                }
-                cracks.band_range.push((begin, cracks.band.len() as u32));
-            }
-        }
+        // The band (see `band`): its reach is that of the bonds, in lattice steps.
+        let reach = (0..g.real)
+            .flat_map(|i| g.bonds.row(i).map(move |k| (i, k)))
+            .filter_map(|(i, k)| {
+                lattice.offset_of(&(g.x0[g.bonds.neighbour[k] as usize] - g.x0[i]))
+            })
+            .flat_map(|o| o.into_iter().map(i64::abs))
+            .max()
+            .unwrap_or(0);
+        let centre = cracks
+            .sides
+            .iter()
+            .map(|&[p, q]| (g.x0[p as usize] + g.x0[q as usize]) * 0.5)
+            .collect();
+        let periods = g.periods.iter().map(|p| (p.axis, p.length)).collect();
+        cracks.band = Band::new(centre, periods, lattice.spacing, reach);
         // The embedded cracks of the particles (no crossings until they start to open).
         let mut any_embedded = false;
         for p in 0..g.real {

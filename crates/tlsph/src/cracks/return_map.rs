@@ -2,9 +2,10 @@
 //! of the step's law (see the module docs of `cracks`), cuts, rates and the opening work.
 
 use super::anderson::Anderson;
+use super::band::Candidate;
 use super::{bound, principal, CrackHost, Cracks, Crossing, FaceKind, MIN_PROJECTION};
 use crate::dim::Vector;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 /// The depth of the Anderson mixing of the faces' Newton iteration (`anderson`).
 const ANDERSON_DEPTH: usize = 5;
@@ -95,7 +96,8 @@ impl<const D: usize> Cracks<D> {
         // Faces to solve: open, cut or contact faces in tension, cohesive faces above their
         // limit (a face starts to open along the principal direction of its particles).
         let mut active: Vec<u32> = Vec::new();
-        let mut candidates: Vec<(f64, u32, bool, f64)> = Vec::new();
+        let mut candidates: Vec<Candidate> = Vec::new();
+        let mut fresh_state: HashMap<u32, (bool, f64)> = HashMap::new();
         for f in 0..self.len() {
             let d = self.opening[f];
             let dormant = self.direction[f] == Vector::<D>::zeros();
@@ -162,13 +164,16 @@ impl<const D: usize> Cracks<D> {
                 _ => 0.0,
             };
             if d > 0.0 || t > limit {
-                let fresh = D == 1
-                    && d == 0.0
+                let fresh = d == 0.0
                     && !self.cut[f]
                     && !self.embedded[f]
                     && matches!(self.kind[f], FaceKind::Cohesive { .. });
                 if fresh {
-                    candidates.push((t - limit, f as u32, dormant, t));
+                    candidates.push(Candidate {
+                        excess: t - limit,
+                        face: f as u32,
+                    });
+                    fresh_state.insert(f as u32, (dormant, t));
                     continue;
                 }
                 if !self.evaluated[f] && d == self.opening_old[f] {
@@ -178,32 +183,36 @@ impl<const D: usize> Cracks<D> {
                 active.push(f as u32);
             }
         }
-        // One opening per band (1D): a face starts to open only where no cohesive face of its
-        // band (its lattice line, as far as their crossing bonds share a particle) is open or
-        // cut; of faces that start in the same step, the one with the largest excess wins (then
-        // the lowest index), so the rule depends on no order.
-        candidates.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        let mut taken: HashSet<u32> = HashSet::new();
-        for &(_, f, dormant, t) in &candidates {
-            let (b0, b1) = self.band_range[f as usize];
-            let blocked = self.band[b0 as usize..b1 as usize].iter().any(|&g| {
-                taken.contains(&g)
-                    || (matches!(self.kind[g as usize], FaceKind::Cohesive { .. })
-                        && (self.opening[g as usize] > 0.0 || self.cut[g as usize]))
-            });
-            let f = f as usize;
-            if blocked {
-                if dormant {
-                    self.direction[f] = Vector::<D>::zeros();
+        // One opening per band (`band`): of the faces that start in this step, those that no
+        // open or cut cohesive face (or one taken before them) blocks, so the rule depends on
+        // no order.
+        if !candidates.is_empty() {
+            let open: Vec<u32> = (0..self.len())
+                .filter(|&g| {
+                    !self.embedded[g]
+                        && matches!(self.kind[g], FaceKind::Cohesive { .. })
+                        && (self.opening[g] > 0.0 || self.cut[g])
+                })
+                .map(|g| g as u32)
+                .collect();
+            let accepted = self
+                .band
+                .select(&candidates, &open, &self.direction, &self.normal);
+            for c in &candidates {
+                let f = c.face as usize;
+                let (dormant, t) = fresh_state[&c.face];
+                if accepted.binary_search(&c.face).is_err() {
+                    if dormant {
+                        self.direction[f] = Vector::<D>::zeros();
+                    }
+                    continue;
                 }
-                continue;
+                if !self.evaluated[f] && self.opening[f] == self.opening_old[f] {
+                    // The work of this step starts from the trial traction.
+                    self.traction[f] = t;
+                }
+                active.push(f as u32);
             }
-            taken.insert(f as u32);
-            if !self.evaluated[f] && self.opening[f] == self.opening_old[f] {
-                // The work of this step starts from the trial traction.
-                self.traction[f] = t;
-            }
-            active.push(f as u32);
         }
         active.sort_unstable();
         // An instant cut-off (D_c = 0): a face above sigma_s is cut at once.

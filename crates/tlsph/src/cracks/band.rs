@@ -1,0 +1,201 @@
+//! One opening per band, in any dimension: which of the faces that reach the Cochran-Banner
+//! criterion in a step may start to open.
+//!
+//! Two faces whose crossing bonds share particles, one behind the other along the crack's
+//! normal, are crossed by nearly the same bonds, so the kinematics cannot tell their openings
+//! apart: left free, a crack's opening spreads over two or three stacked faces, each of them has
+//! to reach `D_c` by itself, and the crack is that much tougher than the law (docs/cracks.md).
+//!
+//! An open face `g` (centre `c_g`, opening along `n_g`) stands for the crack plane
+//! `(x - c_g) . n_g = 0`. The faces of that crack are the faces whose two sites the plane
+//! separates: on a turned lattice these are the faces of one staircase, x- and y-faces at
+//! several depths. A face `f` between the sites `x_p = c_f - N_f dx/2` and `x_q = c_f + N_f
+//! dx/2` does not start to open where an open or cut cohesive face `g` near it does not separate
+//! them:
+//! ```text
+//! blocked  if  |d . n_g| <= W,  |d - (d . n_g) n_g| <= W  and  (x_p - c_g) . n_g (x_q - c_g) . n_g > 0
+//! ```
+//! with `d = c_f - c_g` (periodic axes wrapped) and `W = (2 r - 1 + 1/2) dx` for bonds that
+//! reach `r` lattice steps (the faces whose crossing bonds share a particle). A site on the
+//! plane (within `1e-3 dx^2` of the product) counts as on either side. So the crack that starts
+//! first decides the staircase its neighbours may open on: the faces of a staircase are picked
+//! together, not line by line, and a second crack is at least the band's width away.
+//!
+//! Of the faces that reach the criterion in the same step, those of the most strained crack
+//! plane go first: each candidate is ranked by the mean excess `T_g - sigma_lim,g` of the
+//! candidates its own plane separates within `W` of it, then by its own excess, then by its
+//! index, so that the choice depends on no order. In 1D every plane separates one face, and
+//! the rule is the band of a lattice line: a face opens only where no cohesive face within
+//! `2 r - 1` lattice steps of it is open or cut.
+
+use crate::dim::Vector;
+use std::collections::HashMap;
+
+/// The geometry of the band rule: the faces' centres and the periodic axes.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Band<const D: usize> {
+    /// Reference centre of each face (m).
+    centre: Vec<Vector<D>>,
+    /// The periodic axes and their periods (m).
+    periods: Vec<(usize, f64)>,
+    /// `W` (m).
+    width: f64,
+    /// The spacing `dx` (m).
+    spacing: f64,
+}
+
+/// A face that reaches the criterion in a step: its excess `T_f - sigma_lim` (Pa) and index.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Candidate {
+    pub excess: f64,
+    pub face: u32,
+}
+
+/// Faces binned by their centres, in cells of `1.5 W` (so that the cells around a point hold
+/// every face within the band's reach of it).
+struct Grid<const D: usize> {
+    cell: f64,
+    bins: HashMap<[i64; D], Vec<u32>>,
+}
+
+impl<const D: usize> Grid<D> {
+    fn new(cell: f64) -> Self {
+        Grid {
+            cell,
+            bins: HashMap::new(),
+        }
+    }
+
+    fn key(&self, x: &Vector<D>) -> [i64; D] {
+        std::array::from_fn(|a| (x[a] / self.cell).floor() as i64)
+    }
+
+    fn insert(&mut self, x: &Vector<D>, f: u32) {
+        let key = self.key(x);
+        self.bins.entry(key).or_default().push(f);
+    }
+}
+
+impl<const D: usize> Band<D> {
+    /// The band of faces with centres `centre`, on a lattice of spacing `dx` whose bonds reach
+    /// `reach` lattice steps, with the periodic axes `periods` (axis, period).
+    pub fn new(centre: Vec<Vector<D>>, periods: Vec<(usize, f64)>, dx: f64, reach: i64) -> Self {
+        Band {
+            centre,
+            periods,
+            width: ((2 * reach - 1).max(0) as f64 + 0.5) * dx,
+            spacing: dx,
+        }
+    }
+
+    /// `c_f - c_g`, the periodic axes wrapped.
+    fn offset(&self, f: usize, g: usize) -> Vector<D> {
+        let mut d = self.centre[f] - self.centre[g];
+        for &(a, l) in &self.periods {
+            d[a] -= l * (d[a] / l).round();
+        }
+        d
+    }
+
+    /// Whether face `f` (normal `n_f`) lies within the band of the crack plane of face `g`
+    /// along `n`, and whether that plane separates `f`'s two sites.
+    fn relation(&self, f: usize, n_f: &Vector<D>, g: usize, n: &Vector<D>) -> (bool, bool) {
+        let d = self.offset(f, g);
+        let s = d.dot(n);
+        let within = s.abs() <= self.width && (d - n * s).norm() <= self.width;
+        let half = n_f.dot(n) * 0.5 * self.spacing;
+        let separated = (s - half) * (s + half) <= 1e-3 * self.spacing * self.spacing;
+        (within, separated)
+    }
+
+    /// The faces of `grid` near face `f` (with their periodic images), appended to `out`.
+    fn near(&self, grid: &Grid<D>, f: usize, out: &mut Vec<u32>) {
+        out.clear();
+        let images = 3usize.pow(self.periods.len() as u32);
+        for image in 0..images {
+            let mut x = self.centre[f];
+            let mut code = image;
+            for &(a, l) in &self.periods {
+                x[a] += l * ((code % 3) as f64 - 1.0);
+                code /= 3;
+            }
+            let key = grid.key(&x);
+            for cell in 0..3usize.pow(D as u32) {
+                let mut k = key;
+                let mut c = cell;
+                for ka in k.iter_mut() {
+                    *ka += (c % 3) as i64 - 1;
+                    c /= 3;
+                }
+                if let Some(list) = grid.bins.get(&k) {
+                    out.extend_from_slice(list);
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+    }
+
+    /// The candidates that may start to open, ascending: ranked as in the module docs and taken
+    /// in that order unless an open or cut face of `open`, or a candidate taken before, blocks
+    /// them. `direction` holds every face's opening direction (set for the candidates), `normal`
+    /// every face's normal `N_f`.
+    pub fn select(
+        &self,
+        candidates: &[Candidate],
+        open: &[u32],
+        direction: &[Vector<D>],
+        normal: &[Vector<D>],
+    ) -> Vec<u32> {
+        let mut near = Vec::new();
+        let mut pending = Grid::new(1.5 * self.width);
+        let mut excess: HashMap<u32, f64> = HashMap::with_capacity(candidates.len());
+        for c in candidates {
+            pending.insert(&self.centre[c.face as usize], c.face);
+            excess.insert(c.face, c.excess);
+        }
+        let mut ranked: Vec<(f64, f64, u32)> = candidates
+            .iter()
+            .map(|c| {
+                let f = c.face as usize;
+                self.near(&pending, f, &mut near);
+                let (mut sum, mut count) = (0.0, 0usize);
+                for &g in &near {
+                    let g_ = g as usize;
+                    let (within, separated) = self.relation(g_, &normal[g_], f, &direction[f]);
+                    if within && separated {
+                        sum += excess[&g];
+                        count += 1;
+                    }
+                }
+                (sum / count as f64, c.excess, c.face)
+            })
+            .collect();
+        ranked.sort_by(|a, b| {
+            b.0.total_cmp(&a.0)
+                .then(b.1.total_cmp(&a.1))
+                .then(a.2.cmp(&b.2))
+        });
+        let mut taken = Grid::new(1.5 * self.width);
+        for &g in open {
+            taken.insert(&self.centre[g as usize], g);
+        }
+        let mut accepted = Vec::new();
+        for &(_, _, f) in &ranked {
+            self.near(&taken, f as usize, &mut near);
+            let f_ = f as usize;
+            let blocked = near.iter().any(|&g| {
+                let (within, separated) =
+                    self.relation(f_, &normal[f_], g as usize, &direction[g as usize]);
+                g != f && within && !separated
+            });
+            if blocked {
+                continue;
+            }
+            taken.insert(&self.centre[f as usize], f);
+            accepted.push(f);
+        }
+        accepted.sort_unstable();
+        accepted
+    }
+}
