@@ -5,7 +5,7 @@
 use crate::bonds;
 use crate::cracks::{CrackGeometry, Cracks, FaceKind};
 use crate::damage::bond::BondDamage;
-use crate::damage::{CochranBannerVariant, DamageModel};
+use crate::damage::DamageModel;
 use crate::dim::{det, Tensor, Tensor3, Vector};
 use crate::error::{Error, Result};
 use crate::halo::{Ghosts, Period, SymmetryPlane};
@@ -513,8 +513,8 @@ impl<const D: usize> Simulation<D> {
             })
         };
         let planes_fit: Vec<bool> = setup.bodies.iter().map(|b| !turned && bounded(b)).collect();
-        // Planes inside a body whose material has Cochran-Banner damage (plane variant) can
-        // open and be cut.
+        // Planes inside a body whose material has the plane variant of Cochran-Banner damage
+        // (`opening`) can open and be cut.
         for (bi, b) in setup.bodies.iter().enumerate() {
             let Some((spall_strength, critical_opening)) = setup.materials[b.material]
                 .damage
@@ -525,35 +525,27 @@ impl<const D: usize> Simulation<D> {
             };
             if !planes_fit[bi] {
                 // No lattice plane normal to x spans the column (a turned lattice, or a body
-                // with a free lateral edge): the default variant is the cell faces' (below);
-                // the plane variant asked for by name cannot be set up.
-                if let Some(DamageModel::CochranBanner {
-                    variant: Some(CochranBannerVariant::Opening),
-                    ..
-                }) = setup.materials[b.material].damage
-                {
-                    let why = if turned {
-                        "needs an unturned lattice".to_string()
-                    } else {
-                        format!(
-                            "needs a column bounded laterally (symmetry planes or periodic \
-                             boundaries on both sides of every lateral axis), and body `{}` \
-                             has a free lateral edge",
-                            b.name
-                        )
-                    };
-                    return Err(Error::invalid(
-                        format!(
-                            "material.{}.damage.variant",
-                            setup.material_names[b.material]
-                        ),
-                        format!(
-                            "`opening` (spall on lattice planes normal to x) {why}; leave \
-                             `variant` out or use `facets` (the cell faces)"
-                        ),
-                    ));
-                }
-                continue;
+                // with a free lateral edge): the plane variant cannot be set up.
+                let why = if turned {
+                    "needs an unturned lattice".to_string()
+                } else {
+                    format!(
+                        "needs a column bounded laterally (symmetry planes or periodic \
+                         boundaries on both sides of every lateral axis), and body `{}` has a \
+                         free lateral edge",
+                        b.name
+                    )
+                };
+                return Err(Error::invalid(
+                    format!(
+                        "material.{}.damage.variant",
+                        setup.material_names[b.material]
+                    ),
+                    format!(
+                        "`opening` (spall on lattice planes normal to x) {why}; leave \
+                         `variant` out for the cell faces (`facets`)"
+                    ),
+                ));
             }
             let layers_of_body: Vec<u32> = (0..x0.len())
                 .filter(|&i| body_of[i] as usize == bi)
@@ -633,9 +625,7 @@ impl<const D: usize> Simulation<D> {
         // damage, and between bodies in contact on a turned lattice.
         let facet_law = |b: usize| {
             let damage = setup.materials[setup.bodies[b].material].damage.as_ref()?;
-            damage
-                .facet_law()
-                .or_else(|| damage.plane_law().filter(|_| !planes_fit[b]))
+            damage.facet_law()
         };
         let cracks = Cracks::build(
             &CrackGeometry {

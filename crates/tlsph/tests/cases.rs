@@ -519,8 +519,7 @@ fn damage_options_are_selectable_and_validated() {
 fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
     let text = std::fs::read_to_string(root.join("plate_impact_2d_plate.toml")).unwrap();
-    // The plate coarse enough to set up quickly; without a variant the faces are the default
-    // in bodies with free lateral edges.
+    // The plate coarse enough to set up quickly; without a variant the faces are the default.
     let coarse = text.replace("spacing = 2.0e-05", "spacing = 2.5e-04");
     assert_ne!(coarse, text);
     let default = coarse.replace(", variant = \"facets\" }", " }");
@@ -543,9 +542,18 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
         e.contains("material.copper.damage.variant") && e.contains("free lateral edge"),
         "{e}"
     );
-    // A column bounded by symmetry planes keeps the plane model as its default.
+    // A column bounded by symmetry planes cracks on the faces too, and there the plane
+    // variant by name builds the planes.
     let column = std::fs::read_to_string(root.join("plate_impact_2d.toml")).unwrap();
     let p = build_2d(&column);
+    assert!(p.sim.cracks.len() > 1000, "{} faces", p.sim.cracks.len());
+    assert_eq!(cohesive(&p.sim.planes), 0);
+    let opening = column.replace(
+        "critical_opening = 5.0e-6 }",
+        "critical_opening = 5.0e-6, variant = \"opening\" }",
+    );
+    assert_ne!(opening, column);
+    let p = build_2d(&opening);
     assert!(p.sim.cracks.is_empty());
     assert!(cohesive(&p.sim.planes) > 100);
 }

@@ -126,7 +126,7 @@ fn restarts_in_1d_with_spall_are_bitwise_identical() {
     let a = run(&case, &set, &whole, None, false);
     let a = one(&a);
     assert!(
-        a.sim.planes.cut.iter().any(|&c| c) || a.sim.broken_bonds() > 0,
+        a.sim.cracks.cut.iter().any(|&c| c) || a.sim.broken_bonds() > 0,
         "the case must have spalled by its end time to test the damage state"
     );
     // A periodic checkpoint before the end: the restart cuts the rows after it and appends.

@@ -4,17 +4,17 @@
 //!   (1977) 2729) spall with a linear loss of strength, `sigma_lim = sigma_s (1 - D/D_c)`,
 //!   where the damage `D` is the accumulated void opening per unit area (a length). Two
 //!   variants:
-//!   - [`CochranBannerVariant::Opening`] (the default in 1D and in laterally bounded columns,
-//!     docs/physics.md 3.7): the opening lives on
-//!     the lattice planes between particles (`planes`): a plane opens when the traction across
-//!     it exceeds `sigma_lim`, the opening is kept out of the solid strain, and the plane is cut
-//!     (carries compression only) at `D = D_c`. The interaction-area factor of the seed,
-//!     `(1 - D/D_c)`, thus bounds the tension carried across the plane.
-//!   - [`CochranBannerVariant::Facets`] (docs/physics.md 3.8): the opening lives on the faces of
-//!     the lattice's cells (`cracks`), with a jump along the crack's own normal, so that a
-//!     crack can run in any direction through a lattice turned any way; the default on a
-//!     turned lattice, where no lattice plane is normal to x, and in a body with a free lateral
-//!     edge, where no plane normal to x spans the column.
+//!   - [`CochranBannerVariant::Facets`] (the default, docs/physics.md 3.8): the opening lives on
+//!     the faces of the lattice's cells (`cracks`), with a jump along the crack's own normal, so
+//!     that a crack can run in any direction through a lattice turned any way; in 1D the faces
+//!     are the lattice planes.
+//!   - [`CochranBannerVariant::Opening`] (docs/physics.md 3.7, kept for comparison): the opening
+//!     lives on the lattice planes normal to x across the whole column (`planes`): a plane opens
+//!     when the traction across it exceeds `sigma_lim`, the opening is kept out of the solid
+//!     strain, and the plane is cut (carries compression only) at `D = D_c`. The
+//!     interaction-area factor of the seed, `(1 - D/D_c)`, thus bounds the tension carried
+//!     across the plane. It represents only a 1D-strain column: an unturned lattice in bodies
+//!     bounded laterally.
 //!   - [`CochranBannerVariant::SeedLiteral`] (docs/physics.md 3.2-3.5, the seed's method as
 //!     written): damage `D_ij` on every bond, `(1 - D_ij/D_c)` multiplying the pair force, with
 //!     the seed's 1D neighbour criteria ([`NeighbourCriterion`]); see [`bond`]. It does not
@@ -32,12 +32,12 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "snake_case")]
 pub enum CochranBannerVariant {
     /// Openings on lattice planes, kept out of the solid strain (docs/physics.md 3.7).
-    #[default]
     Opening,
     /// The seed's bond damage, applied literally (docs/physics.md 3.2-3.5).
     SeedLiteral,
     /// Openings on the faces of the lattice's cells, in any direction (docs/physics.md 3.8; see
-    /// `cracks`).
+    /// `cracks`). The default.
+    #[default]
     Facets,
     /// An embedded crack per particle ("cracking particles"), the comparison design of
     /// docs/cracks.md (`cracks::Cracks::embed`).
@@ -219,26 +219,26 @@ impl DamageModel {
         }
     }
 
-    /// `(sigma_s, D_c)` when this is the plane (default) variant of Cochran-Banner.
+    /// `(sigma_s, D_c)` when this is the plane variant (`opening`) of Cochran-Banner.
     pub fn plane_law(&self) -> Option<(f64, f64)> {
         match *self {
             DamageModel::CochranBanner {
                 spall_strength,
                 critical_opening,
-                variant: None | Some(CochranBannerVariant::Opening),
+                variant: Some(CochranBannerVariant::Opening),
                 ..
             } => Some((spall_strength, critical_opening)),
             _ => None,
         }
     }
 
-    /// `(sigma_s, D_c)` when this is the facet variant of Cochran-Banner (`cracks`).
+    /// `(sigma_s, D_c)` when this is the facet variant of Cochran-Banner (the default) (`cracks`).
     pub fn facet_law(&self) -> Option<(f64, f64)> {
         match *self {
             DamageModel::CochranBanner {
                 spall_strength,
                 critical_opening,
-                variant: Some(CochranBannerVariant::Facets),
+                variant: None | Some(CochranBannerVariant::Facets),
                 ..
             } => Some((spall_strength, critical_opening)),
             _ => None,

@@ -44,15 +44,15 @@ pub fn at(dx_um: u32) -> &'static DamageRecord {
     }
 }
 
-/// The damage case on the cell faces (`variant = "facets"`, with the band rule of 1D) at
-/// `dx_um`.
-fn faces_at(dx_um: u32) -> &'static DamageRecord {
-    static F10: OnceLock<DamageRecord> = OnceLock::new();
-    static F5: OnceLock<DamageRecord> = OnceLock::new();
-    let faces = "material.copper.damage.variant=facets";
+/// The damage case on the lattice planes (`variant = "opening"`, the plane model of
+/// docs/physics.md 3.7, kept for comparison) at `dx_um`.
+fn planes_at(dx_um: u32) -> &'static DamageRecord {
+    static P10: OnceLock<DamageRecord> = OnceLock::new();
+    static P5: OnceLock<DamageRecord> = OnceLock::new();
+    let planes = "material.copper.damage.variant=opening";
     match dx_um {
-        10 => F10.get_or_init(|| run_with(&["discretisation.spacing=1e-5", faces])),
-        _ => F5.get_or_init(|| run_with(&["discretisation.spacing=5e-6", faces])),
+        10 => P10.get_or_init(|| run_with(&["discretisation.spacing=1e-5", planes])),
+        _ => P5.get_or_init(|| run_with(&["discretisation.spacing=5e-6", planes])),
     }
 }
 
@@ -158,19 +158,17 @@ fn spall_planes_at_10_um() {
     check_planes(10, 2);
 }
 
-/// The same rows on the cell faces, where a crack opens on one face of its band: at dx = 5 um
-/// at most two cuts, at 10 um at most three (docs/cracks.md: 2.565 and 2.325 mm; 2.570, 2.330
-/// and 2.450 mm).
+/// The same rows with the plane model (docs/cracks.md: 2.565 and 2.425 mm at 5 um).
 #[test]
-fn faces_cut_the_spall_planes_at_5_um() {
-    check_planes_of(faces_at(5), 5, 1);
-    check_pullback_of(faces_at(5), 5);
+fn the_plane_model_meets_the_same_rows_at_5_um() {
+    check_planes_of(planes_at(5), 5, 1);
+    check_pullback_of(planes_at(5), 5);
 }
 
 #[test]
-fn faces_cut_the_spall_planes_at_10_um() {
-    check_planes_of(faces_at(10), 10, 2);
-    check_pullback_of(faces_at(10), 10);
+fn the_plane_model_meets_the_same_rows_at_10_um() {
+    check_planes_of(planes_at(10), 10, 2);
+    check_pullback_of(planes_at(10), 10);
 }
 
 /// The instant cut-off (`critical_opening = 0`) at dx = 10 um, where neighbouring planes are

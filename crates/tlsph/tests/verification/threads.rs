@@ -29,7 +29,7 @@ strength = { model = "von_mises", shear_modulus = 47.7e9, yield_stress = 0.12e9 
 density = 8930.0
 eos = { model = "mie_gruneisen", c0 = 3940.0, s = 1.49, gamma0 = 2.0 }
 strength = { model = "von_mises", shear_modulus = 47.7e9, yield_stress = 0.12e9 }
-damage = { model = "cochran_banner", spall_strength = 0.1e9, critical_opening = 2.0e-6 }
+damage = { model = "cochran_banner", spall_strength = 0.1e9, critical_opening = 2.0e-6, variant = "opening" }
 [material.pmma]
 density = 1186.0
 eos = { model = "mie_gruneisen", c0 = 2598.0, s = 1.516, gamma0 = 0.97 }
