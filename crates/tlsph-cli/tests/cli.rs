@@ -375,17 +375,30 @@ fn an_overlay_never_overwrites_the_first_runs_figures() {
 #[test]
 fn check_names_the_contact_interfaces_and_the_spall_planes_apart() {
     let cases = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
-    let check = |name: &str| {
-        let o = tlsph(&["check", cases.join(name).to_str().unwrap()]);
+    let check_with = |name: &str, extra: &[&str]| {
+        let path = cases.join(name);
+        let mut args = vec!["check", path.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = tlsph(&args);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         String::from_utf8(o.stdout).unwrap()
     };
+    let check = |name: &str| check_with(name, &[]);
     let spall = check("plate_impact_1d.toml");
     assert!(
         spall.contains("  1 contact interface(s) between bodies")
-            && spall.contains("  1498 spall plane(s)")
+            && spall.contains("  1498 spall cell face(s)")
+            && !spall.contains("spall plane")
             && !spall.contains("pairs"),
         "{spall}"
+    );
+    let planes = check_with(
+        "plate_impact_1d.toml",
+        &["--set", "material.copper.damage.variant=opening"],
+    );
+    assert!(
+        planes.contains("  1498 spall plane(s)") && !planes.contains("cell face"),
+        "{planes}"
     );
     let intact = check("plate_impact_1d_nodamage.toml");
     assert!(

@@ -199,3 +199,93 @@ impl<const D: usize> Band<D> {
         accepted
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DX: f64 = 1.0;
+
+    fn candidates(faces: impl Iterator<Item = usize>) -> Vec<Candidate> {
+        faces
+            .map(|f| Candidate {
+                excess: 1.0,
+                face: f as u32,
+            })
+            .collect()
+    }
+
+    /// In 1D the rule is the band of the lattice line: no face opens within `2 r - 1` lattice
+    /// steps of an open one, nor of one taken before it in the same step.
+    #[test]
+    fn in_1d_a_face_opens_only_outside_the_band_of_the_open_ones() {
+        let centre: Vec<Vector<1>> = (0..11).map(|k| Vector::<1>::new(k as f64 * DX)).collect();
+        let normal = vec![Vector::<1>::new(1.0); 11];
+        let band = Band::new(centre, vec![], DX, 2);
+        let all = candidates((0..11).filter(|&k| k != 5));
+        let accepted = band.select(&all, &[5], &normal, &normal);
+        assert_eq!(accepted, vec![0, 9]);
+    }
+
+    /// On a lattice turned by atan(1/2) the crack plane of an open y-face admits exactly the
+    /// faces whose two sites it separates: the x- and y-faces of its staircase at their several
+    /// depths, and no face of the neighbouring staircases, which share x-faces with it.
+    #[test]
+    fn on_a_turned_lattice_the_open_face_admits_its_own_staircase() {
+        let angle = 0.5f64.atan();
+        let (c, s) = (angle.cos(), angle.sin());
+        let turn = |u: f64, v: f64| Vector::<2>::new(c * u - s * v, s * u + c * v) * DX;
+        let (mut centre, mut normal, mut sites) = (Vec::new(), Vec::new(), Vec::new());
+        for i in -8..8 {
+            for j in -8..8 {
+                let (i, j) = (i as f64, j as f64);
+                centre.push(turn(i + 0.5, j));
+                normal.push(turn(1.0, 0.0));
+                sites.push((turn(i, j), turn(i + 1.0, j)));
+                centre.push(turn(i, j + 0.5));
+                normal.push(turn(0.0, 1.0));
+                sites.push((turn(i, j), turn(i, j + 1.0)));
+            }
+        }
+        let g = centre
+            .iter()
+            .enumerate()
+            .filter(|&(f, _)| f % 2 == 1)
+            .min_by(|a, b| a.1.norm().total_cmp(&b.1.norm()))
+            .map(|(f, _)| f)
+            .unwrap();
+        let direction = vec![Vector::<2>::new(1.0, 0.0); centre.len()];
+        let plane = centre[g].x;
+        let band = Band::new(centre.clone(), vec![], DX, 2);
+        let near: Vec<usize> = (0..centre.len())
+            .filter(|&f| f != g && (centre[f] - centre[g]).norm() <= 2.0 * DX)
+            .collect();
+        // One candidate at a time against the open face alone.
+        let (mut admitted, mut refused) = (0, 0);
+        for &f in &near {
+            let (p, q) = sites[f];
+            let separated = (p.x - plane) * (q.x - plane) <= 1e-9;
+            let accepted = band.select(
+                &candidates([f].into_iter()),
+                &[g as u32],
+                &direction,
+                &normal,
+            );
+            assert_eq!(
+                !accepted.is_empty(),
+                separated,
+                "face {f} at {:?}",
+                centre[f]
+            );
+            if separated {
+                admitted += 1;
+            } else {
+                refused += 1;
+            }
+        }
+        assert!(
+            admitted >= 4 && refused >= 8,
+            "{admitted} admitted, {refused} refused"
+        );
+    }
+}
