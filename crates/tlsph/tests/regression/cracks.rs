@@ -13,12 +13,14 @@
 //! * the RMS of the lateral velocity below 1e-2 of the impact velocity at every sample, total
 //!   energy drift below 1e-3; no two particles closer than 0.5 dx across a cut face;
 //!
-//! and the same rows for the 3D column turned about z by atan(1/2).
+//! and the same rows for the 3D column turned about z by atan(1/2); and the free-edge plate in
+//! a size that fits CI (dx = 100 um) against 1D at the same dx.
 
-use super::features::{prepare, rms_difference};
+use super::features::{one_d, prepare, rms_difference, Trace};
 use super::plate_impact_damage::at;
 use std::sync::OnceLock;
 use tlsph::case::Prepared;
+use tlsph::validation::spalled::record_spall;
 use tlsph::validation::turned::{record_turned, TurnedRecord};
 
 const V0: f64 = 304.0;
@@ -335,4 +337,86 @@ history_interval = 1.0e-8
     );
     assert!(opened > 0, "the halves did not part");
     assert!(((e - e0) / e0).abs() < 1e-3);
+}
+
+/// The free-edge plate of docs/validation.md section 3 in a size that fits CI: the 30 mm plates
+/// of `cases/plate_impact_2d_plate.toml` at dx = 100 um (window 4 mm, to 2.5 us), against 1D
+/// at the same dx. The centre gauge (averaged over the central 2 mm) within 2 % RMS of the 1D
+/// trace, and across the central 8 mm, where the edge release arrives after the first cut, the
+/// target cut on whole flat rows of x-faces at exactly the planes 1D cuts. (The study at
+/// dx = 20 um is in docs/cracks.md, "The free-edge plate".)
+#[test]
+fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
+    const END: f64 = 2.5e-6;
+    let dx = 1.0e-4;
+    let sets = [
+        "discretisation.spacing=1e-4",
+        "time.end=2.5e-6",
+        "body.window.box.max=[9e-3, 15e-3]",
+    ];
+    let Prepared::Two(p) = prepare("plate_impact_2d_plate.toml", &sets) else {
+        panic!("a 2D case");
+    };
+    let mut p = *p;
+    let gauge = p
+        .gauges
+        .iter()
+        .find(|g| g.name == "gauge")
+        .expect("a gauge named `gauge`")
+        .clone();
+    let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
+    let mut trace = Trace::default();
+    let mut next = 0.0;
+    while p.sim.time < END {
+        p.sim.step().expect("stable run");
+        if p.sim.time >= next {
+            trace.t.push(p.sim.time);
+            trace.gpa.push(-p.sim.gauge_value(&gauge) * 1e-9);
+            next += 5e-9;
+        }
+    }
+    let s = &p.sim;
+    let energy_error = (s.kinetic_energy() + s.internal_energy()) / e0 - 1.0;
+    let one = record_spall(one_d(prepare(
+        "plate_impact_1d.toml",
+        &["discretisation.spacing=1e-4", "time.end=2.5e-6"],
+    )))
+    .expect("stable 1D run");
+    let plateau = one.gauge.features().plateau;
+    let rms = rms_difference(&trace, &one.gauge, END);
+    // The cut x-faces of the target's central 8 mm, by their plane.
+    let x0 = &s.particles.reference.x0;
+    let mut rows: std::collections::BTreeMap<i64, usize> = Default::default();
+    for f in (0..s.cracks.len()).filter(|&f| s.cracks.cut[f]) {
+        let [a, b] = s.cracks.sides[f].map(|i| x0[i as usize]);
+        let c = (a + b) * 0.5;
+        if c[0] > 0.0 && c[0] < 5e-3 && c[1].abs() < 4e-3 && s.cracks.normal[f][0] > 0.99 {
+            *rows.entry((c[0] / dx * 2.0).round() as i64).or_default() += 1;
+        }
+    }
+    let planes: Vec<f64> = rows.keys().map(|&k| k as f64 * dx / 2.0).collect();
+    let mut planes_1d: Vec<f64> = one.cuts.iter().map(|c| c.0).collect();
+    planes_1d.sort_by(f64::total_cmp);
+    eprintln!(
+        "plate at dx = 100 um: centre gauge RMS against 1D {rms:.4} GPa = {:.2} % of the \
+         plateau; central 8 mm cut at X = {planes:?} m ({:?} faces each), 1D at {planes_1d:?}; \
+         energy error {energy_error:.2e}",
+        100.0 * rms / plateau,
+        rows.values().collect::<Vec<_>>()
+    );
+    assert!(rms < 0.02 * plateau, "RMS {rms} GPa against {plateau}");
+    assert_eq!(
+        planes.len(),
+        planes_1d.len(),
+        "{planes:?} against {planes_1d:?}"
+    );
+    for (x, x1) in planes.iter().zip(&planes_1d) {
+        assert!((x - x1).abs() < 1e-3 * dx, "a cut at {x} m, 1D at {x1} m");
+    }
+    let across = (8e-3 / dx).round() as usize;
+    assert!(
+        rows.values().all(|&n| n == across),
+        "rows not whole: {rows:?}"
+    );
+    assert!(energy_error.abs() < 1e-3, "energy drift {energy_error}");
 }
