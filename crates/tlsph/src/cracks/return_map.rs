@@ -97,9 +97,18 @@ impl<const D: usize> Cracks<D> {
         // limit (a face starts to open along the principal direction of its particles).
         let mut active: Vec<u32> = Vec::new();
         let mut candidates: Vec<Candidate> = Vec::new();
-        let mut fresh_state: HashMap<u32, (bool, f64)> = HashMap::new();
+        // Of each candidate: whether it was dormant, and its trial traction.
+        let mut trial: Vec<(bool, f64)> = Vec::new();
+        // The cohesive faces that are open or cut, for the band (`band`).
+        let mut open: Vec<u32> = Vec::new();
         for f in 0..self.len() {
             let d = self.opening[f];
+            if !self.embedded[f]
+                && matches!(self.kind[f], FaceKind::Cohesive { .. })
+                && (d > 0.0 || self.cut[f])
+            {
+                open.push(f as u32);
+            }
             let dormant = self.direction[f] == Vector::<D>::zeros();
             let [p, q] = self.sides[f];
             if d == 0.0 {
@@ -173,7 +182,7 @@ impl<const D: usize> Cracks<D> {
                         excess: t - limit,
                         face: f as u32,
                     });
-                    fresh_state.insert(f as u32, (dormant, t));
+                    trial.push((dormant, t));
                     continue;
                 }
                 if !self.evaluated[f] && d == self.opening_old[f] {
@@ -187,20 +196,11 @@ impl<const D: usize> Cracks<D> {
         // open or cut cohesive face (or one taken before them) blocks, so the rule depends on
         // no order.
         if !candidates.is_empty() {
-            let open: Vec<u32> = (0..self.len())
-                .filter(|&g| {
-                    !self.embedded[g]
-                        && matches!(self.kind[g], FaceKind::Cohesive { .. })
-                        && (self.opening[g] > 0.0 || self.cut[g])
-                })
-                .map(|g| g as u32)
-                .collect();
             let accepted = self
                 .band
                 .select(&candidates, &open, &self.direction, &self.normal);
-            for c in &candidates {
+            for (c, &(dormant, t)) in candidates.iter().zip(&trial) {
                 let f = c.face as usize;
-                let (dormant, t) = fresh_state[&c.face];
                 if accepted.binary_search(&c.face).is_err() {
                     if dormant {
                         self.direction[f] = Vector::<D>::zeros();
