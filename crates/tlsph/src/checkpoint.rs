@@ -20,7 +20,7 @@ use std::path::Path;
 /// File name of the checkpoint in the output directory.
 pub const CHECKPOINT: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"TLSPHCKP";
-const VERSION: u32 = 5;
+const VERSION: u32 = 6;
 const SNAPSHOT_TIMES: &str = "driver.snapshot_times";
 /// The slots of the crack jumps: a row is added where a crack starts to open, so their number
 /// depends on the run so far.
@@ -208,10 +208,21 @@ fn state_arrays<const D: usize, V: Visitor>(
     v.array("bond_damage.removed_time", &mut b.removed_time)?;
     v.array("bond_damage.stencil", &mut b.stencil)?;
     v.array("bond_damage.plane_cut_time", &mut b.plane_cut_time)?;
-    let (opening, opening_old, traction, cut, cut_time, direction, slot_start, slots, evaluated) =
-        s.cracks.state_mut();
+    let (
+        opening,
+        opening_old,
+        damage_opening,
+        traction,
+        cut,
+        cut_time,
+        direction,
+        slot_start,
+        slots,
+        evaluated,
+    ) = s.cracks.state_mut();
     v.array("cracks.opening", opening)?;
     v.array("cracks.opening_old", opening_old)?;
+    v.array("cracks.damage_opening", damage_opening)?;
     v.array("cracks.traction", traction)?;
     v.array("cracks.cut", cut)?;
     v.array("cracks.cut_time", cut_time)?;

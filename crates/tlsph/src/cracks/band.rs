@@ -21,6 +21,12 @@
 //! first decides the staircase its neighbours may open on: the faces of a staircase are picked
 //! together, not line by line, and a second crack is at least the band's width away.
 //!
+//! **The comb's share.** Within a spall zone the band leaves a comb of open faces `W + dx/2`
+//! apart, and each of them carries the opening of the lattice faces around it that the band keeps
+//! shut. [`Band::shares`] gives the number of lattice faces `m_f` a face stands for, from the
+//! faces beside it in its comb and how fast they opened in the last step (`Cracks::shares` and
+//! docs/cracks.md, "The comb's share").
+//!
 //! Of the faces that reach the criterion in the same step, those of the most strained crack
 //! plane go first: each candidate is ranked by the mean excess `T_g - sigma_lim,g` of the
 //! candidates its own plane separates within `W` of it, then by its own excess, then by its
@@ -136,6 +142,69 @@ impl<const D: usize> Band<D> {
         out.dedup();
     }
 
+    /// The number of lattice faces `m_f` that each face of `faces` stands for, from the opening
+    /// of every face in the last step `increment` (m) and the opening directions `direction`.
+    ///
+    /// On each side of `f` along `n_f`, the comb neighbour is the nearest face `g` that opened
+    /// in the last step with `0.5 dx < |s| <= W + dx`, `s = (c_g - c_f) . n_f`, and within `W`
+    /// of `f` across `n_f` (periodic axes wrapped). The `(|s|/dx - 1)` lattice faces between
+    /// them are kept shut by the band and shared by the two, half each, and they open as fast
+    /// as the slower of the two does:
+    /// ```text
+    /// m_f = 1 + sum_sides w_s (|s_s|/dx - 1)/2,   w_s = min(1, increment_g / increment_f)
+    /// ```
+    /// A side without a comb neighbour (the comb's edge) is taken to be like the other side, so
+    /// that the share measures how far the opening has localised and not where the face lies in
+    /// its comb; a face without comb neighbours stands for itself alone (`m_f = 1`), as does a
+    /// face whose neighbours have stopped.
+    pub fn shares(&self, faces: &[u32], increment: &[f64], direction: &[Vector<D>]) -> Vec<f64> {
+        let reach = self.width + self.spacing;
+        let mut grid = Grid::new(1.5 * reach);
+        for (g, &d) in increment.iter().enumerate() {
+            if d > 0.0 {
+                grid.insert(&self.centre[g], g as u32);
+            }
+        }
+        let mut near = Vec::new();
+        faces
+            .iter()
+            .map(|&f| {
+                let f_ = f as usize;
+                let n = direction[f_];
+                self.near(&grid, f_, &mut near);
+                // Of each side: the distance to its comb neighbour and that neighbour.
+                let mut closest: [Option<(f64, usize)>; 2] = [None, None];
+                for &g in near.iter().filter(|&&g| g != f) {
+                    let d = self.offset(g as usize, f_);
+                    let s = d.dot(&n);
+                    let across = (d - n * s).norm();
+                    if s.abs() <= 0.5 * self.spacing || s.abs() > reach || across > self.width {
+                        continue;
+                    }
+                    let side = &mut closest[usize::from(s > 0.0)];
+                    if side.is_none_or(|(t, _)| s.abs() < t) {
+                        *side = Some((s.abs(), g as usize));
+                    }
+                }
+                let own = increment[f_];
+                let terms: Vec<f64> = closest
+                    .iter()
+                    .flatten()
+                    .map(|&(s, g)| {
+                        let w = if own > 0.0 {
+                            (increment[g] / own).min(1.0)
+                        } else {
+                            1.0
+                        };
+                        w * (0.5 * (s / self.spacing - 1.0)).max(0.0)
+                    })
+                    .collect();
+                let sides: f64 = terms.iter().sum();
+                1.0 + if terms.len() == 1 { 2.0 * sides } else { sides }
+            })
+            .collect()
+    }
+
     /// The candidates that may start to open, ascending: ranked as in the module docs and taken
     /// in that order unless an open or cut face of `open`, or a candidate taken before, blocks
     /// them. `direction` holds every face's opening direction (set for the candidates), `normal`
@@ -225,6 +294,30 @@ mod tests {
         let all = candidates((0..11).filter(|&k| k != 5));
         let accepted = band.select(&all, &[5], &normal, &normal);
         assert_eq!(accepted, vec![0, 9]);
+    }
+
+    /// In 1D a comb face 4 lattice steps from its neighbours stands for the 4 lattice faces of
+    /// its stretch of the comb while they open alike, at the comb's edge too; for fewer as its
+    /// neighbours slow down; for itself alone without growing neighbours.
+    #[test]
+    fn a_comb_face_stands_for_the_faces_its_band_keeps_shut() {
+        let centre: Vec<Vector<1>> = (0..21).map(|k| Vector::<1>::new(k as f64 * DX)).collect();
+        let direction = vec![Vector::<1>::new(1.0); 21];
+        let band = Band::new(centre, vec![], DX, 2);
+        let mut increment = vec![0.0; 21];
+        for f in [4, 8, 12] {
+            increment[f] = 1.0;
+        }
+        let m = band.shares(&[4, 8, 12, 18], &increment, &direction);
+        assert_eq!(m, vec![4.0, 4.0, 4.0, 1.0]);
+        // The face at 12 slows to a quarter of the rate of the face at 8.
+        increment[12] = 0.25;
+        let m = band.shares(&[8, 12], &increment, &direction);
+        assert_eq!(m, vec![1.0 + 1.5 + 0.25 * 1.5, 4.0]);
+        // Its neighbours stopped: the face at 8 stands for itself.
+        increment[4] = 0.0;
+        increment[12] = 0.0;
+        assert_eq!(band.shares(&[8], &increment, &direction), vec![1.0]);
     }
 
     /// On a lattice turned by atan(1/2) the crack plane of an open y-face admits exactly the

@@ -54,6 +54,22 @@
 //! that a staircase on a turned lattice is picked as a whole. In 1D this is the band of a
 //! lattice line.
 //!
+//! **The comb's share.** In a spall zone the band leaves a comb of open faces, each
+//! `W + dx/2` from the next, and each carries the opening of the lattice faces around it that the
+//! band keeps shut. Its law therefore softens with its own share of the opening, the damage
+//! opening `omega_f`, not with all of it: while it stands for `m_f` lattice faces
+//! (`band::Band::shares`, from how fast its comb neighbours open against it),
+//! ```text
+//! T_f <= sigma_s (1 - omega_f/D_c),   d omega_f = d delta_f / m_f   (opening),
+//! omega_f = omega_f^n delta_f / delta_f^n   (closing)
+//! ```
+//! and the face is cut when `omega_f = D_c`. While a comb opens alike its faces soften as the
+//! lattice faces of a per-cell law would; as the opening localises its neighbours slow down,
+//! `m_f` falls to 1 and the face softens with all of its opening, as before. `m_f` is taken from
+//! the last step's openings, so the problem of a step stays as unique as without it. Without the
+//! share a comb face softened four times as fast as its stretch of the zone, and the piece
+//! between two cuts broke again (docs/cracks.md, "The comb's share").
+//!
 //! **Energy.** The opening work `1/2 (G_f^n + G_f^(n+1)) d delta_f` goes to heat in the
 //! particles whose bonds cross the face, in proportion to their weight in `G_f`.
 //!
@@ -260,6 +276,16 @@ pub struct Cracks<const D: usize> {
     pub opening: Vec<f64>,
     /// Opening at the start of the step (m).
     pub opening_old: Vec<f64>,
+    /// The damage opening `omega_f <= delta_f` (m): the face's own share of its opening, which
+    /// its Cochran-Banner law softens with and which cuts it at `D_c` (the opening itself where
+    /// the face stands for itself alone, see "The comb's share" in the module docs).
+    pub damage_opening: Vec<f64>,
+    /// `omega_f` at the start of the step (m).
+    damage_opening_old: Vec<f64>,
+    /// How much each face opened in the last step (m; 0 where it did not).
+    increment: Vec<f64>,
+    /// The number of lattice faces `m_f` each active face stands for in this step.
+    share: Vec<f64>,
     /// Traction `T_f` at the end of the last step where it was evaluated (Pa), NaN elsewhere.
     pub traction: Vec<f64>,
     /// Cohesive faces cut by damage.
@@ -297,9 +323,10 @@ pub struct Cracks<const D: usize> {
 }
 
 /// The evolving state of [`Cracks`], for the checkpoint: openings, openings at the start of
-/// the step, tractions, cuts, cut times, directions, the first slot of each particle's row,
+/// the step, damage openings, tractions, cuts, cut times, directions, the first slot of each particle's row,
 /// the slots, faces evaluated in the last step.
 pub(crate) type CrackState<'a, const D: usize> = (
+    &'a mut Vec<f64>,
     &'a mut Vec<f64>,
     &'a mut Vec<f64>,
     &'a mut Vec<f64>,
@@ -453,6 +480,10 @@ impl<const D: usize> Cracks<D> {
         cracks.embedded = (0..entities).map(|e| e >= faces).collect();
         cracks.opening = vec![0.0; entities];
         cracks.opening_old = vec![0.0; entities];
+        cracks.damage_opening = vec![0.0; entities];
+        cracks.damage_opening_old = vec![0.0; entities];
+        cracks.increment = vec![0.0; entities];
+        cracks.share = vec![1.0; entities];
         cracks.traction = vec![f64::NAN; entities];
         cracks.cut = vec![false; entities];
         cracks.cut_time = vec![f64::NAN; entities];
@@ -627,7 +658,7 @@ impl<const D: usize> Cracks<D> {
         self.cut[f] || self.kind[f] == FaceKind::Contact
     }
 
-    /// Damage of face `f` in [0, 1]: `delta/D_c` of a cohesive face, 1 once cut (0 for contact).
+    /// Damage of face `f` in [0, 1]: `omega/D_c` of a cohesive face, 1 once cut (0 for contact).
     pub fn damage(&self, f: usize) -> f64 {
         match self.kind[f] {
             FaceKind::Contact => 0.0,
@@ -637,7 +668,7 @@ impl<const D: usize> Cracks<D> {
                 if self.cut[f] {
                     1.0
                 } else if critical_opening > 0.0 {
-                    (self.opening[f] / critical_opening).min(1.0)
+                    (self.damage_opening[f] / critical_opening).min(1.0)
                 } else {
                     0.0
                 }
@@ -645,9 +676,13 @@ impl<const D: usize> Cracks<D> {
         }
     }
 
-    /// Keeps the openings of the start of the step.
+    /// Keeps the openings of the start of the step, and how much each face opened in the last.
     pub fn begin_step(&mut self) {
+        for f in 0..self.len() {
+            self.increment[f] = (self.opening[f] - self.opening_old[f]).max(0.0);
+        }
         self.opening_old.clone_from(&self.opening);
+        self.damage_opening_old.clone_from(&self.damage_opening);
     }
 
     /// The cut flags of the slots from the faces.
@@ -721,6 +756,7 @@ impl<const D: usize> Cracks<D> {
         (
             &mut self.opening,
             &mut self.opening_old,
+            &mut self.damage_opening,
             &mut self.traction,
             &mut self.cut,
             &mut self.cut_time,

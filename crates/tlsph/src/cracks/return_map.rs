@@ -39,6 +39,39 @@ impl<const D: usize> Cracks<D> {
         out.dedup();
     }
 
+    /// The damage opening `omega_f` of face `f` at the opening `d` (module docs, "The comb's
+    /// share"): `omega^n + (d - delta^n)/m_f` while it opens, within `[0, d]`, and
+    /// `omega^n d / delta^n` while it closes; the opening itself where the face has stood for
+    /// itself alone.
+    fn damage_opening_at(&self, f: usize, d: f64) -> f64 {
+        let (w0, d0, m) = (
+            self.damage_opening_old[f],
+            self.opening_old[f],
+            self.share[f],
+        );
+        if m == 1.0 && w0 == d0 {
+            d
+        } else if d < d0 {
+            w0 * d.max(0.0) / d0
+        } else {
+            (w0 + (d - d0) / m).clamp(0.0, d)
+        }
+    }
+
+    /// The opening at which face `f`'s damage opening reaches `D_c` in this step.
+    fn cut_opening(&self, f: usize, dc: f64) -> f64 {
+        let (w0, d0, m) = (
+            self.damage_opening_old[f],
+            self.opening_old[f],
+            self.share[f],
+        );
+        if m == 1.0 && w0 == d0 {
+            dc
+        } else {
+            d0 + (dc - w0) * m
+        }
+    }
+
     /// The opening of face `f` after one projected Newton correction from the traction `t`,
     /// the opening `d` and the stiffness `a` (Pa/m).
     fn corrected(&self, f: usize, t: f64, d: f64, a: f64) -> f64 {
@@ -54,16 +87,16 @@ impl<const D: usize> Cracks<D> {
         else {
             return d;
         };
-        let soft = s / dc;
-        let limit = s * (1.0 - d / dc);
-        let reg = self.regularisation * soft;
+        let soft = s / (dc * self.share[f]);
+        let limit = s * (1.0 - self.damage_opening_at(f, d) / dc);
+        let reg = self.regularisation * s / dc;
         if d >= d0 {
             let r = t - limit - reg * (d - d0);
             if r > 0.0 || d > d0 {
                 let slope = a + reg - soft;
                 if !(slope > 0.0) {
                     // The softening outruns the unloading of the solid: the face snaps open.
-                    return d.max(dc);
+                    return d.max(self.cut_opening(f, dc));
                 }
                 (d + r / slope).max(d0)
             } else if t < 0.0 && d > 0.0 {
@@ -165,7 +198,7 @@ impl<const D: usize> Cracks<D> {
                     critical_opening,
                 } if !self.cut[f] => {
                     if critical_opening > 0.0 {
-                        spall_strength * (1.0 - d / critical_opening)
+                        spall_strength * (1.0 - self.damage_opening[f] / critical_opening)
                     } else {
                         spall_strength
                     }
@@ -216,6 +249,7 @@ impl<const D: usize> Cracks<D> {
             }
         }
         active.sort_unstable();
+        self.shares(&active);
         // An instant cut-off (D_c = 0): a face above sigma_s is cut at once.
         self.cut_where(&active, time, |_, dc| dc <= 0.0);
         self.step_tangent.clear();
@@ -248,8 +282,12 @@ impl<const D: usize> Cracks<D> {
             }
             self.apply_openings(&active, &next, host);
         }
-        // Cuts, rates, the faces whose traction is current.
-        self.cut_where(&active, time, |d, dc| d > 0.0 && d >= dc);
+        // Damage openings, cuts, rates, the faces whose traction is current.
+        for &f in &active {
+            let f = f as usize;
+            self.damage_opening[f] = self.damage_opening_at(f, self.opening[f]);
+        }
+        self.cut_where(&active, time, |w, dc| w > 0.0 && w >= dc);
         for s in &mut self.jumps.slots {
             s.rate = Vector::<D>::zeros();
         }
@@ -262,6 +300,33 @@ impl<const D: usize> Cracks<D> {
         self.evaluated.iter_mut().for_each(|e| *e = false);
         for &f in &active {
             self.evaluated[f as usize] = true;
+        }
+    }
+
+    /// The number of lattice faces `m_f` each of the `active` faces stands for in this step
+    /// (`Band::shares`, from the openings of the last step among the intact cohesive faces; 1
+    /// for the embedded cracks and the cut and contact faces).
+    fn shares(&mut self, active: &[u32]) {
+        let increment: Vec<f64> = (0..self.len())
+            .map(|g| {
+                if self.embedded[g] || self.is_cut(g) {
+                    0.0
+                } else {
+                    self.increment[g]
+                }
+            })
+            .collect();
+        let faces: Vec<u32> = active
+            .iter()
+            .copied()
+            .filter(|&f| !self.embedded[f as usize] && !self.is_cut(f as usize))
+            .collect();
+        for &f in active {
+            self.share[f as usize] = 1.0;
+        }
+        let shares = self.band.shares(&faces, &increment, &self.direction);
+        for (&f, m) in faces.iter().zip(shares) {
+            self.share[f as usize] = m;
         }
     }
 
@@ -471,27 +536,28 @@ impl<const D: usize> Cracks<D> {
     }
 
     /// The accelerated opening `x` of face `f` kept where the law allows it, `g` its Newton
-    /// target: never negative, and for an intact cohesive face never past `D_c` by
-    /// extrapolation (it goes at most half of the way from the target to `D_c`, and a target
-    /// at or past `D_c`, a face that snaps open, is taken as it is), so that the acceleration
-    /// cuts no face that the law would not.
+    /// target: never negative, and for an intact cohesive face never past its cut opening by
+    /// extrapolation (the opening at which its damage opening reaches `D_c`: it goes at most
+    /// half of the way from the target to it, and a target at or past it, a face that snaps
+    /// open, is taken as it is), so that the acceleration cuts no face that the law would not.
     fn accelerated(&self, f: usize, x: f64, g: f64) -> f64 {
         let x = x.max(0.0);
         match self.kind[f] {
             FaceKind::Cohesive {
                 critical_opening, ..
             } if !self.is_cut(f) => {
-                if g >= critical_opening {
+                let cut = self.cut_opening(f, critical_opening);
+                if g >= cut {
                     g
                 } else {
-                    x.min(g + 0.5 * (critical_opening - g))
+                    x.min(g + 0.5 * (cut - g))
                 }
             }
             _ => x,
         }
     }
 
-    /// Cuts the intact cohesive faces of `active` for which `cut(delta, D_c)` holds, at `time`,
+    /// Cuts the intact cohesive faces of `active` for which `cut(omega, D_c)` holds, at `time`,
     /// and refreshes the cut flags of the bonds if any was cut.
     fn cut_where(&mut self, active: &[u32], time: f64, cut: impl Fn(f64, f64) -> bool) {
         let mut newly_cut = false;
@@ -501,7 +567,7 @@ impl<const D: usize> Cracks<D> {
                 critical_opening, ..
             } = self.kind[f]
             {
-                if !self.cut[f] && cut(self.opening[f], critical_opening) {
+                if !self.cut[f] && cut(self.damage_opening[f], critical_opening) {
                     self.cut[f] = true;
                     self.cut_time[f] = time;
                     newly_cut = true;

@@ -73,8 +73,8 @@ struct Bytes {
     bond: f64,
     /// A directed bond of a ghost's row (found, then dropped from the rows).
     ghost_bond: f64,
-    /// A cell face: kind, sides, normal, direction, band centre, openings, traction, flags,
-    /// cut time, crossing range.
+    /// A cell face: kind, sides, normal, direction, band centre, openings, damage openings,
+    /// last increment, share, traction, flags, cut time, crossing range.
     face: f64,
     /// A crossing in the simulation.
     crossing: f64,
@@ -137,7 +137,7 @@ impl Bytes {
             ghost: 4.0 + 2.0 * v,
             bond: 5.0,
             ghost_bond: 4.0,
-            face: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 5.0 * 8.0 + 3.0 + 8.0,
+            face: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 9.0 * 8.0 + 3.0 + 8.0,
             crossing: size_of::<Crossing>() as f64,
             crossing_build: 1.5 * size_of::<(u32, Crossing)>() as f64,
             site_build: 8.0 * D as f64
