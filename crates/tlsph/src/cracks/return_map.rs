@@ -10,6 +10,12 @@ use std::collections::HashMap;
 /// The depth of the Anderson mixing of the faces' Newton iteration (`anderson`).
 const ANDERSON_DEPTH: usize = 5;
 
+/// The largest change of an opening in an accelerated iteration, in multiples of the plain
+/// Newton step's largest change (the residual); beyond it the plain step is taken, so that a
+/// nearly singular history of the mixing cannot throw an opening far off (found where a cut
+/// face, 0.1 mm open, jumped to 0.67 m in one iteration and the particle beside it inverted).
+const SAFEGUARD: f64 = 10.0;
+
 /// The linearised problem of a Newton iteration is solved to this fraction of the previous
 /// iteration's residual (an inexact Newton iteration), and to a tenth of the tolerance once that
 /// is smaller.
@@ -277,6 +283,16 @@ impl<const D: usize> Cracks<D> {
             }
             previous = residual;
             let mut next = mixing.next(&current, &target);
+            let mixed = next
+                .iter()
+                .zip(&current)
+                .fold(0.0f64, |m, (y, x)| m.max((y - x).abs()));
+            if !(mixed <= SAFEGUARD * residual) {
+                // The mixing extrapolates far beyond the plain Newton step (its history nearly
+                // singular): take the plain step, and start the mixing again from it.
+                mixing = Anderson::new(ANDERSON_DEPTH);
+                next.clone_from(&target);
+            }
             for (a, &f) in active.iter().enumerate() {
                 next[a] = self.accelerated(f as usize, next[a], target[a]);
             }
@@ -307,6 +323,17 @@ impl<const D: usize> Cracks<D> {
     /// (`Band::shares`, from the openings of the last step among the intact cohesive faces; 1
     /// for the embedded cracks and the cut and contact faces).
     fn shares(&mut self, active: &[u32]) {
+        for &f in active {
+            self.share[f as usize] = 1.0;
+        }
+        let faces: Vec<u32> = active
+            .iter()
+            .copied()
+            .filter(|&f| !self.embedded[f as usize] && !self.is_cut(f as usize))
+            .collect();
+        if faces.is_empty() {
+            return;
+        }
         let increment: Vec<f64> = (0..self.len())
             .map(|g| {
                 if self.embedded[g] || self.is_cut(g) {
@@ -316,14 +343,6 @@ impl<const D: usize> Cracks<D> {
                 }
             })
             .collect();
-        let faces: Vec<u32> = active
-            .iter()
-            .copied()
-            .filter(|&f| !self.embedded[f as usize] && !self.is_cut(f as usize))
-            .collect();
-        for &f in active {
-            self.share[f as usize] = 1.0;
-        }
         let shares = self.band.shares(&faces, &increment, &self.direction);
         for (&f, m) in faces.iter().zip(shares) {
             self.share[f as usize] = m;
