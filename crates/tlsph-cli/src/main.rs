@@ -12,6 +12,9 @@ use std::time::Instant;
 use tlsph::case;
 use tlsph::output::{figures, RunOptions};
 
+#[cfg(feature = "mpi")]
+mod mpi_comm;
+
 #[derive(Parser)]
 #[command(
     name = "tlsph",
@@ -167,13 +170,89 @@ const CHECK_FAILED: i32 = 2;
 
 fn main() {
     let cli = Cli::parse();
-    match execute(cli) {
-        Ok(Outcome::Done) => {}
-        Ok(Outcome::ChecksFailed) => std::process::exit(CHECK_FAILED),
+    let ranks = Ranks::start();
+    let code = match execute(cli, &ranks) {
+        Ok(Outcome::Done) => 0,
+        Ok(Outcome::ChecksFailed) => CHECK_FAILED,
         Err(e) => {
-            eprintln!("tlsph: {}", one_line(&e));
-            std::process::exit(1);
+            ranks.fail(&one_line(&e));
+            1
         }
+    };
+    ranks.finish();
+    std::process::exit(code);
+}
+
+/// The processes of a run: one, or the ranks of `mpirun` (the `mpi` feature, docs/parallel.md).
+struct Ranks {
+    #[cfg(feature = "mpi")]
+    universe: Option<mpi::environment::Universe>,
+}
+
+impl Ranks {
+    /// Starts MPI where the program is built with it.
+    fn start() -> Self {
+        #[cfg(feature = "mpi")]
+        {
+            // The run loop calls MPI from one thread of the worker pool at a time.
+            let universe =
+                mpi::initialize_with_threading(mpi::Threading::Serialized).map(|(u, _)| u);
+            if universe.is_some() {
+                // A panic on one rank must not leave the others waiting in a collective.
+                let default = std::panic::take_hook();
+                std::panic::set_hook(Box::new(move |info| {
+                    default(info);
+                    mpi_comm::abort(101);
+                }));
+            }
+            Ranks { universe }
+        }
+        #[cfg(not(feature = "mpi"))]
+        Ranks {}
+    }
+
+    /// The communicator of a run decomposed over several ranks; `None` in one process (also
+    /// `mpirun -n 1`, which runs as one process does).
+    fn communicator(&self) -> Option<Arc<dyn tlsph::domain::Communicator>> {
+        #[cfg(feature = "mpi")]
+        if self.universe.is_some() {
+            let world: Arc<dyn tlsph::domain::Communicator> = Arc::new(mpi_comm::World);
+            if world.size() > 1 {
+                return Some(world);
+            }
+        }
+        None
+    }
+
+    /// Ends MPI (`MPI_Finalize`) before the process exits.
+    fn finish(self) {
+        #[cfg(feature = "mpi")]
+        drop(self.universe);
+    }
+
+    /// This rank and the number of ranks.
+    fn rank_and_size(&self) -> (usize, usize) {
+        self.communicator().map_or((0, 1), |c| (c.rank(), c.size()))
+    }
+
+    /// Reports an error. Over several ranks rank 0 prints it and ends every rank (an error
+    /// seen by one rank alone would leave the others waiting); another rank gives rank 0 a
+    /// second to do so first, since most errors (a bad case, an instability) reach every rank
+    /// at once, then prints its own and ends them all.
+    fn fail(&self, message: &str) {
+        let (rank, size) = self.rank_and_size();
+        if rank == 0 {
+            eprintln!("tlsph: {message}");
+        }
+        #[cfg(feature = "mpi")]
+        if size > 1 {
+            if rank != 0 {
+                std::thread::sleep(std::time::Duration::from_secs(1));
+                eprintln!("tlsph (rank {rank}): {message}");
+            }
+            mpi_comm::abort(1);
+        }
+        let _ = size;
     }
 }
 
@@ -200,7 +279,7 @@ fn one_line(e: &anyhow::Error) -> String {
     out
 }
 
-fn execute(cli: Cli) -> Result<Outcome> {
+fn execute(cli: Cli, ranks: &Ranks) -> Result<Outcome> {
     let done = match cli.command {
         Command::Validate {
             quick,
@@ -291,11 +370,14 @@ fn execute(cli: Cli) -> Result<Outcome> {
             no_plots,
             memory_limit,
         } => {
+            let (rank, _) = ranks.rank_and_size();
             let how = How {
                 threads,
-                quiet,
+                // Rank 0 speaks for a run over several ranks.
+                quiet: quiet || rank != 0,
                 no_plots,
                 memory: limit(memory_limit),
+                comm: ranks.communicator(),
             };
             match restart {
                 Some(dir) => run(
@@ -486,6 +568,8 @@ struct How {
     no_plots: bool,
     /// `--memory-limit`, or the machine's memory.
     memory: tlsph::memory::Limit,
+    /// The ranks of a run decomposed over several processes.
+    comm: Option<Arc<dyn tlsph::domain::Communicator>>,
 }
 
 fn run(
@@ -502,15 +586,17 @@ fn run(
     // The pool starts once the case's size is known, before the set-up (whose neighbour
     // search runs on it).
     let mut started = None;
-    let prepared = case::build_within(&loaded, how.memory, &mut |budget| {
+    let ranks = how.comm.as_ref().map_or(1, |c| c.size());
+    let announce = &mut |budget: &tlsph::memory::Budget| {
         if !how.quiet {
             println!("{}", budget.describe());
         }
         let threads = how
             .threads
-            .unwrap_or_else(|| threads_for(budget.estimate.counts.bonds));
+            .unwrap_or_else(|| threads_for(budget.estimate.counts.bonds / ranks as f64));
         started = Some(start_threads(Some(threads)));
-    });
+    };
+    let prepared = case::build_on(&loaded, how.memory, announce, how.comm.clone());
     let threads = started.unwrap_or_else(|| start_threads(how.threads))?;
     let prepared = prepared?;
     on_pool(|| run_prepared(prepared, &case_path, out, how, restart, threads))
@@ -525,7 +611,17 @@ const BONDS_PER_THREAD: f64 = 1500.0;
 /// one, at most the cores.
 fn threads_for(bonds: f64) -> usize {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    ((bonds / BONDS_PER_THREAD) as usize).clamp(1, cores)
+    ((bonds / BONDS_PER_THREAD) as usize).clamp(1, (cores / ranks_on_this_machine()).max(1))
+}
+
+/// How many ranks of the run share this machine's cores: what the MPI launcher says
+/// (`OMPI_COMM_WORLD_LOCAL_SIZE` of Open MPI, `MPI_LOCALNRANKS` of MPICH), 1 without one.
+fn ranks_on_this_machine() -> usize {
+    ["OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"]
+        .iter()
+        .find_map(|k| std::env::var(k).ok()?.parse().ok())
+        .unwrap_or(1usize)
+        .max(1)
 }
 
 /// [`run`] of the built case on a thread of the worker pool of `threads`.

@@ -272,6 +272,7 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         interface_stiffness: sim.numerics.interface_stiffness,
         interface_damping: sim.numerics.interface_damping,
         pair_block: sim.pair_block,
+        block_origin: 0,
     };
     let mut acc = vec![p.motion.acc[0]; n];
     let mut heating = vec![0.0; n];

@@ -4,9 +4,9 @@
 //! `state_arrays` is the one list of that state; the writer and the reader both walk it, so
 //! a buffer added to the simulation needs one line there (ARCHITECTURE.md, "Checkpoint").
 //!
-//! Format (little-endian): the magic `TLSPHCKP`, `u32` version, `u32` dimension, `u64` counts of
-//! particles (ghosts included), real particles, pairs and planes, `u64` FNV-1a hash of the case
-//! as run; then each array as `u32` name length, the name, `u64` element count, `u32` words per
+//! Format (little-endian): the magic `TLSPHCKP`, `u32` version, `u64` dimension, counts of
+//! particles (ghosts included), real particles, pairs and planes, the number of ranks and this
+//! rank, `u64` FNV-1a hash of the case as run; then each array as `u32` name length, the name, `u64` element count, `u32` words per
 //! element and the elements as 64-bit words (`f64` bits, integers, booleans as 0 or 1).
 
 use crate::cracks::Slot;
@@ -19,8 +19,17 @@ use std::path::Path;
 
 /// File name of the checkpoint in the output directory.
 pub const CHECKPOINT: &str = "checkpoint.bin";
+
+/// The checkpoint file of `sim` in `dir`: [`CHECKPOINT`] in one process, one file per rank
+/// over several (`checkpoint.rankR.bin`), each holding the rank's particles and halo.
+pub fn path_of<const D: usize>(dir: &Path, sim: &Simulation<D>) -> std::path::PathBuf {
+    match &sim.domain {
+        None => dir.join(CHECKPOINT),
+        Some(d) => dir.join(format!("checkpoint.rank{}.bin", d.rank())),
+    }
+}
 const MAGIC: &[u8; 8] = b"TLSPHCKP";
-const VERSION: u32 = 6;
+const VERSION: u32 = 7;
 const SNAPSHOT_TIMES: &str = "driver.snapshot_times";
 /// The slots of the crack jumps: a row is added where a crack starts to open, so their number
 /// depends on the run so far.
@@ -350,8 +359,18 @@ impl Visitor for Reader<'_> {
     }
 }
 
-fn header_counts<const D: usize>(s: &Simulation<D>) -> [(&'static str, u64); 5] {
+fn header_counts<const D: usize>(s: &Simulation<D>) -> [(&'static str, u64); 7] {
+    let (ranks, rank) = s
+        .domain
+        .as_ref()
+        .map_or((1, 0), |d| (d.size() as u64, d.rank() as u64));
     [
+        (
+            "the number of ranks (restart with as many as the run had: `mpirun -n` that number, \
+             or one process for 1)",
+            ranks,
+        ),
+        ("the rank", rank),
         ("the dimension", D as u64),
         (
             "the particle count (ghosts included)",

@@ -129,6 +129,7 @@ impl<const D: usize> Simulation<D> {
         let colours = 2 * self.layer_reach.max(1);
         let n_active = self.planes.active.len();
         let mut previous: Vec<Option<(f64, f64)>> = vec![None; n_active];
+        let domain = self.domain.clone();
         for _ in 0..self.numerics.opening_iterations {
             let mut any = false;
             for colour in 0..colours {
@@ -138,20 +139,36 @@ impl<const D: usize> Simulation<D> {
                     if k % colours != colour {
                         continue;
                     }
+                    // Over several ranks the owner of the plane's layer corrects it.
+                    if domain.as_ref().is_some_and(|d| !d.owns_layer(k)) {
+                        continue;
+                    }
                     if let Some(nd) = self.corrected_opening(k, &mut previous[idx]) {
                         if (nd - self.planes.opening[k]).abs() > tol {
                             self.planes.opening[k] = nd;
-                            changed.push(k);
+                            changed.push(idx);
                         }
                     }
+                }
+                if let Some(d) = &domain {
+                    changed = self.share_openings(d, &changed);
                 }
                 if changed.is_empty() {
                     continue;
                 }
                 any = true;
-                for k in changed {
-                    let stencil = self.plane_stencil(k);
-                    self.compute_stress(dt, Some(stencil));
+                let owned = self.owned();
+                for idx in changed {
+                    let stencil = self.plane_stencil(self.planes.active[idx]);
+                    // Also where the rank owns none of the stencil: the call takes the new
+                    // openings into the layer offsets the force stage reads.
+                    let mine = stencil.start.max(owned.start)..stencil.end.min(owned.end);
+                    self.compute_stress(dt, Some(mine.start..mine.end.max(mine.start)));
+                }
+                if domain.is_some() {
+                    // The halo's restressed particles from their owners.
+                    self.exchange_trial();
+                    self.refresh_ghost_trial(&(0..self.real));
                 }
             }
             if !any {
@@ -159,6 +176,27 @@ impl<const D: usize> Simulation<D> {
             }
         }
         self.mark_cut_planes();
+    }
+
+    /// Over several ranks: the openings that each owner changed (`changed`, indices into
+    /// `planes.active`) on every rank, and all changed indices in ascending order.
+    fn share_openings(&mut self, d: &crate::domain::Domain, changed: &[usize]) -> Vec<usize> {
+        let n = self.planes.active.len();
+        let mut mine = vec![false; n];
+        let mut values = vec![f64::NAN; n];
+        for &idx in changed {
+            mine[idx] = true;
+            values[idx] = self.planes.opening[self.planes.active[idx]];
+        }
+        let all = d.pick(&values, &mine);
+        let mut out = Vec::new();
+        for (idx, v) in all.into_iter().enumerate() {
+            if !v.is_nan() {
+                self.planes.opening[self.planes.active[idx]] = v;
+                out.push(idx);
+            }
+        }
+        out
     }
 
     /// One Newton/secant correction of the opening of plane `k` from the trial traction, or

@@ -68,6 +68,10 @@ pub struct ForceInputs<'a, const D: usize> {
     pub interface_damping: f64,
     /// Particles per block of the pair loop ([`pair_block`]).
     pub pair_block: usize,
+    /// Global index of particle 0: the blocks are counted from global index 0, so that a
+    /// rank's part of a decomposed simulation (`domain`) sums every pair in the order one
+    /// process does; 0 in one process.
+    pub block_origin: usize,
 }
 
 /// The fewest particles in a block of the pair loop: blocks are the loop's parallel tasks.
@@ -149,15 +153,36 @@ fn rows<const D: usize, const DAMAGE: bool>(
             *hg = Vector::<D>::zeros();
         });
     let block = inp.pair_block.max(1);
+    // Where the first block of the global numbering that holds a local particle starts,
+    // relative to particle 0 (at or before it).
+    let phase = inp.block_origin % (2 * block);
     for colour in 0..2 {
-        let from = (colour * block).min(n);
-        acc[from..]
-            .par_chunks_mut(2 * block)
-            .zip(heating[from..].par_chunks_mut(2 * block))
-            .zip(hourglass_force[from..].par_chunks_mut(2 * block))
-            .enumerate()
-            .for_each(|(c, ((acc, heating), hourglass_force))| {
-                let lo = from + 2 * block * c;
+        // The first block of this colour with a row at or after particle 0 starts at
+        // `first - skip` (blocks are cut from the front when they start before particle 0).
+        let mut first = (colour * block) as isize - phase as isize;
+        if first + block as isize <= 0 {
+            first += 2 * block as isize;
+        }
+        let from = (first.max(0) as usize).min(n);
+        let head = (first + 2 * block as isize).clamp(0, n as isize) as usize - from;
+        let (acc_head, acc_rest) = acc[from..].split_at_mut(head);
+        let (heat_head, heat_rest) = heating[from..].split_at_mut(head);
+        let (hg_head, hg_rest) = hourglass_force[from..].split_at_mut(head);
+        let rest = from + head;
+        let head_rows = from..((first + block as isize).max(0) as usize).min(n);
+        rayon::iter::once((from, head_rows, (acc_head, heat_head, hg_head)))
+            .chain(
+                acc_rest
+                    .par_chunks_mut(2 * block)
+                    .zip(heat_rest.par_chunks_mut(2 * block))
+                    .zip(hg_rest.par_chunks_mut(2 * block))
+                    .enumerate()
+                    .map(|(c, ((a, q), hg))| {
+                        let lo = rest + 2 * block * c;
+                        (lo, lo..(lo + block).min(n), (a, q, hg))
+                    }),
+            )
+            .for_each(|(lo, rows, (acc, heating, hourglass_force))| {
                 let mut out = Block {
                     acc,
                     heating,
@@ -165,7 +190,7 @@ fn rows<const D: usize, const DAMAGE: bool>(
                     lo,
                     n,
                 };
-                for i in lo..(lo + block).min(n) {
+                for i in rows {
                     row_pairs::<D, DAMAGE>(inp, lookup, i, &mut out);
                 }
             });

@@ -127,7 +127,51 @@ impl<const D: usize> Gauge<D> {
 }
 
 impl<const D: usize> Simulation<D> {
-    /// Current reading of a gauge (SI units).
+    /// The layer whose particles a gauge reads (over several ranks its owner reads it): the
+    /// layer of the gauge point, or of its face for velocimetry.
+    fn gauge_layer(&self, g: &Gauge<D>) -> usize {
+        let x = if g.quantity.on_face() {
+            self.gauge_face(g).0
+        } else {
+            g.position[0]
+        };
+        self.lattice.layer_of(x)
+    }
+
+    /// `value` of the rank that owns the layer gauge `g` reads, on every rank (collective);
+    /// `value` itself in one process.
+    fn read_by_gauge_owner(&self, g: &Gauge<D>, value: impl FnOnce() -> f64) -> f64 {
+        match &self.domain {
+            None => value(),
+            Some(d) => {
+                let mine = d.owns_layer(self.gauge_layer(g));
+                let v = if mine { value() } else { f64::NAN };
+                d.pick(&[v], &[mine])[0]
+            }
+        }
+    }
+
+    /// Current readings of the gauges (SI units), collective over ranks.
+    pub fn gauge_values(&self, gauges: &[Gauge<D>]) -> Vec<f64> {
+        match &self.domain {
+            None => gauges.iter().map(|g| self.gauge_value(g)).collect(),
+            Some(d) => {
+                let mine: Vec<bool> = gauges
+                    .iter()
+                    .map(|g| d.owns_layer(self.gauge_layer(g)))
+                    .collect();
+                let values: Vec<f64> = gauges
+                    .iter()
+                    .zip(&mine)
+                    .map(|(g, &m)| if m { self.gauge_value(g) } else { f64::NAN })
+                    .collect();
+                d.pick(&values, &mine)
+            }
+        }
+    }
+
+    /// Current reading of a gauge (SI units), of this process's particles (see
+    /// [`Simulation::gauge_values`] for a decomposed simulation).
     pub fn gauge_value(&self, g: &Gauge<D>) -> f64 {
         let dx = self.lattice.spacing;
         let u = (g.position[0] - self.lattice.origin[0]) / dx;
@@ -288,11 +332,16 @@ impl<const D: usize> Simulation<D> {
     /// its spot holds no surface particle, or an interface gauge has no window across its
     /// face); `None` for the other quantities.
     pub fn gauge_particles(&self, g: &Gauge<D>) -> Option<usize> {
-        g.quantity.on_face().then(|| self.face_velocity(g).1)
+        g.quantity
+            .on_face()
+            .then(|| self.read_by_gauge_owner(g, || self.face_velocity(g).1 as f64) as usize)
     }
 
     /// First and last layer that hold particles of `body`.
     fn body_layers(&self, body: usize) -> Option<(usize, usize)> {
+        if let Some(d) = &self.domain {
+            return d.body_layers.get(body).copied().flatten();
+        }
         let r = &self.particles.reference;
         let b = body as u16;
         let first = (0..self.len()).find(|&i| r.body[i] == b)?;

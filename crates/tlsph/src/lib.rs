@@ -77,6 +77,7 @@ pub mod contact;
 pub mod cracks;
 pub mod damage;
 pub mod dim;
+pub mod domain;
 pub mod error;
 pub mod forces;
 pub mod gauge;

@@ -7,6 +7,7 @@ use crate::cracks::{CrackGeometry, Cracks, FaceKind};
 use crate::damage::bond::BondDamage;
 use crate::damage::DamageModel;
 use crate::dim::{det, Tensor, Tensor3, Vector};
+use crate::domain::{Communicator, Slab};
 use crate::error::{Error, Result};
 use crate::halo::{Ghosts, Period, SymmetryPlane};
 use crate::kernel::Kernel;
@@ -16,6 +17,7 @@ use crate::numerics::Numerics;
 use crate::particles::{fill_box, fill_box_turned, Lattice, Particles};
 use crate::planes::{PlaneKind, Planes};
 use crate::simulation::{Body, Scratch, Simulation};
+use std::sync::Arc;
 
 /// A body to fill with particles.
 #[derive(Debug, Clone, PartialEq)]
@@ -321,6 +323,18 @@ impl<const D: usize> Simulation<D> {
     /// Builds a simulation: fills the bodies, sorts the particles by layer, finds the bonds,
     /// computes the correction matrices and sets up the contact planes.
     pub fn new(setup: Setup<D>) -> Result<Self> {
+        Self::build(setup, None)
+    }
+
+    /// Builds this rank's part of a simulation decomposed over the ranks of `comm`
+    /// (docs/parallel.md): the layers are cut into slabs balanced by bonds, and the rank keeps
+    /// the particles of its slab and of the halo around it. Collective: every rank calls it
+    /// with the same setup.
+    pub fn new_on(setup: Setup<D>, comm: Arc<dyn Communicator>) -> Result<Self> {
+        Self::build(setup, Some(comm))
+    }
+
+    fn build(setup: Setup<D>, comm: Option<Arc<dyn Communicator>>) -> Result<Self> {
         let dx = setup.spacing;
         if !(dx > 0.0 && dx.is_finite()) {
             return Err(Error::invalid(
@@ -577,9 +591,38 @@ impl<const D: usize> Simulation<D> {
             ));
         }
         let periods = periods(&setup, &lattice, &symmetry, tol)?;
+        // The area of each plane over the whole cross-section, before a rank keeps its slab.
+        let lateral_area = dx.powi(D as i32 - 1);
+        let area: Vec<f64> = (0..plane_kind.len())
+            .map(|k| (layer_start[k + 1] - layer_start[k]) as f64 * lateral_area)
+            .collect();
+        let (mut x0, mut body_of, mut velocity, mut layer) = (x0, body_of, velocity, layer);
+        let domain = match comm {
+            None => None,
+            Some(comm) => {
+                let slab = Slab::cut(
+                    comm,
+                    &x0,
+                    &layer,
+                    &layer_start,
+                    &body_of,
+                    setup.bodies.len(),
+                    h,
+                    |a, b| connected[a as usize * nb + b as usize],
+                )?;
+                let keep = slab.keep.clone();
+                x0 = x0[keep.clone()].to_vec();
+                body_of = body_of[keep.clone()].to_vec();
+                velocity = velocity[keep.clone()].to_vec();
+                layer = layer[keep.clone()].to_vec();
+                for s in &mut layer_start {
+                    *s = (*s).clamp(keep.start, keep.end) - keep.start;
+                }
+                Some(slab.domain)
+            }
+        };
         let real = x0.len();
         let ghosts = Ghosts::find(&x0, &symmetry, &periods, Kernel::SUPPORT * h, tol);
-        let (mut x0, mut body_of, mut velocity, mut layer) = (x0, body_of, velocity, layer);
         for g in 0..ghosts.len() {
             let s = ghosts.source[g] as usize;
             x0.push(ghosts.point(g, &x0[s]));
@@ -701,7 +744,9 @@ impl<const D: usize> Simulation<D> {
                 || crosses_contact(i, j)
                 || contact_pairs.contains(&(i, j))
         };
-        let interface_particles: Vec<usize> = (0..real)
+        // A rank books the interface work of its own particles only.
+        let booked = domain.as_ref().map_or(0..real, |d| d.owned.clone());
+        let interface_particles: Vec<usize> = booked
             .filter(|&i| {
                 bonds
                     .row(i)
@@ -715,10 +760,6 @@ impl<const D: usize> Simulation<D> {
                 layer_reach = layer_reach.max(layer[i].abs_diff(layer[j]) as usize);
             }
         }
-        let lateral_area = dx.powi(D as i32 - 1);
-        let area: Vec<f64> = (0..plane_kind.len())
-            .map(|k| (layer_start[k + 1] - layer_start[k]) as f64 * lateral_area)
-            .collect();
         // The seed's bond damage on the pairs inside a body of a `seed_literal` material.
         let bond_damage =
             BondDamage::new(&x0, &layer, dx, &bonds, &pairs, plane_kind.len(), |i, j| {
@@ -782,7 +823,17 @@ impl<const D: usize> Simulation<D> {
                 hi: b.hi.iter().copied().collect(),
             })
             .collect();
-        let pair_block = crate::forces::pair_block(&bonds, real);
+        let mut pair_block = crate::forces::pair_block(&bonds, real);
+        if let Some(d) = &domain {
+            // The blocks of the pair loop are those of the whole particle set, so that every
+            // particle receives its terms in the same order on any number of ranks; the
+            // owned rows hold the longest spans.
+            pair_block = d.comm.max_u64(pair_block as u64) as usize;
+            layer_reach = d.comm.max_u64(layer_reach as u64) as usize;
+            if d.size() > 1 {
+                refuse_across_ranks(&cracks, &bond_damage)?;
+            }
+        }
         let mut sim = Simulation {
             particles,
             bonds,
@@ -810,8 +861,33 @@ impl<const D: usize> Simulation<D> {
             steps: 0,
             last_dt: 0.0,
             scratch,
+            domain,
         };
+        sim.exchange_correction();
         sim.initial_forces();
         Ok(sim)
+    }
+}
+
+/// What a run over several ranks cannot hold yet (docs/parallel.md, "What runs over several
+/// ranks"): the return map of the openable faces and the seed's bond damage couple particles
+/// beyond one slab's halo within a step.
+fn refuse_across_ranks<const D: usize>(cracks: &Cracks<D>, bond_damage: &BondDamage) -> Result<()> {
+    let what = if !cracks.is_empty() {
+        Some("openable cell faces (the facet variant of damage, or contact on a turned lattice)")
+    } else if bond_damage.is_active() {
+        Some("the seed's literal bond damage")
+    } else {
+        None
+    };
+    match what {
+        None => Ok(()),
+        Some(what) => Err(Error::invalid(
+            "ranks",
+            format!(
+                "a run over several ranks does not yet hold {what}; run it on one rank \
+                 (without mpirun, or mpirun -n 1)"
+            ),
+        )),
     }
 }

@@ -18,6 +18,7 @@ use crate::bonds::{BondKernels, Bonds, Pairs};
 use crate::cracks::{CrackHost, Cracks, Jumps};
 use crate::damage::bond::BondDamage;
 use crate::dim::{det, Tensor, Tensor3, Vector};
+use crate::domain::Domain;
 use crate::error::{Error, Result};
 use crate::forces::{compute_forces, ForceInputs};
 use crate::halo::Ghosts;
@@ -134,6 +135,9 @@ pub struct Simulation<const D: usize> {
     /// Last time step (s).
     pub last_dt: f64,
     pub(crate) scratch: Scratch<D>,
+    /// This rank's slab where the simulation is decomposed over several processes
+    /// (`domain`, docs/parallel.md); `None` in one process.
+    pub domain: Option<Domain>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -156,31 +160,75 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Kinetic energy (J, per unit area in 1D, per unit length in 2D).
+    /// The particles this process owns: all real ones in one process, the slab's over
+    /// several.
+    pub fn owned(&self) -> std::ops::Range<usize> {
+        self.domain
+            .as_ref()
+            .map_or(0..self.real, |d| d.owned.clone())
+    }
+
+    /// Number of real particles over all ranks (`len` in one process).
+    pub fn global_len(&self) -> usize {
+        self.domain.as_ref().map_or(self.real, |d| d.global_real)
+    }
+
+    /// Global index of local particle `i`.
+    pub fn global_index(&self, i: usize) -> usize {
+        self.domain.as_ref().map_or(i, |d| d.first + i)
+    }
+
+    /// `init` with the owned particles folded in by `fold`, in global particle order over all
+    /// ranks (`Domain::fold`): collective over several ranks, the same to the bit as one
+    /// process's loop.
+    pub fn fold_owned(&self, init: &[f64], fold: impl Fn(&mut [f64], usize)) -> Vec<f64> {
+        let owned = self.owned();
+        let local = |carry: &mut [f64]| owned.clone().for_each(|i| fold(carry, i));
+        match &self.domain {
+            None => {
+                let mut carry = init.to_vec();
+                local(&mut carry);
+                carry
+            }
+            Some(d) => d.fold(init, local),
+        }
+    }
+
+    /// Kinetic energy (J, per unit area in 1D, per unit length in 2D). Collective over ranks.
     pub fn kinetic_energy(&self) -> f64 {
         let r = &self.particles.reference;
         let m = &self.particles.motion;
-        (0..self.len())
-            .map(|i| 0.5 * r.mass[i] * m.v[i].norm_squared())
-            .sum()
+        self.fold_owned(&[0.0], |e, i| {
+            e[0] += 0.5 * r.mass[i] * m.v[i].norm_squared()
+        })[0]
     }
 
-    /// Internal energy (elastic, plastic and viscous heat, opening work) (J).
+    /// Internal energy (elastic, plastic and viscous heat, opening work) (J). Collective over
+    /// ranks.
     pub fn internal_energy(&self) -> f64 {
         let r = &self.particles.reference;
         let t = &self.particles.thermo;
-        (0..self.len()).map(|i| r.mass[i] * t.state[i].energy).sum()
+        self.fold_owned(&[0.0], |e, i| e[0] += r.mass[i] * t.state[i].energy)[0]
     }
 
-    /// Total linear momentum.
+    /// Total linear momentum. Collective over ranks.
     pub fn momentum(&self) -> Vector<D> {
         let r = &self.particles.reference;
         let m = &self.particles.motion;
-        (0..self.len()).fold(Vector::<D>::zeros(), |acc, i| acc + m.v[i] * r.mass[i])
+        let p = self.fold_owned(&[0.0; D], |p, i| {
+            let mv = m.v[i] * r.mass[i];
+            p.iter_mut().zip(mv.iter()).for_each(|(a, b)| *a += b);
+        });
+        Vector::<D>::from_fn(|k, _| p[k])
     }
 
-    /// Stable time step of the current state (s).
+    /// Stable time step of the current state (s): the smallest over all ranks.
     pub fn stable_dt(&self) -> f64 {
+        let dt = self.local_stable_dt();
+        self.domain.as_ref().map_or(dt, |d| d.comm.min_f64(dt))
+    }
+
+    fn local_stable_dt(&self) -> f64 {
         stable_dt(
             self.numerics.cfl,
             self.h,
@@ -204,6 +252,7 @@ impl<const D: usize> Simulation<D> {
             let m = &mut self.particles.motion;
             kick_drift(&mut m.v, &mut m.x, &m.acc, dt);
         }
+        self.exchange_motion();
         self.refresh_ghost_motion();
         self.planes.opening_old.clone_from(&self.planes.opening);
         self.cracks.begin_step();
@@ -359,7 +408,11 @@ impl<const D: usize> Simulation<D> {
                 volumetric_rate[i] = rate;
             }
         } else {
-            let range = 0..self.real;
+            // The owned particles: a rank's halo arrives from its owners below.
+            let range = self
+                .domain
+                .as_ref()
+                .map_or(0..self.real, |d| d.owned.clone());
             let start = range.start;
             let r = || range.clone();
             (
@@ -390,6 +443,9 @@ impl<const D: usize> Simulation<D> {
                 });
         }
         self.scratch.offsets = offsets;
+        if only.is_none() {
+            self.exchange_trial();
+        }
         self.refresh_ghost_trial(&sources);
     }
 
@@ -531,6 +587,7 @@ impl<const D: usize> Simulation<D> {
             interface_stiffness: self.numerics.interface_stiffness,
             interface_damping: self.numerics.interface_damping,
             pair_block: self.pair_block,
+            block_origin: self.domain.as_ref().map_or(0, |d| d.first),
         };
         // Row loops over the real particles only: ghosts are never integrated.
         let real = self.real;
@@ -546,6 +603,7 @@ impl<const D: usize> Simulation<D> {
     /// real particles; returns the first unstable one.
     fn finish_step(&mut self, dt: f64) -> Option<usize> {
         let real = self.real;
+        let owned = self.owned();
         let heating = &self.scratch.heating;
         let p = &mut self.particles;
         let f = &p.deformation.f;
@@ -566,7 +624,7 @@ impl<const D: usize> Simulation<D> {
                     || !v.iter().all(|c| c.is_finite())
                     || !stress[i].iter().all(|c| c.is_finite())
                     || !st.energy.is_finite();
-                if bad {
+                if bad && owned.contains(&i) {
                     i
                 } else {
                     usize::MAX
@@ -598,8 +656,40 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// The error of the first unstable particle (`finish_step`), if any.
+    /// The error of the first unstable particle (`finish_step`), if any: over several ranks
+    /// the smallest global index of any rank, the same error on every rank.
     fn check_stability(&self, unstable: Option<usize>) -> Result<()> {
+        let Some(d) = &self.domain else {
+            return self.unstable_error(unstable);
+        };
+        let first = unstable.map_or(u64::MAX, |i| (d.first + i) as u64);
+        let global = d.comm.min_u64(first);
+        if global == u64::MAX {
+            return Ok(());
+        }
+        let owner = d.owner_of_particle(global as usize);
+        let mut message = Vec::new();
+        if owner == d.rank() {
+            if let Err(Error::Unstable { body, reason, .. }) =
+                self.unstable_error(Some(global as usize - d.first))
+            {
+                message = format!("{body}\n{reason}").into_bytes();
+            }
+        }
+        d.comm.broadcast_bytes(owner, &mut message);
+        let text = String::from_utf8_lossy(&message);
+        let (body, reason) = text.split_once('\n').unwrap_or((&text, ""));
+        Err(Error::Unstable {
+            step: self.steps,
+            time: self.time,
+            particle: global as usize,
+            body: body.to_string(),
+            reason: reason.to_string(),
+        })
+    }
+
+    /// The error of the unstable local particle `unstable`, if any.
+    fn unstable_error(&self, unstable: Option<usize>) -> Result<()> {
         let p = &self.particles;
         match unstable {
             None => Ok(()),

@@ -16,7 +16,7 @@
 mod cell_list;
 mod kernels;
 
-pub use cell_list::neighbour_csr;
+pub use cell_list::{neighbour_counts, neighbour_csr};
 pub use kernels::{BondKernel, BondKernels, BondLookup, ComputedLookup, Lookup, TableLookup};
 
 use crate::dim::Vector;

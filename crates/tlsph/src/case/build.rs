@@ -4,6 +4,7 @@ use super::schema::{BoundaryKindCase, CaseFile, InterfaceKindCase, OutputCase};
 use super::LoadedCase;
 use crate::cracks::FaceKind;
 use crate::dim::{project, Tensor, Tensor3, Vector};
+use crate::domain::Communicator;
 use crate::error::{Error, Result};
 use crate::gauge::Gauge;
 use crate::memory::{self, Budget, Limit};
@@ -11,6 +12,7 @@ use crate::numerics::Numerics;
 use crate::planes::PlaneKind;
 use crate::setup::{BodySetup, InterfaceKind, InterfaceSetup, PeriodicSetup, Setup, SymmetrySetup};
 use crate::simulation::Simulation;
+use std::sync::Arc;
 use toml::Table;
 
 /// A simulation with its gauges and run settings, in `D` dimensions.
@@ -61,10 +63,22 @@ pub fn build_within(
     limit: Limit,
     announce: &mut dyn FnMut(&Budget),
 ) -> Result<Prepared> {
+    build_on(loaded, limit, announce, None)
+}
+
+/// [`build_within`], decomposed over the ranks of `comm` where it is given
+/// (`Simulation::new_on`, docs/parallel.md): every rank calls it with the same case and
+/// builds its slab.
+pub fn build_on(
+    loaded: &LoadedCase,
+    limit: Limit,
+    announce: &mut dyn FnMut(&Budget),
+    comm: Option<Arc<dyn Communicator>>,
+) -> Result<Prepared> {
     Ok(match loaded.case.dimension {
-        1 => Prepared::One(Box::new(build_in::<1>(loaded, limit, announce)?)),
-        2 => Prepared::Two(Box::new(build_in::<2>(loaded, limit, announce)?)),
-        3 => Prepared::Three(Box::new(build_in::<3>(loaded, limit, announce)?)),
+        1 => Prepared::One(Box::new(build_in::<1>(loaded, limit, announce, comm)?)),
+        2 => Prepared::Two(Box::new(build_in::<2>(loaded, limit, announce, comm)?)),
+        3 => Prepared::Three(Box::new(build_in::<3>(loaded, limit, announce, comm)?)),
         d => {
             return Err(Error::invalid(
                 "dimension",
@@ -119,6 +133,7 @@ fn build_in<const D: usize>(
     loaded: &LoadedCase,
     limit: Limit,
     announce: &mut dyn FnMut(&Budget),
+    comm: Option<Arc<dyn Communicator>>,
 ) -> Result<PreparedCase<D>> {
     let c = &loaded.case;
     let material_names: Vec<String> = c.material.keys().cloned().collect();
@@ -195,7 +210,10 @@ fn build_in<const D: usize>(
     };
     let memory = memory::budget(&setup, limit)?;
     announce(&memory);
-    let sim = Simulation::<D>::new(setup)?;
+    let sim = match comm {
+        None => Simulation::<D>::new(setup)?,
+        Some(comm) => Simulation::<D>::new_on(setup, comm)?,
+    };
     let gauges: Vec<Gauge<D>> = c
         .gauge
         .iter()

@@ -15,7 +15,7 @@ mod schema;
 pub mod suggest;
 mod validate;
 
-pub use build::{build, build_within, Prepared, PreparedCase};
+pub use build::{build, build_on, build_within, Prepared, PreparedCase};
 pub use overrides::{apply as apply_override, parse_assignment};
 pub use schema::*;
 pub use validate::validate;

@@ -31,12 +31,14 @@ fn body_across<const D: usize>(p: &PreparedCase<D>, g: &Gauge<D>) -> Option<usiz
     let (face, normal) = sim.gauge_face(g);
     let r = &sim.particles.reference;
     let dx = sim.lattice.spacing;
-    (0..sim.len())
-        .find(|&i| {
-            let d = (r.x0[i][0] - face) * normal;
-            r.body[i] as usize != g.body && d > 0.0 && d < dx
-        })
-        .map(|i| r.body[i] as usize)
+    // The first such particle in global order (collective over ranks).
+    let found = sim.fold_owned(&[f64::NAN], |first, i| {
+        let d = (r.x0[i][0] - face) * normal;
+        if first[0].is_nan() && r.body[i] as usize != g.body && d > 0.0 && d < dx {
+            first[0] = f64::from(r.body[i]);
+        }
+    });
+    (!found[0].is_nan()).then_some(found[0] as usize)
 }
 
 /// The spall analysis of the run whose gauge histories are in `dir/gauges.csv`; `Err` says why

@@ -13,10 +13,12 @@ use super::analysis::spall_of_run;
 use super::crack_surface::{has_crack_surface, write_crack_surface, CRACKS_DIR, CRACKS_PVD};
 use super::figures::draw_run;
 use super::files::{peak_memory_bytes, write_atomic, CsvTable};
-use super::snapshot::{write_cracks, write_faces, write_final, write_snapshot};
-use super::vtk::PvdSeries;
+use super::snapshot::{
+    write_cracks, write_faces, write_final, write_snapshot, write_snapshot_piece, SNAPSHOT_FIELDS,
+};
+use super::vtk::{piece_file, PvdSeries};
 use crate::case::PreparedCase;
-use crate::checkpoint::{self, DriverState, CHECKPOINT};
+use crate::checkpoint::{self, DriverState};
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
 use crate::spall::SpallAnalysis;
@@ -26,6 +28,10 @@ use std::time::Instant;
 
 /// File name of the copy of the case as run.
 pub const CASE_COPY: &str = "case.toml";
+/// The particle snapshots' collection and the folder of their files.
+const SNAPSHOTS_PVD: &str = "particles.pvd";
+/// See [`SNAPSHOTS_PVD`].
+const SNAPSHOTS_DIR: &str = "snapshots";
 /// At most this many columns in the x-t history.
 const XT_COLUMNS: usize = 600;
 
@@ -77,8 +83,10 @@ pub struct Summary {
     pub simulated_time: f64,
     /// Wall-clock time of the stepping loop (s).
     pub wall_time_s: f64,
-    /// Worker threads.
+    /// Worker threads (of each rank).
     pub threads: usize,
+    /// Processes the run was decomposed over (`mpirun -n`; 1 in one process).
+    pub ranks: usize,
     /// Particles times steps per wall-clock second.
     pub particle_steps_per_s: f64,
     /// Undirected pairs fully broken.
@@ -110,10 +118,8 @@ struct Recorder {
     energy: CsvTable,
     xt: CsvTable,
     xt_damage: CsvTable,
-    xt_bins: Vec<std::ops::Range<usize>>,
     snapshots: Option<PvdSeries>,
     crack_surface: Option<PvdSeries>,
-    initial_energy: f64,
 }
 
 fn create_dir(path: &Path) -> Result<()> {
@@ -178,7 +184,7 @@ impl Recorder {
             }
         };
         let snapshots = if p.output.snapshot_interval > 0.0 {
-            Some(series("particles.pvd", "snapshots")?)
+            Some(series(SNAPSHOTS_PVD, SNAPSHOTS_DIR)?)
         } else {
             None
         };
@@ -192,38 +198,16 @@ impl Recorder {
             energy,
             xt,
             xt_damage,
-            xt_bins: bins,
             snapshots,
             crack_surface,
-            initial_energy: resume.map_or(sim.kinetic_energy() + sim.internal_energy(), |d| {
-                d.initial_energy
-            }),
         })
     }
 
-    fn sample<const D: usize>(&mut self, p: &PreparedCase<D>) -> Result<()> {
-        let sim = &p.sim;
-        let mut row = vec![sim.time];
-        row.extend(p.gauges.iter().map(|g| sim.gauge_value(g)));
-        self.gauges.row(&row)?;
-        let (k, u) = (sim.kinetic_energy(), sim.internal_energy());
-        self.energy.row(&[sim.time, k, u, k + u])?;
-        let mut xt = vec![sim.time];
-        xt.extend(
-            self.xt_bins
-                .iter()
-                .map(|b| layer_mean_stress(sim, b.clone())),
-        );
-        self.xt.row(&xt)?;
-        let planes = sim.planes.kind.len();
-        let faces = sim.face_damage_by_plane();
-        let mut damage = vec![sim.time];
-        damage.extend(self.xt_bins.iter().map(|b| {
-            (b.start..b.end.min(planes))
-                .map(|k| sim.plane_damage(k).max(faces[k]))
-                .fold(0.0, f64::max)
-        }));
-        self.xt_damage.row(&damage)
+    fn write(&mut self, s: &Sample) -> Result<()> {
+        self.gauges.row(&s.gauges)?;
+        self.energy.row(&s.energy)?;
+        self.xt.row(&s.xt)?;
+        self.xt_damage.row(&s.xt_damage)
     }
 
     fn snapshot<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<()> {
@@ -242,22 +226,75 @@ fn case_text<const D: usize>(p: &PreparedCase<D>) -> String {
     toml::to_string(&p.table).unwrap_or_default()
 }
 
-fn layer_mean_stress<const D: usize>(sim: &Simulation<D>, layers: std::ops::Range<usize>) -> f64 {
-    let range = sim.layer_start[layers.start]..sim.layer_start[layers.end];
-    if range.is_empty() {
-        return f64::NAN;
+/// One row of each history: `gauges.csv`, `energy.csv`, `xt_stress.csv`, `xt_damage.csv`.
+struct Sample {
+    gauges: Vec<f64>,
+    energy: Vec<f64>,
+    xt: Vec<f64>,
+    xt_damage: Vec<f64>,
+}
+
+impl Sample {
+    /// The histories' rows now (collective over ranks).
+    fn take<const D: usize>(p: &PreparedCase<D>) -> Self {
+        let sim = &p.sim;
+        let mut gauges = vec![sim.time];
+        gauges.extend(sim.gauge_values(&p.gauges));
+        let (k, u) = (sim.kinetic_energy(), sim.internal_energy());
+        let bins = xt_bins(sim.lattice.layers);
+        let mut xt = vec![sim.time];
+        xt.extend(mean_stress_by_bin(sim, bins.len()));
+        let planes = sim.planes.kind.len();
+        let faces = sim.face_damage_by_plane();
+        let mut xt_damage = vec![sim.time];
+        xt_damage.extend(bins.iter().map(|b| {
+            (b.start..b.end.min(planes))
+                .map(|k| sim.plane_damage(k).max(faces[k]))
+                .fold(0.0, f64::max)
+        }));
+        Sample {
+            gauges,
+            energy: vec![sim.time, k, u, k + u],
+            xt,
+            xt_damage,
+        }
     }
-    let n = range.len() as f64;
-    range
-        .map(|i| sim.particles.thermo.stress[i][(0, 0)])
-        .sum::<f64>()
-        / n
+}
+
+/// The mean `sigma_xx` of the particles of each x-t column (the layers of [`xt_bins`]), NaN
+/// for an empty one: each column's particles summed in their order (collective over ranks).
+fn mean_stress_by_bin<const D: usize>(sim: &Simulation<D>, bins: usize) -> Vec<f64> {
+    let per = sim.lattice.layers.div_ceil(XT_COLUMNS).max(1);
+    let layer = &sim.particles.reference.layer;
+    let stress = &sim.particles.thermo.stress;
+    // The neutral element of `f64`'s `Sum`, so that the fold is a sum as `Iterator::sum` adds.
+    let zero = std::iter::empty::<f64>().sum::<f64>();
+    let mut init = vec![zero; bins];
+    init.extend(std::iter::repeat_n(0.0, bins));
+    let sums = sim.fold_owned(&init, |carry, i| {
+        let b = layer[i] as usize / per;
+        carry[b] += stress[i][(0, 0)];
+        carry[bins + b] += 1.0;
+    });
+    (0..bins)
+        .map(|b| {
+            let n = sums[bins + b];
+            if n == 0.0 {
+                f64::NAN
+            } else {
+                sums[b] / n
+            }
+        })
+        .collect()
 }
 
 /// Runs a prepared case to its end time, writing all outputs into `opts.out_dir`.
 /// `observer` is called after every step and stops the run (as interrupted) by returning
 /// `false`. On an instability or interruption every output is still written, then the error
 /// is returned.
+///
+/// A simulation decomposed over several ranks (`domain`) runs on every rank: the histories
+/// are collective, rank 0 writes every file, and `final.csv` is gathered in global order.
 pub fn run<const D: usize>(
     p: &mut PreparedCase<D>,
     opts: &RunOptions,
@@ -268,8 +305,24 @@ pub fn run<const D: usize>(
     let history = p.output.history_interval;
     let snap = p.output.snapshot_interval;
     let every = p.output.checkpoint_interval;
+    let ranks = p.sim.domain.as_ref().map_or(1, |d| d.size());
+    let root = p.sim.domain.as_ref().is_none_or(|d| d.rank() == 0);
+    let checkpoint_path = checkpoint::path_of(dir, &p.sim);
     let mut driver = if opts.restart {
-        checkpoint::read(&dir.join(CHECKPOINT), &mut p.sim, hash)?
+        let driver = checkpoint::read(&checkpoint_path, &mut p.sim, hash)?;
+        if let Some(d) = &p.sim.domain {
+            // The ranks' checkpoints must be of one step (a run stopped while they were
+            // written leaves some of the step before).
+            let steps = p.sim.steps;
+            if d.comm.min_u64(steps) != d.comm.max_u64(steps) {
+                return Err(Error::invalid(
+                    "restart",
+                    "the ranks' checkpoints are of different steps (the run stopped while they \
+                     were written); no consistent checkpoint to continue from",
+                ));
+            }
+        }
+        driver
     } else {
         DriverState {
             next_sample: history,
@@ -278,14 +331,44 @@ pub fn run<const D: usize>(
             ..DriverState::default()
         }
     };
-    let mut rec = Recorder::open(p, dir, opts.restart.then_some(&driver))?;
+    let mut rec = if root {
+        Some(Recorder::open(p, dir, opts.restart.then_some(&driver))?)
+    } else {
+        None
+    };
+    let sample = |p: &PreparedCase<D>, rec: &mut Option<Recorder>| -> Result<()> {
+        let s = Sample::take(p);
+        rec.as_mut().map_or(Ok(()), |r| r.write(&s))
+    };
+    // Over several ranks each rank writes its piece, then rank 0 the `.pvtu` that joins them.
+    let snapshot = |sim: &Simulation<D>, rec: &mut Option<Recorder>, index: usize| -> Result<()> {
+        let Some(d) = &sim.domain else {
+            return rec.as_mut().map_or(Ok(()), |r| r.snapshot(sim));
+        };
+        if snap > 0.0 {
+            let piece = piece_file(SNAPSHOTS_DIR, SNAPSHOTS_PVD, index, d.rank());
+            if let Some(parent) = dir.join(&piece).parent() {
+                create_dir(parent)?;
+            }
+            write_snapshot_piece(&dir.join(piece), sim)?;
+        }
+        // Every piece is complete before the collection names it.
+        d.comm.max_u64(0);
+        match rec.as_mut().and_then(|r| r.snapshots.as_mut()) {
+            Some(series) => series
+                .add_pieces(sim.time, d.size(), &SNAPSHOT_FIELDS)
+                .map(|_| ())
+                .map_err(|e| Error::io(series.pvd_path(), e)),
+            None => Ok(()),
+        }
+    };
     if !opts.restart {
-        driver.initial_energy = rec.initial_energy;
-        rec.sample(p)?;
-        rec.snapshot(&p.sim)?;
+        driver.initial_energy = p.sim.kinetic_energy() + p.sim.internal_energy();
+        sample(p, &mut rec)?;
+        snapshot(&p.sim, &mut rec, 0)?;
         driver
             .snapshot_times
-            .extend(rec.snapshots.as_ref().map(|_| p.sim.time));
+            .extend((snap > 0.0).then_some(p.sim.time));
     }
     let start = Instant::now();
     let steps0 = p.sim.steps;
@@ -298,13 +381,13 @@ pub fn run<const D: usize>(
         }
         let d = &mut driver;
         if p.sim.time >= d.next_sample * (1.0 - 1e-12) {
-            rec.sample(p)?;
+            sample(p, &mut rec)?;
             while d.next_sample <= p.sim.time * (1.0 + 1e-12) {
                 d.next_sample += history;
             }
         }
         if snap > 0.0 && p.sim.time >= d.next_snapshot * (1.0 - 1e-12) {
-            rec.snapshot(&p.sim)?;
+            snapshot(&p.sim, &mut rec, d.snapshot_times.len())?;
             d.snapshot_times.push(p.sim.time);
             while d.next_snapshot <= p.sim.time * (1.0 + 1e-12) {
                 d.next_snapshot += snap;
@@ -314,14 +397,20 @@ pub fn run<const D: usize>(
             while d.next_checkpoint <= p.sim.time * (1.0 + 1e-12) {
                 d.next_checkpoint += every;
             }
-            checkpoint::write(&dir.join(CHECKPOINT), &mut p.sim, d, hash)?;
+            checkpoint::write(&checkpoint_path, &mut p.sim, d, hash)?;
         }
         let progress = Progress {
             time: p.sim.time,
             end_time: p.end_time,
             steps: p.sim.steps,
         };
-        if !observer(&progress) {
+        // Every rank stops together when any is interrupted.
+        let stop = !observer(&progress);
+        let stop = match &p.sim.domain {
+            None => stop,
+            Some(d) => d.comm.max_u64(u64::from(stop)) > 0,
+        };
+        if stop {
             failure = Some(Error::Interrupted {
                 step: p.sim.steps,
                 time: p.sim.time,
@@ -331,7 +420,7 @@ pub fn run<const D: usize>(
     }
     let wall = start.elapsed().as_secs_f64();
     if let Some(Error::Interrupted { .. }) = failure {
-        checkpoint::write(&dir.join(CHECKPOINT), &mut p.sim, &mut driver, hash)?;
+        checkpoint::write(&checkpoint_path, &mut p.sim, &mut driver, hash)?;
     }
     let sim = &p.sim;
     let final_energy = sim.kinetic_energy() + sim.internal_energy();
@@ -341,45 +430,71 @@ pub fn run<const D: usize>(
         Some(Error::Interrupted { .. }) => "interrupted",
         Some(_) => "unstable",
     };
+    let initial_energy = driver.initial_energy;
+    let particles = sim.global_len();
+    let (bonds, peak) = match &sim.domain {
+        None => (sim.bonds.len(), peak_memory_bytes()),
+        Some(d) => {
+            let owned = sim.owned();
+            let mine = sim.bonds.offsets[owned.end] - sim.bonds.offsets[owned.start];
+            (
+                d.comm.sum_u64(u64::from(mine)) as usize,
+                d.comm.max_u64(peak_memory_bytes()),
+            )
+        }
+    };
     let mut summary = Summary {
         title: p.title.clone(),
         status: status.into(),
         message: failure.as_ref().map(|e| e.to_string()),
         dimension: D,
-        particles: sim.len(),
-        bonds: sim.bonds.len(),
+        particles,
+        bonds,
         pairs: sim.pairs.i.len(),
         steps: sim.steps,
         simulated_time: sim.time,
         wall_time_s: wall,
         threads: opts.threads,
+        ranks,
         particle_steps_per_s: if wall > 0.0 {
-            sim.len() as f64 * steps as f64 / wall
+            particles as f64 * steps as f64 / wall
         } else {
             0.0
         },
         broken_bonds: sim.broken_bonds(),
-        energy_error: (final_energy - rec.initial_energy) / rec.initial_energy.abs().max(1e-300),
-        initial_energy: rec.initial_energy,
+        energy_error: (final_energy - initial_energy) / initial_energy.abs().max(1e-300),
+        initial_energy,
         final_energy,
-        peak_memory_bytes: peak_memory_bytes(),
+        peak_memory_bytes: peak,
         memory_estimate_bytes: p.memory.estimate.bytes as u64,
         overrides: p.overrides.clone(),
         spall: None,
         spall_note: None,
     };
     if failure.is_none() && sim.time > 0.0 {
-        rec.snapshot(sim)?;
+        snapshot(sim, &mut rec, driver.snapshot_times.len())?;
     }
     write_final(&dir.join("final.csv"), sim)?;
-    write_cracks(&dir.join("cracks.csv"), sim)?;
-    if !sim.cracks.is_empty() {
-        write_faces(&dir.join("faces.csv"), sim)?;
+    if root {
+        write_cracks(&dir.join("cracks.csv"), sim)?;
+        if !sim.cracks.is_empty() {
+            write_faces(&dir.join("faces.csv"), sim)?;
+        }
     }
+    // The histories are complete on disk before any rank reads them back.
     drop(rec);
+    if let Some(d) = &sim.domain {
+        d.comm.max_u64(0);
+    }
     match spall_of_run(p, dir) {
         Ok(a) => summary.spall = a,
         Err(why) => summary.spall_note = Some(why),
+    }
+    if !root {
+        return match failure {
+            Some(e) => Err(e),
+            None => Ok(summary),
+        };
     }
     let write_summary = |s: &Summary| {
         let json = serde_json::to_string_pretty(s).unwrap_or_default();
@@ -388,7 +503,7 @@ pub fn run<const D: usize>(
     write_summary(&summary)?;
     if opts.plots {
         draw_run(dir)?;
-        summary.peak_memory_bytes = peak_memory_bytes();
+        summary.peak_memory_bytes = peak_memory_bytes().max(summary.peak_memory_bytes);
         write_summary(&summary)?;
     }
     match failure {

@@ -187,71 +187,81 @@ impl<const D: usize> Simulation<D> {
 
 /// Adds a snapshot of the particles to a ParaView series.
 pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D>) -> Result<()> {
+    let (points, data) = snapshot_data(sim);
+    series
+        .add(sim.time, &points, &data.fields())
+        .map(|_| ())
+        .map_err(|e| Error::io(series.pvd_path(), e))
+}
+
+/// Writes this rank's piece of a particle snapshot of a run over several ranks, its owned
+/// particles, to `path` (`vtk::piece_file`).
+pub fn write_snapshot_piece<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<()> {
+    let (points, data) = snapshot_data(sim);
+    super::vtk::write_vtu(path, &points, &data.fields()).map_err(|e| Error::io(path, e))
+}
+
+/// The point fields of a particle snapshot: names and components, in file order.
+pub const SNAPSHOT_FIELDS: [(&str, usize); 8] = [
+    ("velocity", 3),
+    ("stress", 9),
+    ("pressure", 1),
+    ("density", 1),
+    ("plastic_strain", 1),
+    ("damage", 1),
+    ("body", 1),
+    ("reference_position", 3),
+];
+
+/// The values of [`SNAPSHOT_FIELDS`] of the owned particles, in that order.
+struct SnapshotData([Vec<f64>; 8]);
+
+impl SnapshotData {
+    fn fields(&self) -> Vec<PointField<'_>> {
+        SNAPSHOT_FIELDS
+            .iter()
+            .zip(&self.0)
+            .map(|(&(name, components), data)| PointField {
+                name,
+                components,
+                data,
+            })
+            .collect()
+    }
+}
+
+/// The points and fields of a snapshot of the owned particles.
+fn snapshot_data<const D: usize>(sim: &Simulation<D>) -> (Vec<[f64; 3]>, SnapshotData) {
     let p = &sim.particles;
-    let n = sim.len();
-    let points: Vec<[f64; 3]> = p.motion.x[..n].iter().map(pad3).collect();
-    let velocity: Vec<f64> = p.motion.v[..n].iter().flat_map(pad3).collect();
-    let stress: Vec<f64> = p.thermo.stress[..n]
+    let n = sim.owned();
+    let points: Vec<[f64; 3]> = p.motion.x[n.clone()].iter().map(pad3).collect();
+    let velocity: Vec<f64> = p.motion.v[n.clone()].iter().flat_map(pad3).collect();
+    let stress: Vec<f64> = p.thermo.stress[n.clone()]
         .iter()
         .flat_map(|s| (0..9).map(move |k| s[(k / 3, k % 3)]))
         .collect();
-    let pressure: Vec<f64> = p.thermo.state[..n].iter().map(|s| s.pressure).collect();
-    let density: Vec<f64> = (0..n)
+    let pressure: Vec<f64> = p.thermo.state[n.clone()]
+        .iter()
+        .map(|s| s.pressure)
+        .collect();
+    let density: Vec<f64> = n
+        .clone()
         .map(|i| sim.materials[p.reference.material[i] as usize].density / det(&p.deformation.f[i]))
         .collect();
-    let plastic: Vec<f64> = p.thermo.state[..n]
+    let plastic: Vec<f64> = p.thermo.state[n.clone()]
         .iter()
         .map(|s| s.plastic_strain)
         .collect();
-    let damage = sim.particle_damage();
-    let body: Vec<f64> = p.reference.body[..n].iter().map(|&b| b as f64).collect();
-    let reference: Vec<f64> = p.reference.x0[..n].iter().flat_map(pad3).collect();
-    let fields = [
-        PointField {
-            name: "velocity",
-            components: 3,
-            data: &velocity,
-        },
-        PointField {
-            name: "stress",
-            components: 9,
-            data: &stress,
-        },
-        PointField {
-            name: "pressure",
-            components: 1,
-            data: &pressure,
-        },
-        PointField {
-            name: "density",
-            components: 1,
-            data: &density,
-        },
-        PointField {
-            name: "plastic_strain",
-            components: 1,
-            data: &plastic,
-        },
-        PointField {
-            name: "damage",
-            components: 1,
-            data: &damage,
-        },
-        PointField {
-            name: "body",
-            components: 1,
-            data: &body,
-        },
-        PointField {
-            name: "reference_position",
-            components: 3,
-            data: &reference,
-        },
-    ];
-    series
-        .add(sim.time, &points, &fields)
-        .map(|_| ())
-        .map_err(|e| Error::io(series.pvd_path(), e))
+    let damage = sim.particle_damage()[n.clone()].to_vec();
+    let body: Vec<f64> = p.reference.body[n.clone()]
+        .iter()
+        .map(|&b| b as f64)
+        .collect();
+    let reference: Vec<f64> = p.reference.x0[n].iter().flat_map(pad3).collect();
+    let data = SnapshotData([
+        velocity, stress, pressure, density, plastic, damage, body, reference,
+    ]);
+    (points, data)
 }
 
 /// Writes `cracks.csv` atomically: every plane with damage (see
@@ -331,12 +341,16 @@ pub fn write_final<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<(
     header.extend(lower[..D].iter().map(|s| s.to_string()));
     header.extend(lower[..D].iter().map(|s| format!("v{s}")));
     header.extend(["stress_xx", "pressure", "plastic_strain", "damage"].map(String::from));
-    let mut out = header.join(",");
-    out.push('\n');
     let p = &sim.particles;
     let damage = sim.particle_damage();
-    for i in 0..sim.len() {
-        let _ = write!(out, "{i},{}", sim.bodies[p.reference.body[i] as usize].name);
+    let mut out = String::new();
+    for i in sim.owned() {
+        let id = sim.global_index(i);
+        let _ = write!(
+            out,
+            "{id},{}",
+            sim.bodies[p.reference.body[i] as usize].name
+        );
         for v in p.reference.x0[i]
             .iter()
             .chain(p.motion.x[i].iter())
@@ -354,5 +368,16 @@ pub fn write_final<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<(
             damage[i]
         );
     }
-    write_atomic(path, out.as_bytes())
+    // Over several ranks the rows are gathered on rank 0 in rank order, which is global order.
+    let rows = match &sim.domain {
+        None => out.into_bytes(),
+        Some(d) => match d.comm.gather_bytes(out.as_bytes()) {
+            Some(rows) => rows,
+            None => return Ok(()),
+        },
+    };
+    let mut text = header.join(",").into_bytes();
+    text.push(b'\n');
+    text.extend(rows);
+    write_atomic(path, &text)
 }

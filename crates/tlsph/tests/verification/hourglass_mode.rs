@@ -129,6 +129,7 @@ fn mode_forces(n: usize, alpha: f64, w: f64) -> (Vec<f64>, Vec<f64>) {
         interface_stiffness: 1.0,
         interface_damping: 1.0,
         pair_block: tlsph::forces::pair_block(&b, n),
+        block_origin: 0,
     };
     let mut acc = vec![Vector::<1>::zeros(); n];
     let mut heat = vec![0.0; n];

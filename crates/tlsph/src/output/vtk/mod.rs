@@ -358,6 +358,15 @@ fn write_grid(
 
 /// A time series of `.vtu` snapshots indexed by a ParaView `.pvd` collection.
 ///
+/// The file of snapshot `index` that rank `rank` of a run over several ranks writes for the
+/// series `pvd_name` in `snapshot_subdir`, relative to the series' directory:
+/// `<snapshot_subdir>/<stem>_NNNNNN_rR.vtu` (what [`PvdSeries::piece_file`] gives, for the
+/// ranks that hold no series).
+pub fn piece_file(snapshot_subdir: &str, pvd_name: &str, index: usize, rank: usize) -> String {
+    let stem = pvd_name.strip_suffix(".pvd").unwrap_or(pvd_name);
+    format!("{snapshot_subdir}/{stem}_{index:06}_r{rank}.vtu")
+}
+
 /// Snapshots go to `<dir>/<snapshot_subdir>/<stem>_NNNNNN.vtu` (6-digit
 /// running index from 0, `<stem>` being the `.pvd` name without extension).
 /// The `.pvd` is rewritten atomically (temporary file + rename) after each
@@ -481,6 +490,70 @@ impl PvdSeries {
         fields: &[PointField],
     ) -> io::Result<PathBuf> {
         self.push(time, |path| write_cells_vtu(path, points, cells, fields))
+    }
+
+    /// The file of snapshot `index` written by rank `rank` of a run over several ranks,
+    /// relative to the series' directory ([`piece_file`]).
+    pub fn piece_file(&self, index: usize, rank: usize) -> String {
+        format!("{}_{index:06}_r{rank}.vtu", self.file_prefix)
+    }
+
+    /// The next snapshot of a run over several ranks, whose `ranks` pieces
+    /// ([`PvdSeries::piece_file`], complete on disk) hold point `fields` of the given names
+    /// and component counts: writes the `.pvtu` that joins them, then rewrites the `.pvd`
+    /// to include it.
+    ///
+    /// # Errors
+    ///
+    /// [`io::ErrorKind::InvalidInput`] if `time` is not finite; otherwise any I/O error.
+    pub fn add_pieces(
+        &mut self,
+        time: f64,
+        ranks: usize,
+        fields: &[(&str, usize)],
+    ) -> io::Result<PathBuf> {
+        if !time.is_finite() {
+            return Err(invalid(format!("snapshot time {time} is not finite")));
+        }
+        let index = self.entries.len();
+        let file = format!("{}_{index:06}.pvtu", self.file_prefix);
+        let path = self.dir.join(&file);
+        // The pieces sit beside the .pvtu: their names relative to it.
+        let piece = |r: usize| {
+            let f = self.piece_file(index, r);
+            f.rsplit('/').next().unwrap_or(&f).to_string()
+        };
+        let arrays: String = fields
+            .iter()
+            .map(|(name, components)| {
+                format!(
+                    "      <PDataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{components}\"/>\n",
+                    xml_escape(name)
+                )
+            })
+            .collect();
+        let pieces: String = (0..ranks)
+            .map(|r| format!("    <Piece Source=\"{}\"/>\n", xml_escape(&piece(r))))
+            .collect();
+        let xml = format!(
+            "<?xml version=\"1.0\"?>
+<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">
+  <PUnstructuredGrid GhostLevel=\"0\">
+    <PPointData>
+{arrays}    </PPointData>
+    <PPoints>
+      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>
+    </PPoints>
+{pieces}  </PUnstructuredGrid>
+</VTKFile>\n"
+        );
+        write_atomically(&path, |w| w.write_all(xml.as_bytes()))?;
+        self.entries.push((time, file));
+        if let Err(e) = self.write_pvd() {
+            self.entries.pop();
+            return Err(e);
+        }
+        Ok(path)
     }
 
     /// Writes the next file with `write` and rewrites the `.pvd` to include it.

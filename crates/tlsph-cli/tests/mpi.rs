@@ -1,0 +1,225 @@
+//! Runs over several processes (`mpirun`, the `mpi` feature; docs/parallel.md): bit for bit the
+//! same outputs as one process on any number of ranks, and errors that end every rank with one
+//! message and never hang.
+//!
+//! Needs `mpirun` on the path (Open MPI or MPICH); built only with `--features mpi`.
+
+#![cfg(feature = "mpi")]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// Longest a run of this file may take before it counts as hung.
+const HANG: Duration = Duration::from_secs(300);
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_tlsph")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tlsph-mpi-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs `cmd` to its end, or kills it after [`HANG`] and fails.
+fn finish(mut cmd: Command) -> Output {
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the command starts (is mpirun installed?)");
+    let start = Instant::now();
+    loop {
+        if child.try_wait().unwrap().is_some() {
+            return child.wait_with_output().unwrap();
+        }
+        if start.elapsed() > HANG {
+            let _ = child.kill();
+            let out = child.wait_with_output().unwrap();
+            panic!(
+                "hung for {HANG:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// `mpirun -n ranks tlsph args`, one thread per rank.
+fn mpirun(ranks: usize, args: &[&str]) -> Output {
+    let mut cmd = Command::new("mpirun");
+    cmd.env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .args(["--oversubscribe", "-n", &ranks.to_string(), bin()])
+        .args(args)
+        .args(["--threads", "1"]);
+    finish(cmd)
+}
+
+/// `tlsph args` in one process on two threads.
+fn single(args: &[&str]) -> Output {
+    let mut cmd = Command::new(bin());
+    cmd.args(args).args(["--threads", "2"]);
+    finish(cmd)
+}
+
+fn case(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/mpi")
+        .join(name)
+}
+
+/// The outputs that must agree to the byte (the summary holds wall times).
+const COMPARED: [&str; 6] = [
+    "gauges.csv",
+    "energy.csv",
+    "final.csv",
+    "xt_stress.csv",
+    "xt_damage.csv",
+    "cracks.csv",
+];
+
+fn run_args<'a>(case: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+    ];
+    args.extend(extra);
+    args
+}
+
+/// The case in one process and on 1, 2 and 3 ranks: every compared output the same to the byte.
+fn same_on_any_ranks(name: &str, extra: &[&str]) -> PathBuf {
+    let case = case(name);
+    let root = scratch(name.trim_end_matches(".toml"));
+    let one = root.join("single");
+    let o = single(&run_args(&case, &one, extra));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for ranks in 1..=3 {
+        let out = root.join(format!("ranks{ranks}"));
+        let o = mpirun(ranks, &run_args(&case, &out, extra));
+        assert!(
+            o.status.success(),
+            "{ranks} ranks: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        for file in COMPARED {
+            let a = std::fs::read(one.join(file)).unwrap();
+            let b = std::fs::read(out.join(file)).unwrap();
+            assert!(a == b, "{name}: {file} differs on {ranks} ranks");
+        }
+        let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        assert!(
+            summary.contains(&format!("\"ranks\": {ranks}")),
+            "{summary}"
+        );
+    }
+    one
+}
+
+#[test]
+fn the_3d_column_with_contact_spall_planes_and_a_bonded_interface_is_the_same_on_1_2_and_3_ranks() {
+    let one = same_on_any_ranks("column_3d.toml", &["--set", "time.end=1.0e-6"]);
+    // The run exercises what it should: the flyer separates from the target at the contact
+    // plane, and spall planes in the target are cut.
+    let cracks = std::fs::read_to_string(one.join("cracks.csv")).unwrap();
+    let cut = cracks
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(4) == Some("1"))
+        .count();
+    assert!(cut >= 1, "no plane was cut:\n{cracks}");
+}
+
+#[test]
+fn a_bad_case_ends_every_rank_with_one_message() {
+    let out = scratch("bad");
+    let case = case("column_3d.toml");
+    let o = mpirun(
+        2,
+        &run_args(&case, &out, &["--set", "discretisation.spacing=-1"]),
+    );
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("tlsph: invalid case: `discretisation.spacing`"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn more_ranks_than_the_column_has_slabs_are_refused_with_the_most_it_takes() {
+    let out = scratch("ranks");
+    // 12 layers; a bond spans 2 layers at h = 1.2 dx, so a slab needs 5: at most 2 ranks.
+    let case = out.join("short.toml");
+    std::fs::write(
+        &case,
+        r#"
+title = "12 layers"
+dimension = 1
+[time]
+end = 1e-8
+[discretisation]
+spacing = 1e-5
+[material.copper]
+density = 8930.0
+eos = { model = "mie_gruneisen", c0 = 3940.0, s = 1.49, gamma0 = 2.0 }
+strength = { model = "hydrodynamic" }
+[[body]]
+name = "bar"
+material = "copper"
+box = { min = [0.0], max = [1.2e-4] }
+velocity = [10.0]
+[output]
+directory = "out/short"
+history_interval = 1e-9
+snapshot_interval = 0.0
+"#,
+    )
+    .unwrap();
+    let o = mpirun(3, &run_args(&case, &out.join("out"), &[]));
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("`ranks`") && stderr.contains("run on at most 2 ranks"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_run_over_ranks_restarts_from_its_checkpoints_bit_for_bit_and_only_on_as_many_ranks() {
+    let case = case("column_3d.toml");
+    let root = scratch("restart");
+    let end = ["--set", "time.end=6e-7"];
+    let one = root.join("single");
+    let o = single(&run_args(&case, &one, &end));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Checkpoints every 0.25 us: the last at 0.5 us; the restart runs the last 0.1 us again.
+    let out = root.join("ranks2");
+    let mut args = run_args(&case, &out, &["--set", "output.checkpoint_interval=2.5e-7"]);
+    args.extend(end);
+    let o = mpirun(2, &args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for r in 0..2 {
+        assert!(out.join(format!("checkpoint.rank{r}.bin")).is_file());
+    }
+    let dir = out.to_str().unwrap();
+    let o = mpirun(3, &["run", "--restart", dir, "--quiet", "--no-plots"]);
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("the number of ranks"), "{stderr}");
+    let o = mpirun(2, &["run", "--restart", dir, "--quiet", "--no-plots"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for file in COMPARED {
+        let a = std::fs::read(one.join(file)).unwrap();
+        let b = std::fs::read(out.join(file)).unwrap();
+        assert!(a == b, "{file} differs after the restart on 2 ranks");
+    }
+}
