@@ -12,6 +12,8 @@ use mpi::Count;
 const HALO: i32 = 1;
 /// Tag of the folds handed from rank to rank.
 const FOLD: i32 = 2;
+/// Tag of the byte messages (the rows of `final.csv`).
+const BYTES: i32 = 3;
 
 /// The world communicator.
 pub struct World;
@@ -137,6 +139,23 @@ impl tlsph::domain::Communicator for World {
             root.gather_varcount_into(data);
             None
         }
+    }
+
+    fn send_bytes(&self, to: usize, data: &[u8]) {
+        let w = world();
+        let p = w.process_at_rank(to as i32);
+        p.send_with_tag(&(data.len() as u64), BYTES);
+        p.send_with_tag(data, BYTES);
+    }
+
+    fn receive_bytes(&self, from: usize) -> Vec<u8> {
+        let w = world();
+        let p = w.process_at_rank(from as i32);
+        let mut len = 0u64;
+        p.receive_into_with_tag(&mut len, BYTES);
+        let mut data = vec![0u8; len as usize];
+        p.receive_into_with_tag(&mut data[..], BYTES);
+        data
     }
 }
 

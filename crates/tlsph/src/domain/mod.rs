@@ -14,9 +14,11 @@
 
 mod exchange;
 mod slabs;
+mod timed;
 
 pub use slabs::slabs;
 pub(crate) use slabs::Slab;
+pub use timed::Timed;
 
 use std::ops::Range;
 use std::sync::Arc;
@@ -56,6 +58,10 @@ pub trait Communicator: Send + Sync {
     fn broadcast_bytes(&self, root: usize, data: &mut Vec<u8>);
     /// Every rank's `data` concatenated in rank order, on rank 0 (`None` on the others).
     fn gather_bytes(&self, data: &[u8]) -> Option<Vec<u8>>;
+    /// Sends `data` to rank `to`; point to point.
+    fn send_bytes(&self, to: usize, data: &[u8]);
+    /// What rank `from` sends this rank with [`Communicator::send_bytes`]; point to point.
+    fn receive_bytes(&self, from: usize) -> Vec<u8>;
 }
 
 /// The slab of one rank and its place in the global particle order.
@@ -86,6 +92,9 @@ pub struct Domain {
     pub global_real: usize,
     /// First and last layer of each body, over all ranks.
     pub body_layers: Vec<Option<(usize, usize)>>,
+    /// Time this rank spent in the calls of `comm` (exchanges, reductions, waiting for the
+    /// others), shared with the [`Timed`] wrapper `comm` is.
+    pub communication: Arc<std::sync::atomic::AtomicU64>,
 }
 
 impl std::fmt::Debug for Domain {
@@ -101,6 +110,13 @@ impl std::fmt::Debug for Domain {
 }
 
 impl Domain {
+    /// Seconds this rank has spent communicating (and waiting for the other ranks) so far.
+    pub fn communication_seconds(&self) -> f64 {
+        self.communication
+            .load(std::sync::atomic::Ordering::Relaxed) as f64
+            * 1e-9
+    }
+
     /// This rank.
     pub fn rank(&self) -> usize {
         self.comm.rank()

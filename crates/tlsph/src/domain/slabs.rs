@@ -75,8 +75,11 @@ impl Slab {
             let e: &mut Option<(usize, usize)> = &mut body_layers[b as usize];
             *e = Some(e.map_or((l, l), |(a, z)| (a.min(l), z.max(l))));
         }
+        let communication = Arc::new(std::sync::atomic::AtomicU64::new(0));
+        let comm: Arc<dyn Communicator> = Arc::new(super::Timed::new(comm, communication.clone()));
         let domain = Domain {
             comm,
+            communication,
             starts: cuts[..size].iter().map(|&c| layer_start[c]).collect(),
             cuts,
             halo_layers: halo,

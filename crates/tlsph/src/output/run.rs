@@ -87,6 +87,14 @@ pub struct Summary {
     pub threads: usize,
     /// Processes the run was decomposed over (`mpirun -n`; 1 in one process).
     pub ranks: usize,
+    /// Of `wall_time_s`, the time the rank that communicated most spent in exchanges and
+    /// reductions, waiting for the other ranks included (s; 0 in one process).
+    pub communication_time_s: f64,
+    /// The most particles any rank owns (all particles in one process).
+    pub owned_per_rank: usize,
+    /// The most halo particles any rank holds (copies of its neighbours' particles; 0 in one
+    /// process).
+    pub halo_per_rank: usize,
     /// Particles times steps per wall-clock second.
     pub particle_steps_per_s: f64,
     /// Undirected pairs fully broken.
@@ -371,6 +379,11 @@ pub fn run<const D: usize>(
             .extend((snap > 0.0).then_some(p.sim.time));
     }
     let start = Instant::now();
+    let communicated = p
+        .sim
+        .domain
+        .as_ref()
+        .map_or(0.0, |d| d.communication_seconds());
     let steps0 = p.sim.steps;
     let mut failure = None;
     while p.sim.time < p.end_time {
@@ -419,6 +432,11 @@ pub fn run<const D: usize>(
         }
     }
     let wall = start.elapsed().as_secs_f64();
+    let communication = p.sim.domain.as_ref().map_or(0.0, |d| {
+        let mine = d.communication_seconds() - communicated;
+        // The largest over the ranks, in nanoseconds (a maximum of integers is exact).
+        d.comm.max_u64((mine * 1e9) as u64) as f64 * 1e-9
+    });
     if let Some(Error::Interrupted { .. }) = failure {
         checkpoint::write(&checkpoint_path, &mut p.sim, &mut driver, hash)?;
     }
@@ -443,6 +461,14 @@ pub fn run<const D: usize>(
             )
         }
     };
+    let (owned_per_rank, halo_per_rank) = match &sim.domain {
+        None => (particles, 0),
+        Some(d) => (
+            d.comm.max_u64(d.owned.len() as u64) as usize,
+            d.comm
+                .max_u64((d.halo_lower.len() + d.halo_upper.len()) as u64) as usize,
+        ),
+    };
     let mut summary = Summary {
         title: p.title.clone(),
         status: status.into(),
@@ -456,6 +482,9 @@ pub fn run<const D: usize>(
         wall_time_s: wall,
         threads: opts.threads,
         ranks,
+        communication_time_s: communication,
+        owned_per_rank,
+        halo_per_rank,
         particle_steps_per_s: if wall > 0.0 {
             particles as f64 * steps as f64 / wall
         } else {

@@ -1,6 +1,6 @@
 //! Per-particle outputs: ParaView snapshots and `final.csv`.
 
-use super::files::write_atomic;
+use super::files::{write_atomic, write_atomic_with};
 use super::vtk::{PointField, PvdSeries};
 use crate::dim::{det, pad3};
 use crate::error::{Error, Result};
@@ -368,16 +368,25 @@ pub fn write_final<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<(
             damage[i]
         );
     }
-    // Over several ranks the rows are gathered on rank 0 in rank order, which is global order.
-    let rows = match &sim.domain {
-        None => out.into_bytes(),
-        Some(d) => match d.comm.gather_bytes(out.as_bytes()) {
-            Some(rows) => rows,
-            None => return Ok(()),
-        },
+    let mut text = header.join(",");
+    text.push('\n');
+    let Some(d) = &sim.domain else {
+        text.push_str(&out);
+        return write_atomic(path, text.as_bytes());
     };
-    let mut text = header.join(",").into_bytes();
-    text.push(b'\n');
-    text.extend(rows);
-    write_atomic(path, &text)
+    // Over several ranks rank 0 writes its rows, then each other rank's in rank order (global
+    // order), one rank's at a time.
+    if d.rank() != 0 {
+        d.comm.send_bytes(0, out.as_bytes());
+        return Ok(());
+    }
+    text.push_str(&out);
+    drop(out);
+    write_atomic_with(path, |w| {
+        w.write_all(text.as_bytes())?;
+        for r in 1..d.size() {
+            w.write_all(&d.comm.receive_bytes(r))?;
+        }
+        Ok(())
+    })
 }
