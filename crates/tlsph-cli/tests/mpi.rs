@@ -95,16 +95,22 @@ fn run_args<'a>(case: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a str
     args
 }
 
-/// The case in one process and on 1, 2 and 3 ranks: every compared output the same to the byte.
+/// The case `tests/mpi/name` in one process and on 1, 2 and 3 ranks: every compared output the
+/// same to the byte. Returns the output directory of the run in one process.
 fn same_on_any_ranks(name: &str, extra: &[&str]) -> PathBuf {
-    let case = case(name);
-    let root = scratch(name.trim_end_matches(".toml"));
+    same_on_any_ranks_at(&case(name), extra)
+}
+
+/// [`same_on_any_ranks`] of the case file `case`.
+fn same_on_any_ranks_at(case: &Path, extra: &[&str]) -> PathBuf {
+    let name = case.file_stem().unwrap().to_str().unwrap();
+    let root = scratch(name);
     let one = root.join("single");
-    let o = single(&run_args(&case, &one, extra));
+    let o = single(&run_args(case, &one, extra));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for ranks in 1..=3 {
         let out = root.join(format!("ranks{ranks}"));
-        let o = mpirun(ranks, &run_args(&case, &out, extra));
+        let o = mpirun(ranks, &run_args(case, &out, extra));
         assert!(
             o.status.success(),
             "{ranks} ranks: {}",
@@ -139,6 +145,38 @@ fn the_3d_column_with_contact_spall_planes_and_a_bonded_interface_is_the_same_on
 }
 
 #[test]
+fn the_2d_periodic_column_is_the_same_on_1_2_and_3_ranks() {
+    // Its periodic images are ghosts of every rank, refreshed from sources in the halo too.
+    let one = same_on_any_ranks("column_2d_periodic.toml", &[]);
+    let cracks = std::fs::read_to_string(one.join("cracks.csv")).unwrap();
+    assert!(cracks
+        .lines()
+        .skip(1)
+        .any(|l| l.split(',').nth(4) == Some("1")));
+}
+
+#[test]
+fn the_1d_plate_impact_with_spall_planes_is_the_same_on_1_2_and_3_ranks() {
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/plate_impact_1d.toml");
+    let one = same_on_any_ranks_at(
+        &case,
+        &[
+            "--set",
+            "material.copper.damage.variant=opening",
+            "--set",
+            "discretisation.spacing=2e-5",
+            "--set",
+            "time.end=3e-6",
+        ],
+    );
+    let cracks = std::fs::read_to_string(one.join("cracks.csv")).unwrap();
+    assert!(cracks
+        .lines()
+        .skip(1)
+        .any(|l| l.split(',').nth(4) == Some("1")));
+}
+
+#[test]
 fn a_bad_case_ends_every_rank_with_one_message() {
     let out = scratch("bad");
     let case = case("column_3d.toml");
@@ -152,6 +190,30 @@ fn a_bad_case_ends_every_rank_with_one_message() {
         stderr.contains("tlsph: invalid case: `discretisation.spacing`"),
         "{stderr}"
     );
+}
+
+#[test]
+fn an_instability_stops_every_rank_with_the_message_and_outputs_of_one_process() {
+    // A flyer at 20 km/s inverts a particle of the target within 0.13 us.
+    let case = case("column_3d.toml");
+    let root = scratch("unstable");
+    let fast = ["--set", "body.0.velocity=[20000.0,0.0,0.0]"];
+    let one = root.join("single");
+    let o = single(&run_args(&case, &one, &fast));
+    assert!(!o.status.success());
+    let expected = String::from_utf8_lossy(&o.stderr).trim().to_string();
+    assert!(expected.contains("became unstable at step"), "{expected}");
+    let out = root.join("ranks3");
+    let o = mpirun(3, &run_args(&case, &out, &fast));
+    assert!(!o.status.success());
+    let stderr =
+        String::from_utf8_lossy(&o.stderr).replace(out.to_str().unwrap(), one.to_str().unwrap());
+    assert!(stderr.contains(&expected), "{stderr}\nwanted: {expected}");
+    for file in COMPARED {
+        let a = std::fs::read(one.join(file)).unwrap();
+        let b = std::fs::read(out.join(file)).unwrap();
+        assert!(a == b, "{file} differs after the instability on 3 ranks");
+    }
 }
 
 #[test]

@@ -130,9 +130,16 @@ impl<const D: usize> Simulation<D> {
         let n_active = self.planes.active.len();
         let mut previous: Vec<Option<(f64, f64)>> = vec![None; n_active];
         let domain = self.domain.clone();
+        let mut in_colour = vec![false; colours];
+        for &k in &self.planes.active {
+            in_colour[k % colours] = true;
+        }
         for _ in 0..self.numerics.opening_iterations {
             let mut any = false;
             for colour in 0..colours {
+                if !in_colour[colour] {
+                    continue;
+                }
                 let mut changed = Vec::new();
                 for idx in 0..n_active {
                     let k = self.planes.active[idx];
@@ -158,17 +165,31 @@ impl<const D: usize> Simulation<D> {
                 }
                 any = true;
                 let owned = self.owned();
-                for idx in changed {
+                for &idx in &changed {
                     let stencil = self.plane_stencil(self.planes.active[idx]);
                     // Also where the rank owns none of the stencil: the call takes the new
                     // openings into the layer offsets the force stage reads.
                     let mine = stencil.start.max(owned.start)..stencil.end.min(owned.end);
                     self.compute_stress(dt, Some(mine.start..mine.end.max(mine.start)));
                 }
-                if domain.is_some() {
-                    // The halo's restressed particles from their owners.
-                    self.exchange_trial();
-                    self.refresh_ghost_trial(&(0..self.real));
+                if let Some(d) = &domain {
+                    // The halo's restressed particles from their owners, where a changed
+                    // stencil reaches into a halo (every rank knows every change, so all take
+                    // the same branch).
+                    let reach = self.layer_reach.max(1);
+                    let last = self.lattice.layers - 1;
+                    let halo = d.halo_layers;
+                    let near = changed.iter().any(|&idx| {
+                        let k = self.planes.active[idx];
+                        let (lo, hi) = ((k + 1).saturating_sub(reach), (k + reach).min(last));
+                        d.cuts[1..d.cuts.len() - 1]
+                            .iter()
+                            .any(|&c| lo < c + halo && hi + halo >= c)
+                    });
+                    if near {
+                        self.exchange_trial();
+                        self.refresh_ghost_trial(&(0..self.real));
+                    }
                 }
             }
             if !any {
