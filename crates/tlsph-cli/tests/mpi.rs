@@ -126,8 +126,37 @@ fn same_on_any_ranks_at(case: &Path, extra: &[&str]) -> PathBuf {
             summary.contains(&format!("\"ranks\": {ranks}")),
             "{summary}"
         );
+        let expected = std::fs::read_to_string(one.join("summary.json")).unwrap();
+        for key in SUMMED {
+            assert_eq!(
+                entry(&summary, key),
+                entry(&expected, key),
+                "{name}: summary.json's {key} on {ranks} ranks"
+            );
+        }
     }
     one
+}
+
+/// The entries of `summary.json` that are sums or reductions over the ranks, the same as one
+/// process's to the digit.
+const SUMMED: [&str; 7] = [
+    "particles",
+    "bonds",
+    "steps",
+    "broken_bonds",
+    "energy_error",
+    "initial_energy",
+    "final_energy",
+];
+
+/// The line of `key` in the pretty-printed JSON `text`.
+fn entry<'a>(text: &'a str, key: &str) -> &'a str {
+    let quoted = format!("\"{key}\":");
+    text.lines()
+        .find(|l| l.trim_start().starts_with(&quoted))
+        .unwrap_or_else(|| panic!("no {key} in {text}"))
+        .trim()
 }
 
 #[test]

@@ -110,10 +110,11 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Undirected bonds between real particles, once each: `(i, j, b)` with `i < j` and `b` the
-    /// index of the directed bond `i -> j` (mirror particles of symmetry planes left out).
+    /// index of the directed bond `i -> j` (mirror particles of symmetry planes left out). Over
+    /// several ranks, the bonds whose lower particle this rank owns.
     pub fn undirected_bonds(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
         let n = self.len();
-        (0..n).flat_map(move |i| {
+        self.owned().flat_map(move |i| {
             self.bonds
                 .row(i)
                 .map(move |b| (i, self.bonds.neighbour[b] as usize, b))
@@ -134,17 +135,23 @@ impl<const D: usize> Simulation<D> {
 
     /// Undirected bonds between real particles fully broken: seed-literal bond damage 1, or
     /// crossing a plane cut by damage. Counted from the bonds, so it does not need the
-    /// per-pair arrays, which exist only where a material has a bond damage law.
+    /// per-pair arrays, which exist only where a material has a bond damage law. Collective over
+    /// ranks.
     pub fn broken_bonds(&self) -> usize {
         let pair_failed = |b: usize| {
             !self.bonds.pair.is_empty() && self.pairs.damage[self.bonds.pair[b] as usize] >= 1.0
         };
         let faces = self.cracks.damage_cut_bonds();
-        self.undirected_bonds()
+        let mine = self
+            .undirected_bonds()
             .filter(|&(i, j, b)| {
                 pair_failed(b) || self.crosses_damage_cut(i, j) || faces.contains(&(b as u32))
             })
-            .count()
+            .count();
+        // Each bond is counted by the owner of its lower particle (an exact sum of integers).
+        self.domain
+            .as_ref()
+            .map_or(mine, |d| d.comm.sum_u64(mine as u64) as usize)
     }
 
     /// The planes normal to x cut by damage, whichever model cut them: the lattice planes cut
