@@ -285,7 +285,7 @@ snapshot_interval = 0.0
 }
 
 #[test]
-fn a_run_over_ranks_restarts_from_its_checkpoints_bit_for_bit_and_only_on_as_many_ranks() {
+fn a_run_restarts_from_its_checkpoints_bit_for_bit_on_any_number_of_ranks() {
     let case = case("column_3d.toml");
     let root = scratch("restart");
     let end = ["--set", "time.end=6e-7"];
@@ -301,16 +301,43 @@ fn a_run_over_ranks_restarts_from_its_checkpoints_bit_for_bit_and_only_on_as_man
     for r in 0..2 {
         assert!(out.join(format!("checkpoint.rank{r}.bin")).is_file());
     }
-    let dir = out.to_str().unwrap();
-    let o = mpirun(3, &["run", "--restart", dir, "--quiet", "--no-plots"]);
-    assert!(!o.status.success());
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(stderr.contains("the number of ranks"), "{stderr}");
-    let o = mpirun(2, &["run", "--restart", dir, "--quiet", "--no-plots"]);
+    // The same number of ranks, more, fewer, one process; and from one process's checkpoint
+    // onto ranks.
+    let restart = |from: &Path, name: &str, ranks: Option<usize>| {
+        let dir = root.join(name);
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        for entry in std::fs::read_dir(from).unwrap() {
+            let entry = entry.unwrap();
+            if entry.file_type().unwrap().is_file() {
+                std::fs::copy(entry.path(), dir.join(entry.file_name())).unwrap();
+            }
+        }
+        let d = dir.to_str().unwrap().to_string();
+        let args = ["run", "--restart", &d, "--quiet", "--no-plots"];
+        let o = match ranks {
+            Some(n) => mpirun(n, &args),
+            None => single(&args),
+        };
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        for file in COMPARED {
+            let a = std::fs::read(one.join(file)).unwrap();
+            let b = std::fs::read(dir.join(file)).unwrap();
+            assert!(a == b, "{file} differs after the restart {name}");
+        }
+    };
+    restart(&out, "on2", Some(2));
+    restart(&out, "on3", Some(3));
+    restart(&out, "on1", Some(1));
+    restart(&out, "single", None);
+    let serial = root.join("serial");
+    let mut args = run_args(
+        &case,
+        &serial,
+        &["--set", "output.checkpoint_interval=2.5e-7"],
+    );
+    args.extend(end);
+    let o = single(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for file in COMPARED {
-        let a = std::fs::read(one.join(file)).unwrap();
-        let b = std::fs::read(out.join(file)).unwrap();
-        assert!(a == b, "{file} differs after the restart on 2 ranks");
-    }
+    restart(&serial, "serial_on3", Some(3));
 }

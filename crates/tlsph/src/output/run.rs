@@ -317,7 +317,7 @@ pub fn run<const D: usize>(
     let root = p.sim.domain.as_ref().is_none_or(|d| d.rank() == 0);
     let checkpoint_path = checkpoint::path_of(dir, &p.sim);
     let mut driver = if opts.restart {
-        let driver = checkpoint::read(&checkpoint_path, &mut p.sim, hash)?;
+        let driver = checkpoint::read_any(dir, &mut p.sim, hash)?;
         if let Some(d) = &p.sim.domain {
             // The ranks' checkpoints must be of one step (a run stopped while they were
             // written leaves some of the step before).

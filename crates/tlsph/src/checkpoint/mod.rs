@@ -9,6 +9,10 @@
 //! rank, `u64` FNV-1a hash of the case as run; then each array as `u32` name length, the name, `u64` element count, `u32` words per
 //! element and the elements as 64-bit words (`f64` bits, integers, booleans as 0 or 1).
 
+mod redistribute;
+
+pub use redistribute::read_any;
+
 use crate::cracks::Slot;
 use crate::damage::bond::Stencil;
 use crate::error::{Error, Result};
@@ -25,12 +29,16 @@ pub const CHECKPOINT: &str = "checkpoint.bin";
 pub fn path_of<const D: usize>(dir: &Path, sim: &Simulation<D>) -> std::path::PathBuf {
     match &sim.domain {
         None => dir.join(CHECKPOINT),
-        Some(d) => dir.join(format!("checkpoint.rank{}.bin", d.rank())),
+        Some(d) => redistribute::rank_file(dir, d.rank()),
     }
 }
 const MAGIC: &[u8; 8] = b"TLSPHCKP";
 const VERSION: u32 = 7;
 const SNAPSHOT_TIMES: &str = "driver.snapshot_times";
+/// See `state_arrays`.
+const LAYOUT: &str = "domain.layout";
+/// See `state_arrays`.
+const INTERFACE_IDS: &str = "domain.interface_ids";
 /// The slots of the crack jumps: a row is added where a crack starts to open, so their number
 /// depends on the run so far.
 const CRACK_SLOTS: &str = "cracks.slots";
@@ -180,6 +188,22 @@ fn state_arrays<const D: usize, V: Visitor>(
     v.array("time, last_dt", &mut clock)?;
     let mut steps = vec![s.steps];
     v.array("steps", &mut steps)?;
+    // Where this file's particles sit in the global order (a restart on another number of
+    // ranks, `redistribute`): the global index of local particle 0, the owned local range, the
+    // global indices of the interface particles (`interface_f`).
+    let owned = s.owned();
+    let mut layout = vec![
+        s.global_index(0) as u64,
+        owned.start as u64,
+        owned.end as u64,
+    ];
+    v.array(LAYOUT, &mut layout)?;
+    let mut interface_ids: Vec<u64> = s
+        .interface_particles
+        .iter()
+        .map(|&i| s.global_index(i) as u64)
+        .collect();
+    v.array(INTERFACE_IDS, &mut interface_ids)?;
     let m = &mut s.particles.motion;
     v.array("motion.x", &mut m.x)?;
     v.array("motion.v", &mut m.v)?;

@@ -1,0 +1,338 @@
+//! A restart on another number of ranks than the stopped run had (docs/parallel.md): one
+//! process from the checkpoints of several ranks, several from one process's, or `N` from `M`.
+//! Every particle's state comes from the file of the rank that owned it, found by the global
+//! index the files record (`domain.layout`); the halo takes its owner's values, as an exchange
+//! gives them, and the ghosts are refreshed from their sources. The rest of the state (time,
+//! planes, the run driver) is the same in every file.
+
+use super::{
+    read, state_arrays, DriverState, Field, Visitor, CHECKPOINT, CRACK_SLOTS, INTERFACE_IDS,
+    LAYOUT, MAGIC, SNAPSHOT_TIMES, VERSION,
+};
+use crate::error::{Error, Result};
+use crate::simulation::Simulation;
+use std::path::{Path, PathBuf};
+
+/// The arrays with one entry per particle of the file (real, halo and ghosts).
+const PER_PARTICLE: [&str; 18] = [
+    "motion.x",
+    "motion.v",
+    "motion.acc",
+    "deformation.f",
+    "deformation.f_dot",
+    "deformation.pk",
+    "thermo.state",
+    "thermo.stress",
+    "thermo.viscous_pressure",
+    "thermo.sound_speed",
+    "thermo.tangent",
+    "scratch.volumetric_rate",
+    "scratch.xi_dot",
+    "scratch.xi",
+    "scratch.f_old",
+    "scratch.hourglass_force",
+    "scratch.heating",
+    "bond_damage.stencil",
+];
+
+/// The checkpoint file of rank `rank` of a run over several ranks.
+pub(super) fn rank_file(dir: &Path, rank: usize) -> PathBuf {
+    dir.join(format!("checkpoint.rank{rank}.bin"))
+}
+
+/// The checkpoint files the stopped run in `dir` wrote, in rank order: `checkpoint.bin` of a
+/// run of one process or the rank files of a run over ranks (as many as rank 0's file says
+/// the run had: a run on more ranks before it may have left more), whichever is newer where
+/// both are.
+fn written(dir: &Path) -> Vec<PathBuf> {
+    // The number of ranks is the first count of the header, after the magic and the version.
+    let ranks_of = |p: &Path| -> Option<usize> {
+        use std::io::Read;
+        let mut head = [0u8; 20];
+        std::fs::File::open(p).ok()?.read_exact(&mut head).ok()?;
+        let b: [u8; 8] = head[12..20].try_into().ok()?;
+        Some(u64::from_le_bytes(b) as usize)
+    };
+    let first = rank_file(dir, 0);
+    let ranks: Vec<PathBuf> = match ranks_of(&first) {
+        Some(n) => (0..n).map(|r| rank_file(dir, r)).collect(),
+        None => Vec::new(),
+    };
+    let single = dir.join(CHECKPOINT);
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    match (single.is_file(), ranks.is_empty()) {
+        (true, true) => vec![single],
+        (true, false) if modified(&single) > modified(&ranks[0]) => vec![single],
+        _ => ranks,
+    }
+}
+
+/// Reads the checkpoint of the stopped run in `dir` into `sim`, on the ranks `sim` runs on:
+/// each rank its own file where the run had as many ranks, else every particle from the file
+/// that holds it (this module).
+pub fn read_any<const D: usize>(
+    dir: &Path,
+    sim: &mut Simulation<D>,
+    case_hash: u64,
+) -> Result<DriverState> {
+    let own = super::path_of(dir, sim);
+    let files = written(dir);
+    let ranks = sim.domain.as_ref().map_or(1, |d| d.size());
+    let same = match &sim.domain {
+        None => files == [dir.join(CHECKPOINT)],
+        Some(_) => files.len() == ranks && files[0] != dir.join(CHECKPOINT),
+    };
+    if same || files.is_empty() {
+        return read(&own, sim, case_hash);
+    }
+    if !sim.pairs.i.is_empty() || !sim.cracks.is_empty() {
+        return Err(Error::invalid(
+            "restart",
+            format!(
+                "the checkpoint was written by {} rank(s) and this restart runs on {ranks}; a \
+                 restart on another number of ranks does not carry pair damage or cell faces",
+                files.len()
+            ),
+        ));
+    }
+    redistribute(&files, sim, case_hash)
+}
+
+/// One checkpoint file, parsed: the header's counts and every array's words.
+struct Parsed {
+    path: PathBuf,
+    counts: Vec<u64>,
+    arrays: Vec<(String, usize, Vec<u64>)>,
+    /// Global index of the file's particle 0, and its owned local range.
+    first: usize,
+    owned: std::ops::Range<usize>,
+}
+
+impl Parsed {
+    fn read(path: &Path, counts: usize, case_hash: u64) -> Result<Self> {
+        let bad = |reason: &str| Error::Checkpoint {
+            path: path.display().to_string(),
+            reason: reason.to_string(),
+        };
+        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let at = std::cell::Cell::new(0usize);
+        let take = |n: usize| -> Result<&[u8]> {
+            let from = at.get();
+            if bytes.len() - from < n {
+                return Err(bad("the file is cut short"));
+            }
+            at.set(from + n);
+            Ok(&bytes[from..from + n])
+        };
+        if take(8)? != MAGIC {
+            return Err(bad("not a tlsph checkpoint"));
+        }
+        let u32_of = |b: &[u8]| u32::from_le_bytes(b.try_into().unwrap_or_default());
+        let u64_of = |b: &[u8]| u64::from_le_bytes(b.try_into().unwrap_or_default());
+        if u32_of(take(4)?) != VERSION {
+            return Err(bad("it was written by another version of tlsph"));
+        }
+        let counts: Vec<u64> = (0..counts)
+            .map(|_| take(8).map(u64_of))
+            .collect::<Result<_>>()?;
+        if u64_of(take(8)?) != case_hash {
+            return Err(bad(
+                "it was written by another case (case.toml differs from the case it was run with)",
+            ));
+        }
+        let mut arrays = Vec::new();
+        while at.get() < bytes.len() {
+            let len = u32_of(take(4)?) as usize;
+            let name = String::from_utf8_lossy(take(len)?).into_owned();
+            let count = u64_of(take(8)?) as usize;
+            let words = u32_of(take(4)?) as usize;
+            let data: Vec<u64> = take(count.saturating_mul(words * 8))?
+                .chunks_exact(8)
+                .map(u64_of)
+                .collect();
+            arrays.push((name, words, data));
+        }
+        let layout = arrays
+            .iter()
+            .find(|a| a.0 == LAYOUT)
+            .map(|a| a.2.clone())
+            .filter(|l| l.len() == 3)
+            .ok_or_else(|| bad("it has no layout of its particles"))?;
+        Ok(Parsed {
+            path: path.to_path_buf(),
+            counts,
+            arrays,
+            first: layout[0] as usize,
+            owned: layout[1] as usize..layout[2] as usize,
+        })
+    }
+
+    fn array(&self, name: &str) -> Option<&(String, usize, Vec<u64>)> {
+        self.arrays.iter().find(|a| a.0 == name)
+    }
+
+    /// The global index range of the particles the file's rank owned.
+    fn global_owned(&self) -> std::ops::Range<usize> {
+        self.first + self.owned.start..self.first + self.owned.end
+    }
+}
+
+/// [`read_any`] from the files of another number of ranks.
+fn redistribute<const D: usize>(
+    files: &[PathBuf],
+    sim: &mut Simulation<D>,
+    case_hash: u64,
+) -> Result<DriverState> {
+    let counts = super::header_counts(sim).len();
+    let parsed: Vec<Parsed> = files
+        .iter()
+        .map(|f| Parsed::read(f, counts, case_hash))
+        .collect::<Result<_>>()?;
+    // Header: ranks, rank, dimension, particles, real particles, pairs, planes.
+    let head = super::header_counts(sim);
+    for p in &parsed {
+        for k in [2, 6] {
+            if p.counts[k] != head[k].1 {
+                return Err(Error::Checkpoint {
+                    path: p.path.display().to_string(),
+                    reason: format!(
+                        "{} is {} in the checkpoint, {} in the case",
+                        head[k].0, p.counts[k], head[k].1
+                    ),
+                });
+            }
+        }
+    }
+    // The files must hold every particle once, in order, and be of one step.
+    let mut next = 0;
+    for p in &parsed {
+        let g = p.global_owned();
+        if g.start != next {
+            return Err(Error::Checkpoint {
+                path: p.path.display().to_string(),
+                reason: "the ranks' checkpoints do not hold every particle once (a file of \
+                         another run?)"
+                    .into(),
+            });
+        }
+        next = g.end;
+    }
+    let steps: Vec<Option<&Vec<u64>>> = parsed
+        .iter()
+        .map(|p| p.array("steps").map(|a| &a.2))
+        .collect();
+    if next != sim.global_len() || steps.iter().any(|s| *s != steps[0]) {
+        return Err(Error::invalid(
+            "restart",
+            "the ranks' checkpoints are of different steps or particle counts (the run stopped \
+             while they were written); no consistent checkpoint to continue from",
+        ));
+    }
+    let mut remap = Remap {
+        files: &parsed,
+        first: sim.global_index(0),
+        real: sim.real,
+        interface: sim
+            .interface_particles
+            .iter()
+            .map(|&i| sim.global_index(i))
+            .collect(),
+    };
+    let mut driver = DriverState::default();
+    state_arrays(sim, &mut driver, &mut remap)?;
+    sim.refresh_ghost_motion();
+    sim.refresh_ghost_trial(&(0..sim.real));
+    sim.refresh_ghost_energy();
+    Ok(driver)
+}
+
+/// Fills the arrays of this rank's layout from the files of another.
+struct Remap<'a> {
+    files: &'a [Parsed],
+    /// Global index of local particle 0, and the local real particles.
+    first: usize,
+    real: usize,
+    /// Global indices of the local interface particles.
+    interface: Vec<usize>,
+}
+
+impl Remap<'_> {
+    /// The file that owns global particle `g`, and `g`'s index in it.
+    fn owner(&self, g: usize) -> (&Parsed, usize) {
+        let o = self
+            .files
+            .partition_point(|p| p.global_owned().end <= g)
+            .min(self.files.len() - 1);
+        let p = &self.files[o];
+        (p, g - p.first)
+    }
+
+    fn element<T: Field>(file: &Parsed, name: &str, index: usize) -> Result<T> {
+        let bad = |reason: String| Error::Checkpoint {
+            path: file.path.display().to_string(),
+            reason,
+        };
+        let (_, words, data) = file
+            .array(name)
+            .ok_or_else(|| bad(format!("it has no array `{name}`")))?;
+        if *words != T::WORDS {
+            return Err(bad(format!("`{name}` has {words} words per element")));
+        }
+        let at = index * T::WORDS;
+        data.get(at..at + T::WORDS)
+            .map(T::get)
+            .ok_or_else(|| bad(format!("`{name}` is too short")))
+    }
+}
+
+impl Visitor for Remap<'_> {
+    fn array<T: Field>(&mut self, name: &str, v: &mut Vec<T>) -> Result<()> {
+        if name == LAYOUT || name == INTERFACE_IDS {
+            return Ok(());
+        }
+        if PER_PARTICLE.contains(&name) {
+            for (i, e) in v.iter_mut().enumerate().take(self.real) {
+                let (file, k) = self.owner(self.first + i);
+                *e = Self::element(file, name, k)?;
+            }
+            return Ok(());
+        }
+        if name == "interface_f" {
+            for (e, &g) in v.iter_mut().zip(&self.interface) {
+                let (file, _) = self.owner(g);
+                let ids = file.array(INTERFACE_IDS).map(|a| &a.2);
+                let k = ids
+                    .and_then(|ids| ids.iter().position(|&id| id as usize == g))
+                    .ok_or_else(|| Error::Checkpoint {
+                        path: file.path.display().to_string(),
+                        reason: format!("it has no interface state of particle {g}"),
+                    })?;
+                *e = Self::element(file, name, k)?;
+            }
+            return Ok(());
+        }
+        // The same in every file: the first file's, of the length this run has (the arrays
+        // whose length only the file knows, as they are).
+        let file = &self.files[0];
+        let count = file.array(name).map_or(0, |a| a.2.len() / T::WORDS.max(1));
+        if name == SNAPSHOT_TIMES || name == CRACK_SLOTS {
+            *v = (0..count)
+                .map(|k| Self::element(file, name, k))
+                .collect::<Result<_>>()?;
+            return Ok(());
+        }
+        if count != v.len() {
+            return Err(Error::Checkpoint {
+                path: file.path.display().to_string(),
+                reason: format!(
+                    "`{name}` has {count} entries in the checkpoint, {} in the case",
+                    v.len()
+                ),
+            });
+        }
+        for (k, e) in v.iter_mut().enumerate() {
+            *e = Self::element(file, name, k)?;
+        }
+        Ok(())
+    }
+}
