@@ -587,6 +587,19 @@ fn run(
     // search runs on it).
     let mut started = None;
     let ranks = how.comm.as_ref().map_or(1, |c| c.size());
+    // Over several ranks the case is spread over the machines the ranks share.
+    let memory = if ranks > 1 {
+        tlsph::memory::Limit::Ranks {
+            bytes: match how.memory {
+                tlsph::memory::Limit::Bytes(b) => Some(b),
+                _ => None,
+            },
+            ranks,
+            here: ranks_on_this_machine(),
+        }
+    } else {
+        how.memory
+    };
     let announce = &mut |budget: &tlsph::memory::Budget| {
         if !how.quiet {
             println!("{}", budget.describe());
@@ -596,7 +609,7 @@ fn run(
             .unwrap_or_else(|| threads_for(budget.estimate.counts.bonds / ranks as f64));
         started = Some(start_threads(Some(threads)));
     };
-    let prepared = case::build_on(&loaded, how.memory, announce, how.comm.clone());
+    let prepared = case::build_on(&loaded, memory, announce, how.comm.clone());
     let threads = started.unwrap_or_else(|| start_threads(how.threads))?;
     let prepared = prepared?;
     on_pool(|| run_prepared(prepared, &case_path, out, how, restart, threads))

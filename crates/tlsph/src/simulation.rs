@@ -351,6 +351,7 @@ impl<const D: usize> Simulation<D> {
     fn stress_rows(&mut self, dt: f64, jumps: &Jumps<D>, only: Option<&[u32]>) {
         let offsets = std::mem::take(&mut self.scratch.offsets);
         let viscosity = self.viscosity();
+        let owned = self.owned();
         let p = &mut self.particles;
         let s = &mut self.scratch;
         let inp = StressInputs {
@@ -408,11 +409,8 @@ impl<const D: usize> Simulation<D> {
                 volumetric_rate[i] = rate;
             }
         } else {
-            // The owned particles: a rank's halo arrives from its owners below.
-            let range = self
-                .domain
-                .as_ref()
-                .map_or(0..self.real, |d| d.owned.clone());
+            // The owned particles; the halo's state comes from its owners (`exchange_trial`).
+            let range = owned.clone();
             let start = range.start;
             let r = || range.clone();
             (

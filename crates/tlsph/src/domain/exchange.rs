@@ -134,19 +134,20 @@ impl<const D: usize> Simulation<D> {
     }
 
     fn exchange(&mut self, what: Carried) {
-        let Some(domain) = self.domain.clone() else {
+        let Some(d) = &self.domain else {
             return;
         };
+        let comm = d.comm.clone();
+        let (send_lower, send_upper) = (d.send_lower.clone(), d.send_upper.clone());
+        let (halo_lower, halo_upper) = (d.halo_lower.clone(), d.halo_upper.clone());
         let n = what.per_particle::<D>();
-        let to_lower = self.pack(what, domain.send_lower.clone());
-        let to_upper = self.pack(what, domain.send_upper.clone());
-        let mut from_lower = vec![0.0; domain.halo_lower.len() * n];
-        let mut from_upper = vec![0.0; domain.halo_upper.len() * n];
-        domain
-            .comm
-            .exchange(&to_lower, &to_upper, &mut from_lower, &mut from_upper);
-        self.unpack(what, domain.halo_lower.clone(), &from_lower);
-        self.unpack(what, domain.halo_upper.clone(), &from_upper);
+        let to_lower = self.pack(what, send_lower);
+        let to_upper = self.pack(what, send_upper);
+        let mut from_lower = vec![0.0; halo_lower.len() * n];
+        let mut from_upper = vec![0.0; halo_upper.len() * n];
+        comm.exchange(&to_lower, &to_upper, &mut from_lower, &mut from_upper);
+        self.unpack(what, halo_lower, &from_lower);
+        self.unpack(what, halo_upper, &from_upper);
     }
 
     /// The halo's positions and velocities from their owners (after the drift).

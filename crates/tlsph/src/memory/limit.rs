@@ -6,7 +6,9 @@
 //! is too old to report it, `MemTotal`. Where neither can be read (not Linux), nothing is
 //! refused. A user who knows better (swap, memory that other jobs are about to free, another
 //! machine's size for `tlsph check`) gives the limit explicitly ([`Limit::Bytes`], the
-//! `--memory-limit` option of `tlsph run` and `tlsph check`).
+//! `--memory-limit` option of `tlsph run` and `tlsph check`). A run over several ranks
+//! (docs/parallel.md) holds about `1/N` of the case on each rank, so the whole case's estimate is
+//! checked against the memory of all the machines the ranks share ([`Limit::Ranks`]).
 
 use super::{format_bytes, Estimate, FIXED_BYTES};
 use crate::error::{Error, Result};
@@ -19,6 +21,17 @@ pub enum Limit {
     Machine,
     /// This many bytes, whatever the machine has.
     Bytes(u64),
+    /// A run over `ranks` ranks, `here` of them on this machine: the memory of this machine
+    /// (`bytes`, or what it has where `None`) times `ranks / here`, which all the ranks'
+    /// machines together have where they are alike.
+    Ranks {
+        /// This machine's limit (`--memory-limit`), or `None` for what it has.
+        bytes: Option<u64>,
+        /// Ranks of the run.
+        ranks: usize,
+        /// Ranks on this machine.
+        here: usize,
+    },
 }
 
 /// The memory there is, and where the figure comes from.
@@ -129,6 +142,22 @@ impl Limit {
                 bytes,
                 source: String::from("--memory-limit"),
             }),
+            Limit::Ranks { bytes, ranks, here } => {
+                let one = match bytes {
+                    Some(b) => Limit::Bytes(b),
+                    None => Limit::Machine,
+                }
+                .resolve()?;
+                let here = here.clamp(1, ranks.max(1));
+                Some(Available {
+                    bytes: (one.bytes as f64 * ranks as f64 / here as f64).min(u64::MAX as f64)
+                        as u64,
+                    source: format!(
+                        "{} x {ranks} ranks / {here} on this machine",
+                        format_bytes(one.bytes as f64)
+                    ),
+                })
+            }
         }
     }
 }
@@ -224,6 +253,23 @@ fn hint(allowed: f64, r: &Resolution) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn over_ranks_the_limit_is_the_memory_of_the_machines_the_ranks_share() {
+        // 16 ranks, 4 on each machine of 64 GB: the case may take 4 machines' memory.
+        let limit = Limit::Ranks {
+            bytes: Some(64_000_000_000),
+            ranks: 16,
+            here: 4,
+        };
+        let a = limit.resolve().unwrap();
+        assert_eq!(a.bytes, 256_000_000_000);
+        assert!(
+            a.source.contains("16 ranks / 4 on this machine"),
+            "{}",
+            a.source
+        );
+    }
 
     #[test]
     fn the_available_memory_is_read_from_meminfo() {
