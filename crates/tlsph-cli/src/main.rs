@@ -175,7 +175,7 @@ fn main() {
         Ok(Outcome::Done) => 0,
         Ok(Outcome::ChecksFailed) => CHECK_FAILED,
         Err(e) => {
-            ranks.fail(&one_line(&e));
+            ranks.fail(&e);
             1
         }
     };
@@ -196,7 +196,19 @@ impl Ranks {
         {
             // The run loop calls MPI from one thread of the worker pool at a time.
             let universe =
-                mpi::initialize_with_threading(mpi::Threading::Serialized).map(|(u, _)| u);
+                mpi::initialize_with_threading(mpi::Threading::Serialized).map(|(u, provided)| {
+                    if !matches!(
+                        provided,
+                        mpi::Threading::Serialized | mpi::Threading::Multiple
+                    ) {
+                        eprintln!(
+                            "tlsph: the MPI library gives the threading level {provided:?}; a \
+                             run calls MPI from a worker thread and needs Serialized"
+                        );
+                        std::process::exit(1);
+                    }
+                    u
+                });
             if universe.is_some() {
                 // A panic on one rank must not leave the others waiting in a collective.
                 let default = std::panic::take_hook();
@@ -235,24 +247,31 @@ impl Ranks {
         self.communicator().map_or((0, 1), |c| (c.rank(), c.size()))
     }
 
-    /// Reports an error. Over several ranks rank 0 prints it and ends every rank (an error
-    /// seen by one rank alone would leave the others waiting); another rank gives rank 0 a
-    /// second to do so first, since most errors (a bad case, an instability) reach every rank
-    /// at once, then prints its own and ends them all.
-    fn fail(&self, message: &str) {
+    /// Reports an error. Rank 0 prints it. Over several ranks:
+    /// - an error that every rank reaches at the same point (a bad case, an instability, an
+    ///   interruption: [`reaches_every_rank`]) ends each rank normally, the others a second
+    ///   after rank 0 has printed;
+    /// - any other error (a file one rank cannot write) may leave the other ranks waiting in a
+    ///   collective, so the rank prints it (another than 0 a second later, with its rank) and
+    ///   ends every rank with `MPI_Abort`.
+    fn fail(&self, e: &anyhow::Error) {
         let (rank, size) = self.rank_and_size();
         if rank == 0 {
-            eprintln!("tlsph: {message}");
+            eprintln!("tlsph: {}", one_line(e));
         }
         #[cfg(feature = "mpi")]
         if size > 1 {
             if rank != 0 {
                 std::thread::sleep(std::time::Duration::from_secs(1));
-                eprintln!("tlsph (rank {rank}): {message}");
             }
-            mpi_comm::abort(1);
+            if !reaches_every_rank(e) {
+                if rank != 0 {
+                    eprintln!("tlsph (rank {rank}): {}", one_line(e));
+                }
+                mpi_comm::abort(1);
+            }
         }
-        let _ = size;
+        let _ = (size, e);
     }
 }
 
@@ -262,6 +281,26 @@ enum Outcome {
     Done,
     /// `tlsph validate` ran, and a check failed.
     ChecksFailed,
+}
+
+/// Whether every rank of a run meets error `e` at the same point: a case that cannot be read
+/// or is not valid (every rank reads the same case), an instability (the stability check is
+/// collective), an interruption (the stop is collective).
+#[cfg(feature = "mpi")]
+fn reaches_every_rank(e: &anyhow::Error) -> bool {
+    use tlsph::Error;
+    e.chain().any(|c| {
+        matches!(
+            c.downcast_ref::<Error>(),
+            Some(
+                Error::Syntax { .. }
+                    | Error::Invalid { .. }
+                    | Error::Override { .. }
+                    | Error::Unstable { .. }
+                    | Error::Interrupted { .. }
+            )
+        )
+    })
 }
 
 /// The error and its causes on one line, leaving out a cause its parent already quotes.

@@ -1,12 +1,11 @@
 //! `tlsph::domain::Communicator` over MPI (the `mpi` feature; docs/parallel.md).
 //!
 //! The communicator is `MPI_COMM_WORLD`, fetched by each call, so the type holds no MPI handle
-//! and can be shared with the library's threads (every call is made from the main thread).
+//! and can be shared with the library's threads. The run loop makes every call from the one
+//! worker thread it runs on (MPI initialised with `Threading::Serialized`).
 
-use mpi::datatype::PartitionMut;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
-use mpi::Count;
 
 /// Tag of the halo exchanges.
 const HALO: i32 = 1;
@@ -14,6 +13,8 @@ const HALO: i32 = 1;
 const FOLD: i32 = 2;
 /// Tag of the byte messages (the rows of `final.csv`).
 const BYTES: i32 = 3;
+/// The longest piece of a byte message (MPI counts are `i32`).
+const BYTES_PER_MESSAGE: usize = 1 << 30;
 
 /// The world communicator.
 pub struct World;
@@ -112,40 +113,14 @@ impl tlsph::domain::Communicator for World {
         p.broadcast_into(&mut data[..]);
     }
 
-    fn gather_bytes(&self, data: &[u8]) -> Option<Vec<u8>> {
-        let w = world();
-        let root = w.process_at_rank(0);
-        let len = data.len() as Count;
-        if w.rank() == 0 {
-            let mut counts = vec![0 as Count; w.size() as usize];
-            root.gather_into_root(&len, &mut counts[..]);
-            let displs: Vec<Count> = counts
-                .iter()
-                .scan(0, |acc, &c| {
-                    let at = *acc;
-                    *acc += c;
-                    Some(at)
-                })
-                .collect();
-            let total: Count = counts.iter().sum();
-            let mut out = vec![0u8; total as usize];
-            {
-                let mut partition = PartitionMut::new(&mut out[..], counts, &displs[..]);
-                root.gather_varcount_into_root(data, &mut partition);
-            }
-            Some(out)
-        } else {
-            root.gather_into(&len);
-            root.gather_varcount_into(data);
-            None
-        }
-    }
-
     fn send_bytes(&self, to: usize, data: &[u8]) {
         let w = world();
         let p = w.process_at_rank(to as i32);
         p.send_with_tag(&(data.len() as u64), BYTES);
-        p.send_with_tag(data, BYTES);
+        // MPI counts are 32-bit: a long message goes in pieces.
+        for piece in data.chunks(BYTES_PER_MESSAGE) {
+            p.send_with_tag(piece, BYTES);
+        }
     }
 
     fn receive_bytes(&self, from: usize) -> Vec<u8> {
@@ -154,7 +129,9 @@ impl tlsph::domain::Communicator for World {
         let mut len = 0u64;
         p.receive_into_with_tag(&mut len, BYTES);
         let mut data = vec![0u8; len as usize];
-        p.receive_into_with_tag(&mut data[..], BYTES);
+        for piece in data.chunks_mut(BYTES_PER_MESSAGE) {
+            p.receive_into_with_tag(piece, BYTES);
+        }
         data
     }
 }

@@ -232,9 +232,13 @@ fn an_instability_stops_every_rank_with_the_message_and_outputs_of_one_process()
     assert!(!o.status.success());
     let expected = String::from_utf8_lossy(&o.stderr).trim().to_string();
     assert!(expected.contains("became unstable at step"), "{expected}");
+    // With the figures: rank 0 draws them while the other ranks wait for it.
     let out = root.join("ranks3");
-    let o = mpirun(3, &run_args(&case, &out, &fast));
+    let mut args = run_args(&case, &out, &fast);
+    args.retain(|a| *a != "--no-plots");
+    let o = mpirun(3, &args);
     assert!(!o.status.success());
+    assert!(out.join("gauges.png").is_file() && out.join("summary.json").is_file());
     let stderr =
         String::from_utf8_lossy(&o.stderr).replace(out.to_str().unwrap(), one.to_str().unwrap());
     assert!(stderr.contains(&expected), "{stderr}\nwanted: {expected}");
@@ -292,13 +296,16 @@ fn a_run_restarts_from_its_checkpoints_bit_for_bit_on_any_number_of_ranks() {
     let one = root.join("single");
     let o = single(&run_args(&case, &one, &end));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    // Checkpoints every 0.25 us: the last at 0.5 us; the restart runs the last 0.1 us again.
-    let out = root.join("ranks2");
-    let mut args = run_args(&case, &out, &["--set", "output.checkpoint_interval=2.5e-7"]);
+    // One checkpoint, at 0.32 us: the restart runs through the spall planes' cuts (0.34-0.37
+    // us) and the flyer's separation at the contact plane.
+    // On 3 ranks the target's spall planes lie in rank 1's slab, so a restart on other ranks
+    // takes their state from a file other than the first.
+    let out = root.join("ranks3");
+    let mut args = run_args(&case, &out, &["--set", "output.checkpoint_interval=3.2e-7"]);
     args.extend(end);
-    let o = mpirun(2, &args);
+    let o = mpirun(3, &args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for r in 0..2 {
+    for r in 0..3 {
         assert!(out.join(format!("checkpoint.rank{r}.bin")).is_file());
     }
     // The same number of ranks, more, fewer, one process; and from one process's checkpoint
@@ -334,7 +341,7 @@ fn a_run_restarts_from_its_checkpoints_bit_for_bit_on_any_number_of_ranks() {
     let mut args = run_args(
         &case,
         &serial,
-        &["--set", "output.checkpoint_interval=2.5e-7"],
+        &["--set", "output.checkpoint_interval=3.2e-7"],
     );
     args.extend(end);
     let o = single(&args);

@@ -667,7 +667,18 @@ impl<const D: usize> Simulation<D> {
                 k[real + g] = ghosts.tensor(g, &k[ghosts.source[g] as usize]);
             }
         };
-        let bond_kernels = bonds::BondKernels::new(&x0, &bonds, &lattice, numerics.kernel, h);
+        let mut bond_kernels = bonds::BondKernels::new(&x0, &bonds, &lattice, numerics.kernel, h);
+        if let Some(d) = &domain {
+            // One way of getting a bond's kernel on every rank: a table's entries and the
+            // kernel evaluated per bond need not agree to the bit.
+            let computed = matches!(bond_kernels, bonds::BondKernels::Computed { .. });
+            if d.comm.max_u64(u64::from(computed)) > 0 {
+                bond_kernels = bonds::BondKernels::Computed {
+                    kernel: numerics.kernel,
+                    h,
+                };
+            }
+        }
         // The faces that can open: inside bodies with the facet variant of Cochran-Banner
         // damage, and between bodies in contact on a turned lattice.
         let facet_law = |b: usize| {
@@ -831,7 +842,9 @@ impl<const D: usize> Simulation<D> {
             pair_block = d.comm.max_u64(pair_block as u64) as usize;
             layer_reach = d.comm.max_u64(layer_reach as u64) as usize;
             if d.size() > 1 {
-                refuse_across_ranks(&cracks, &bond_damage)?;
+                // Decided on what any rank holds, so that every rank refuses alike.
+                let any = |b: bool| d.comm.max_u64(u64::from(b)) > 0;
+                refuse_across_ranks(any(!cracks.is_empty()), any(bond_damage.is_active()))?;
             }
         }
         let mut sim = Simulation {
@@ -872,10 +885,10 @@ impl<const D: usize> Simulation<D> {
 /// What a run over several ranks cannot hold yet (docs/parallel.md, "What runs over several
 /// ranks"): the return map of the openable faces and the seed's bond damage couple particles
 /// beyond one slab's halo within a step.
-fn refuse_across_ranks<const D: usize>(cracks: &Cracks<D>, bond_damage: &BondDamage) -> Result<()> {
-    let what = if !cracks.is_empty() {
+fn refuse_across_ranks(faces: bool, bond_damage: bool) -> Result<()> {
+    let what = if faces {
         Some("openable cell faces (the facet variant of damage, or contact on a turned lattice)")
-    } else if bond_damage.is_active() {
+    } else if bond_damage {
         Some("the seed's literal bond damage")
     } else {
         None

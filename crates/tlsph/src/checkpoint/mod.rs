@@ -4,10 +4,11 @@
 //! `state_arrays` is the one list of that state; the writer and the reader both walk it, so
 //! a buffer added to the simulation needs one line there (ARCHITECTURE.md, "Checkpoint").
 //!
-//! Format (little-endian): the magic `TLSPHCKP`, `u32` version, `u64` dimension, counts of
-//! particles (ghosts included), real particles, pairs and planes, the number of ranks and this
-//! rank, `u64` FNV-1a hash of the case as run; then each array as `u32` name length, the name, `u64` element count, `u32` words per
-//! element and the elements as 64-bit words (`f64` bits, integers, booleans as 0 or 1).
+//! Format (little-endian): the magic `TLSPHCKP`, `u32` version; as `u64`: the number of ranks
+//! and this rank (1 and 0 in one process), the dimension, the counts of particles (ghosts
+//! included), real particles, pairs and planes, and the FNV-1a hash of the case as run; then
+//! each array as `u32` name length, the name, `u64` element count, `u32` words per element and
+//! the elements as 64-bit words (`f64` bits, integers, booleans as 0 or 1).
 
 mod redistribute;
 
@@ -407,12 +408,21 @@ fn header_counts<const D: usize>(s: &Simulation<D>) -> [(&'static str, u64); 7] 
 }
 
 /// Writes the checkpoint of `sim` and `driver` to `path` atomically (write, then rename).
+/// Collective over ranks.
 pub fn write<const D: usize>(
     path: &Path,
     sim: &mut Simulation<D>,
     driver: &mut DriverState,
     case_hash: u64,
 ) -> Result<()> {
+    if let Some(d) = &sim.domain {
+        // Each plane's traction as its owner holds it (a rank that holds only part of a
+        // plane's stencil holds a partial sum, which it never books), so that every file
+        // carries the planes' state of one process (`redistribute`). Collective.
+        let planes = sim.planes.traction.len();
+        let mine: Vec<bool> = (0..planes).map(|k| d.owns_layer(k)).collect();
+        sim.planes.traction = d.pick(&sim.planes.traction, &mine);
+    }
     let mut w = Writer(MAGIC.to_vec());
     w.0.extend(VERSION.to_le_bytes());
     for (_, n) in header_counts(sim) {

@@ -11,7 +11,11 @@ use super::{
 };
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+
+/// Enough bytes of a file for its header and the arrays up to its layout.
+const HEAD_BYTES: u64 = 1024;
 
 /// The arrays with one entry per particle of the file (real, halo and ghosts).
 const PER_PARTICLE: [&str; 18] = [
@@ -55,7 +59,11 @@ fn written(dir: &Path) -> Vec<PathBuf> {
     };
     let first = rank_file(dir, 0);
     let ranks: Vec<PathBuf> = match ranks_of(&first) {
-        Some(n) => (0..n).map(|r| rank_file(dir, r)).collect(),
+        // Stops at the first missing file (the coverage check then says what is missing).
+        Some(n) => (0..n)
+            .map(|r| rank_file(dir, r))
+            .take_while(|p| p.is_file())
+            .collect(),
         None => Vec::new(),
     };
     let single = dir.join(CHECKPOINT);
@@ -109,12 +117,24 @@ struct Parsed {
 }
 
 impl Parsed {
-    fn read(path: &Path, counts: usize, case_hash: u64) -> Result<Self> {
+    /// The file's header and its arrays: all of them, or with `head` only those up to its
+    /// layout (the first arrays, a few hundred bytes: what decides whether a rank needs the
+    /// file).
+    fn read(path: &Path, counts: usize, case_hash: u64, head: bool) -> Result<Self> {
         let bad = |reason: &str| Error::Checkpoint {
             path: path.display().to_string(),
             reason: reason.to_string(),
         };
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        let bytes = if head {
+            use std::io::Read;
+            let mut bytes = Vec::new();
+            std::fs::File::open(path)
+                .and_then(|f| f.take(HEAD_BYTES).read_to_end(&mut bytes))
+                .map_err(|e| Error::io(path, e))?;
+            bytes
+        } else {
+            std::fs::read(path).map_err(|e| Error::io(path, e))?
+        };
         let at = std::cell::Cell::new(0usize);
         let take = |n: usize| -> Result<&[u8]> {
             let from = at.get();
@@ -150,7 +170,11 @@ impl Parsed {
                 .chunks_exact(8)
                 .map(u64_of)
                 .collect();
+            let last = name == LAYOUT;
             arrays.push((name, words, data));
+            if head && last {
+                break;
+            }
         }
         let layout = arrays
             .iter()
@@ -184,13 +208,13 @@ fn redistribute<const D: usize>(
     case_hash: u64,
 ) -> Result<DriverState> {
     let counts = super::header_counts(sim).len();
-    let parsed: Vec<Parsed> = files
+    let heads: Vec<Parsed> = files
         .iter()
-        .map(|f| Parsed::read(f, counts, case_hash))
+        .map(|f| Parsed::read(f, counts, case_hash, true))
         .collect::<Result<_>>()?;
     // Header: ranks, rank, dimension, particles, real particles, pairs, planes.
     let head = super::header_counts(sim);
-    for p in &parsed {
+    for p in &heads {
         for k in [2, 6] {
             if p.counts[k] != head[k].1 {
                 return Err(Error::Checkpoint {
@@ -205,7 +229,7 @@ fn redistribute<const D: usize>(
     }
     // The files must hold every particle once, in order, and be of one step.
     let mut next = 0;
-    for p in &parsed {
+    for p in &heads {
         let g = p.global_owned();
         if g.start != next {
             return Err(Error::Checkpoint {
@@ -217,7 +241,7 @@ fn redistribute<const D: usize>(
         }
         next = g.end;
     }
-    let steps: Vec<Option<&Vec<u64>>> = parsed
+    let steps: Vec<Option<&Vec<u64>>> = heads
         .iter()
         .map(|p| p.array("steps").map(|a| &a.2))
         .collect();
@@ -228,6 +252,17 @@ fn redistribute<const D: usize>(
              while they were written); no consistent checkpoint to continue from",
         ));
     }
+    // Only the files that hold a particle this rank keeps are read whole.
+    let first = sim.global_index(0);
+    let kept = first..first + sim.real;
+    let parsed: Vec<Parsed> = heads
+        .iter()
+        .filter(|p| {
+            let g = p.global_owned();
+            g.start < kept.end && kept.start < g.end
+        })
+        .map(|p| Parsed::read(&p.path, counts, case_hash, false))
+        .collect::<Result<_>>()?;
     let mut remap = Remap {
         files: &parsed,
         first: sim.global_index(0),
@@ -236,6 +271,13 @@ fn redistribute<const D: usize>(
             .interface_particles
             .iter()
             .map(|&i| sim.global_index(i))
+            .collect(),
+        interface_index: parsed
+            .iter()
+            .flat_map(|p| {
+                let ids = p.array(INTERFACE_IDS).map_or(&[][..], |a| &a.2[..]);
+                ids.iter().enumerate().map(|(k, &g)| (g as usize, k))
+            })
             .collect(),
     };
     let mut driver = DriverState::default();
@@ -254,6 +296,9 @@ struct Remap<'a> {
     real: usize,
     /// Global indices of the local interface particles.
     interface: Vec<usize>,
+    /// Of each interface particle of the files (global index): its index in its file's
+    /// `interface_f`.
+    interface_index: HashMap<usize, usize>,
 }
 
 impl Remap<'_> {
@@ -300,9 +345,10 @@ impl Visitor for Remap<'_> {
         if name == "interface_f" {
             for (e, &g) in v.iter_mut().zip(&self.interface) {
                 let (file, _) = self.owner(g);
-                let ids = file.array(INTERFACE_IDS).map(|a| &a.2);
-                let k = ids
-                    .and_then(|ids| ids.iter().position(|&id| id as usize == g))
+                let k = self
+                    .interface_index
+                    .get(&g)
+                    .copied()
                     .ok_or_else(|| Error::Checkpoint {
                         path: file.path.display().to_string(),
                         reason: format!("it has no interface state of particle {g}"),
@@ -311,7 +357,7 @@ impl Visitor for Remap<'_> {
             }
             return Ok(());
         }
-        // The same in every file: the first file's, of the length this run has (the arrays
+        // The same in every file: the first file read's, of the length this run has (the arrays
         // whose length only the file knows, as they are).
         let file = &self.files[0];
         let count = file.array(name).map_or(0, |a| a.2.len() / T::WORDS.max(1));

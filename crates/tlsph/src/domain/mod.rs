@@ -5,7 +5,7 @@
 //! The library knows processes only through [`Communicator`]; the program implements it over
 //! MPI (`tlsph-cli` with the `mpi` feature). Every rank runs the same step on its local
 //! particles (halo below, owned, halo above, in global order), and the step's reads of a
-//! neighbour's state are filled by halo exchanges (`halo.rs`). What is global becomes a
+//! neighbour's state are filled by halo exchanges (`exchange.rs`). What is global becomes a
 //! collective: the time step a minimum, the sums of energy, momentum and the x-t history a
 //! fold handed from rank to rank in global particle order (`Domain::fold`), a gauge the value
 //! of the rank that owns its layer. So every rank computes exactly what one process computes
@@ -56,8 +56,6 @@ pub trait Communicator: Send + Sync {
     fn broadcast_f64(&self, root: usize, data: &mut [f64]);
     /// Overwrites `data` on every rank with `root`'s `data` (any length).
     fn broadcast_bytes(&self, root: usize, data: &mut Vec<u8>);
-    /// Every rank's `data` concatenated in rank order, on rank 0 (`None` on the others).
-    fn gather_bytes(&self, data: &[u8]) -> Option<Vec<u8>>;
     /// Sends `data` to rank `to`; point to point.
     fn send_bytes(&self, to: usize, data: &[u8]);
     /// What rank `from` sends this rank with [`Communicator::send_bytes`]; point to point.
@@ -163,8 +161,8 @@ impl Domain {
         carry
     }
 
-    /// `values[k]` from the rank for which `mine[k]` is true (exactly one rank must claim each
-    /// entry), on every rank.
+    /// `values[k]` from the rank for which `mine[k]` is true, on every rank: NaN where no rank
+    /// claims it (at most one rank may).
     pub fn pick(&self, values: &[f64], mine: &[bool]) -> Vec<f64> {
         self.fold(&vec![f64::NAN; values.len()], |carry| {
             for ((c, &v), &m) in carry.iter_mut().zip(values).zip(mine) {

@@ -67,9 +67,6 @@ impl Communicator for Timed {
     fn broadcast_bytes(&self, root: usize, data: &mut Vec<u8>) {
         self.time(|c| c.broadcast_bytes(root, data))
     }
-    fn gather_bytes(&self, data: &[u8]) -> Option<Vec<u8>> {
-        self.time(|c| c.gather_bytes(data))
-    }
     fn send_bytes(&self, to: usize, data: &[u8]) {
         self.time(|c| c.send_bytes(to, data))
     }

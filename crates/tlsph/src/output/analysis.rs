@@ -43,12 +43,25 @@ fn body_across<const D: usize>(p: &PreparedCase<D>, g: &Gauge<D>) -> Option<usiz
 
 /// The spall analysis of the run whose gauge histories are in `dir/gauges.csv`; `Err` says why
 /// there is none (no suitable gauge, or no pullback in its record), `Ok(None)` when the case has
-/// no gauge the analysis applies to.
+/// no gauge the analysis applies to. Over several ranks every rank calls it (the bodies across
+/// the gauges' faces are found from every rank's particles) and rank 0 alone reads the file and
+/// analyses; the others get `Ok(None)`.
 pub fn spall_of_run<const D: usize>(
     p: &PreparedCase<D>,
     dir: &Path,
 ) -> Result<Option<SpallAnalysis>, String> {
     let sim = &p.sim;
+    // The body across each gauge's face, first, while every rank is here (collective).
+    let across: Vec<Option<usize>> = p.gauges.iter().map(|g| body_across(p, g)).collect();
+    if sim.domain.as_ref().is_some_and(|d| d.rank() != 0) {
+        return Ok(None);
+    }
+    let body_across = |_: &PreparedCase<D>, g: &Gauge<D>| {
+        p.gauges
+            .iter()
+            .position(|h| std::ptr::eq(h, g))
+            .and_then(|k| across[k])
+    };
     let pick = |q: Quantity| p.gauges.iter().find(|g| g.quantity == q);
     let window_gauge = || {
         p.gauges.iter().find(|g| {

@@ -519,21 +519,22 @@ pub fn run<const D: usize>(
         Ok(a) => summary.spall = a,
         Err(why) => summary.spall_note = Some(why),
     }
-    if !root {
-        return match failure {
-            Some(e) => Err(e),
-            None => Ok(summary),
+    if root {
+        let write_summary = |s: &Summary| {
+            let json = serde_json::to_string_pretty(s).unwrap_or_default();
+            write_atomic(&dir.join("summary.json"), json.as_bytes())
         };
-    }
-    let write_summary = |s: &Summary| {
-        let json = serde_json::to_string_pretty(s).unwrap_or_default();
-        write_atomic(&dir.join("summary.json"), json.as_bytes())
-    };
-    write_summary(&summary)?;
-    if opts.plots {
-        draw_run(dir)?;
-        summary.peak_memory_bytes = peak_memory_bytes().max(summary.peak_memory_bytes);
         write_summary(&summary)?;
+        if opts.plots {
+            draw_run(dir)?;
+            summary.peak_memory_bytes = peak_memory_bytes().max(summary.peak_memory_bytes);
+            write_summary(&summary)?;
+        }
+    }
+    if let Some(d) = &p.sim.domain {
+        // Every rank leaves once rank 0 has written its last file: a rank that ends with an
+        // error (an instability reaches all) must not have the launcher end rank 0 mid-write.
+        d.comm.max_u64(0);
     }
     match failure {
         Some(e) => Err(e),

@@ -356,8 +356,6 @@ fn write_grid(
     })
 }
 
-/// A time series of `.vtu` snapshots indexed by a ParaView `.pvd` collection.
-///
 /// The file of snapshot `index` that rank `rank` of a run over several ranks writes for the
 /// series `pvd_name` in `snapshot_subdir`, relative to the series' directory:
 /// `<snapshot_subdir>/<stem>_NNNNNN_rR.vtu` (what [`PvdSeries::piece_file`] gives, for the
@@ -367,6 +365,8 @@ pub fn piece_file(snapshot_subdir: &str, pvd_name: &str, index: usize, rank: usi
     format!("{snapshot_subdir}/{stem}_{index:06}_r{rank}.vtu")
 }
 
+/// A time series of `.vtu` snapshots indexed by a ParaView `.pvd` collection.
+///
 /// Snapshots go to `<dir>/<snapshot_subdir>/<stem>_NNNNNN.vtu` (6-digit
 /// running index from 0, `<stem>` being the `.pvd` name without extension).
 /// The `.pvd` is rewritten atomically (temporary file + rename) after each
@@ -434,10 +434,19 @@ impl PvdSeries {
     /// Continues the series of a stopped run: its snapshots at `times` (in order) are kept,
     /// later ones are dropped from the collection, which is rewritten.
     pub fn resume(mut self, times: &[f64]) -> io::Result<Self> {
+        // A snapshot of a run over several ranks is a `.pvtu` joining the ranks' pieces.
+        let file = |n: usize| {
+            let parallel = format!("{}_{n:06}.pvtu", self.file_prefix);
+            if self.dir.join(&parallel).is_file() {
+                parallel
+            } else {
+                format!("{}_{n:06}.vtu", self.file_prefix)
+            }
+        };
         self.entries = times
             .iter()
             .enumerate()
-            .map(|(n, &t)| (t, format!("{}_{:06}.vtu", self.file_prefix, n)))
+            .map(|(n, &t)| (t, file(n)))
             .collect();
         self.write_pvd()?;
         Ok(self)
