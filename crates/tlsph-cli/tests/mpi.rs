@@ -82,6 +82,15 @@ const COMPARED: [&str; 6] = [
     "cracks.csv",
 ];
 
+/// Asserts that every [`COMPARED`] output of the run in `b` is the one in `a`, to the byte.
+fn same_outputs(a: &Path, b: &Path, what: &str) {
+    for file in COMPARED {
+        let x = std::fs::read(a.join(file)).unwrap();
+        let y = std::fs::read(b.join(file)).unwrap();
+        assert!(x == y, "{file} differs {what}");
+    }
+}
+
 fn run_args<'a>(case: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
     let mut args = vec![
         "run",
@@ -116,11 +125,7 @@ fn same_on_any_ranks_at(case: &Path, extra: &[&str]) -> PathBuf {
             "{ranks} ranks: {}",
             String::from_utf8_lossy(&o.stderr)
         );
-        for file in COMPARED {
-            let a = std::fs::read(one.join(file)).unwrap();
-            let b = std::fs::read(out.join(file)).unwrap();
-            assert!(a == b, "{name}: {file} differs on {ranks} ranks");
-        }
+        same_outputs(&one, &out, &format!("{name} on {ranks} ranks"));
         let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
         assert!(
             summary.contains(&format!("\"ranks\": {ranks}")),
@@ -242,11 +247,7 @@ fn an_instability_stops_every_rank_with_the_message_and_outputs_of_one_process()
     let stderr =
         String::from_utf8_lossy(&o.stderr).replace(out.to_str().unwrap(), one.to_str().unwrap());
     assert!(stderr.contains(&expected), "{stderr}\nwanted: {expected}");
-    for file in COMPARED {
-        let a = std::fs::read(one.join(file)).unwrap();
-        let b = std::fs::read(out.join(file)).unwrap();
-        assert!(a == b, "{file} differs after the instability on 3 ranks");
-    }
+    same_outputs(&one, &out, "after the instability on 3 ranks");
 }
 
 #[test]
@@ -327,11 +328,7 @@ fn a_run_restarts_from_its_checkpoints_bit_for_bit_on_any_number_of_ranks() {
             None => single(&args),
         };
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        for file in COMPARED {
-            let a = std::fs::read(one.join(file)).unwrap();
-            let b = std::fs::read(dir.join(file)).unwrap();
-            assert!(a == b, "{file} differs after the restart {name}");
-        }
+        same_outputs(&one, &dir, &format!("after the restart {name}"));
     };
     restart(&out, "on2", Some(2));
     restart(&out, "on3", Some(3));
