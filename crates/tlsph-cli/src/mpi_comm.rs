@@ -4,6 +4,8 @@
 //! and can be shared with the library's threads. The run loop makes every call from the one
 //! worker thread it runs on (MPI initialised with `Threading::Serialized`).
 
+use mpi::collective::SystemOperation;
+use mpi::datatype::Equivalence;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 
@@ -23,6 +25,13 @@ fn world() -> SimpleCommunicator {
     SimpleCommunicator::world()
 }
 
+/// `x` reduced by `op` over the ranks, on every rank.
+fn all_reduce<T: Equivalence + Copy>(x: T, op: SystemOperation) -> T {
+    let mut out = x;
+    world().all_reduce_into(&x, &mut out, op);
+    out
+}
+
 impl tlsph::domain::Communicator for World {
     fn rank(&self) -> usize {
         world().rank() as usize
@@ -33,27 +42,19 @@ impl tlsph::domain::Communicator for World {
     }
 
     fn min_f64(&self, x: f64) -> f64 {
-        let mut out = x;
-        world().all_reduce_into(&x, &mut out, mpi::collective::SystemOperation::min());
-        out
+        all_reduce(x, SystemOperation::min())
     }
 
     fn min_u64(&self, x: u64) -> u64 {
-        let mut out = x;
-        world().all_reduce_into(&x, &mut out, mpi::collective::SystemOperation::min());
-        out
+        all_reduce(x, SystemOperation::min())
     }
 
     fn max_u64(&self, x: u64) -> u64 {
-        let mut out = x;
-        world().all_reduce_into(&x, &mut out, mpi::collective::SystemOperation::max());
-        out
+        all_reduce(x, SystemOperation::max())
     }
 
     fn sum_u64(&self, x: u64) -> u64 {
-        let mut out = x;
-        world().all_reduce_into(&x, &mut out, mpi::collective::SystemOperation::sum());
-        out
+        all_reduce(x, SystemOperation::sum())
     }
 
     fn exchange(
