@@ -5,7 +5,7 @@
 //! worker thread it runs on (MPI initialised with `Threading::Serialized`).
 
 use mpi::collective::SystemOperation;
-use mpi::datatype::Equivalence;
+use mpi::datatype::{Equivalence, PartitionMut};
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 
@@ -88,6 +88,24 @@ impl tlsph::domain::Communicator for World {
                 r.wait();
             }
         });
+    }
+
+    fn all_gather_f64(&self, mine: &[f64]) -> Vec<f64> {
+        let w = world();
+        let mut counts = vec![0i32; w.size() as usize];
+        w.all_gather_into(&(mine.len() as i32), &mut counts[..]);
+        let displs: Vec<i32> = counts
+            .iter()
+            .scan(0i32, |at, &c| {
+                let d = *at;
+                *at += c;
+                Some(d)
+            })
+            .collect();
+        let mut all = vec![0.0; counts.iter().map(|&c| c as usize).sum()];
+        let mut partition = PartitionMut::new(&mut all[..], &counts[..], &displs[..]);
+        w.all_gather_varcount_into(mine, &mut partition);
+        all
     }
 
     fn receive_from_lower(&self, carry: &mut [f64]) {

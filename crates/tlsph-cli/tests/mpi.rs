@@ -82,13 +82,42 @@ const COMPARED: [&str; 6] = [
     "cracks.csv",
 ];
 
-/// Asserts that every [`COMPARED`] output of the run in `b` is the one in `a`, to the byte.
+/// Asserts that every [`COMPARED`] output of the run in `b` is the one in `a`, to the byte,
+/// and `faces.csv` and the crack surface's files where `a` has them.
 fn same_outputs(a: &Path, b: &Path, what: &str) {
     for file in COMPARED {
         let x = std::fs::read(a.join(file)).unwrap();
         let y = std::fs::read(b.join(file)).unwrap();
         assert!(x == y, "{file} differs {what}");
     }
+    let mut optional = vec![PathBuf::from("faces.csv")];
+    if let Ok(dir) = std::fs::read_dir(a.join("cracks")) {
+        optional.extend(dir.map(|e| Path::new("cracks").join(e.unwrap().file_name())));
+        optional.push(PathBuf::from("cracks.pvd"));
+    }
+    for file in optional {
+        if let Ok(x) = std::fs::read(a.join(&file)) {
+            let y = std::fs::read(b.join(&file)).unwrap_or_default();
+            assert!(x == y, "{} differs {what}", file.display());
+        }
+    }
+}
+
+/// The cell faces of `faces.csv` in `dir` that are cut.
+fn cut_faces(dir: &Path) -> usize {
+    let faces = std::fs::read_to_string(dir.join("faces.csv")).unwrap();
+    let cut = faces
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "cut")
+        .unwrap();
+    faces
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(cut) == Some("1"))
+        .count()
 }
 
 fn run_args<'a>(case: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
@@ -176,6 +205,67 @@ fn the_3d_column_with_contact_spall_planes_and_a_bonded_interface_is_the_same_on
         .filter(|l| l.split(',').nth(4) == Some("1"))
         .count();
     assert!(cut >= 1, "no plane was cut:\n{cracks}");
+}
+
+#[test]
+fn the_3d_column_with_contact_cracks_and_a_bonded_interface_is_the_same_on_1_2_and_3_ranks() {
+    // Cracks in any direction on the cells' faces, with the crack surface's series.
+    let one = same_on_any_ranks(
+        "column_3d_cracks.toml",
+        &["--set", "output.snapshot_interval=1e-7"],
+    );
+    // The target's spall faces are cut (9 of them: the column's cross-section), at 0.39 us,
+    // across the boundary of the first two slabs on 3 ranks.
+    assert!(cut_faces(&one) >= 9, "too few faces cut");
+    assert!(one.join("cracks/cracks_000006.vtu").is_file());
+}
+
+#[test]
+fn the_2d_turned_periodic_column_is_the_same_on_1_2_and_3_ranks() {
+    // The lattice turned by atan(1/2): the contact between flyer and target is on the cells'
+    // faces, and the spall crack is a staircase of x- and y-faces.
+    let one = same_on_any_ranks("column_2d_turned.toml", &[]);
+    assert!(cut_faces(&one) >= 4, "too few faces cut");
+}
+
+#[test]
+fn a_run_with_cracks_restarts_on_its_number_of_ranks_and_is_refused_on_another() {
+    let case = case("column_3d_cracks.toml");
+    let root = scratch("restart_cracks");
+    let one = root.join("single");
+    let o = single(&run_args(&case, &one, &[]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // A checkpoint at 0.36 us, while the spall faces open (they are cut at 0.39 us).
+    let out = root.join("ranks3");
+    let o = mpirun(
+        3,
+        &run_args(&case, &out, &["--set", "output.checkpoint_interval=3.6e-7"]),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let copy = |name: &str| {
+        let dir = root.join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        for entry in std::fs::read_dir(&out).unwrap() {
+            let entry = entry.unwrap();
+            if entry.file_type().unwrap().is_file() {
+                std::fs::copy(entry.path(), dir.join(entry.file_name())).unwrap();
+            }
+        }
+        dir.to_str().unwrap().to_string()
+    };
+    let same = copy("on3");
+    let o = mpirun(3, &["run", "--restart", &same, "--quiet", "--no-plots"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    same_outputs(&one, Path::new(&same), "after the restart on 3 ranks");
+    let other = copy("on2");
+    let o = mpirun(2, &["run", "--restart", &other, "--quiet", "--no-plots"]);
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("written by 3 rank(s) and this restart runs on 2")
+            && stderr.contains("cell faces"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -685,7 +685,7 @@ impl<const D: usize> Simulation<D> {
             let damage = setup.materials[setup.bodies[b].material].damage.as_ref()?;
             damage.facet_law()
         };
-        let cracks = Cracks::build(
+        let mut cracks = Cracks::build(
             &CrackGeometry {
                 lattice: &lattice,
                 x0: &x0,
@@ -844,7 +844,15 @@ impl<const D: usize> Simulation<D> {
             if d.size() > 1 {
                 // Decided on what any rank holds, so that every rank refuses alike.
                 let any = |b: bool| d.comm.max_u64(u64::from(b)) > 0;
-                refuse_across_ranks(any(!cracks.is_empty()), any(bond_damage.is_active()))?;
+                let embedded = cracks.embedded.iter().any(|&e| e);
+                refuse_across_ranks(any(embedded), any(bond_damage.is_active()))?;
+                let shared = |i: usize| {
+                    [&d.halo_lower, &d.halo_upper, &d.send_lower, &d.send_upper]
+                        .iter()
+                        .any(|r| r.contains(&i))
+                };
+                let faces = any(!cracks.is_empty());
+                cracks.distribute(d.comm.clone(), d.first, d.owned.clone(), shared, faces);
             }
         }
         let mut sim = Simulation {
@@ -883,11 +891,11 @@ impl<const D: usize> Simulation<D> {
 }
 
 /// What a run over several ranks cannot hold yet (docs/parallel.md, "What runs over several
-/// ranks"): the return map of the openable faces and the seed's bond damage couple particles
-/// beyond one slab's halo within a step.
-fn refuse_across_ranks(faces: bool, bond_damage: bool) -> Result<()> {
-    let what = if faces {
-        Some("openable cell faces (the facet variant of damage, or contact on a turned lattice)")
+/// ranks"): the embedded cracks of the particles (the comparison design of docs/cracks.md) and
+/// the seed's bond damage couple particles beyond one slab's halo within a step.
+fn refuse_across_ranks(embedded: bool, bond_damage: bool) -> Result<()> {
+    let what = if embedded {
+        Some("the embedded cracks of the particles (variant = \"embedded\")")
     } else if bond_damage {
         Some("the seed's literal bond damage")
     } else {

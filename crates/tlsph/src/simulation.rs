@@ -776,6 +776,13 @@ impl<const D: usize> CrackHost<D> for StepHost<'_, D> {
         self.sim.stress_rows(self.dt, jumps, Some(particles));
     }
 
+    fn exchange_restressed(&mut self) {
+        if self.sim.domain.is_some() {
+            self.sim.exchange_trial();
+            self.sim.refresh_ghost_trial(&(0..self.sim.real));
+        }
+    }
+
     fn bonds(&self) -> &Bonds {
         &self.sim.bonds
     }

@@ -94,6 +94,22 @@ impl<const D: usize> Band<D> {
         }
     }
 
+    /// Reference centre of face `f` (m).
+    pub fn centre(&self, f: usize) -> Vector<D> {
+        self.centre[f]
+    }
+
+    /// The same band over other faces, with centres `centre` (the faces of a step that the
+    /// choice of its candidates reads, `Cracks::choose`).
+    pub fn with_centres(&self, centre: Vec<Vector<D>>) -> Self {
+        Band {
+            centre,
+            periods: self.periods.clone(),
+            width: self.width,
+            spacing: self.spacing,
+        }
+    }
+
     /// `c_f - c_g`, the periodic axes wrapped.
     fn offset(&self, f: usize, g: usize) -> Vector<D> {
         let mut d = self.centre[f] - self.centre[g];

@@ -80,6 +80,8 @@ mod anderson;
 mod band;
 mod embedded;
 mod faces;
+mod law;
+mod ranks;
 mod return_map;
 
 pub use faces::{crossed_faces, CrossedFace};
@@ -236,9 +238,12 @@ pub trait CrackHost<const D: usize> {
     fn tangent(&self, i: usize) -> f64;
     /// Cauchy stress of particle `i` (ghosts included).
     fn stress(&self, i: usize) -> Tensor3;
-    /// Redoes the stress update of the real particles `particles` (ascending) from the start of
-    /// the step, with the bond jumps `jumps`.
+    /// Redoes the stress update of the real particles `particles` (ascending, owned by this
+    /// rank) from the start of the step, with the bond jumps `jumps`.
     fn restress(&mut self, jumps: &Jumps<D>, particles: &[u32]);
+    /// Over several ranks, the halo's state of the stress stage from its owners after a
+    /// restress (collective; nothing in one process).
+    fn exchange_restressed(&mut self);
     /// The bonds.
     fn bonds(&self) -> &Bonds;
 }
@@ -284,8 +289,14 @@ pub struct Cracks<const D: usize> {
     damage_opening_old: Vec<f64>,
     /// How much each face opened in the last step (m; 0 where it did not).
     increment: Vec<f64>,
-    /// The number of lattice faces `m_f` each active face stands for in this step.
-    share: Vec<f64>,
+    /// The key of each face, `global lower particle x D + axis` (the embedded cracks after the
+    /// faces): ascending, the global face order (`ranks`).
+    key: Vec<u64>,
+    /// Over several ranks, this rank's part of the faces (`ranks`).
+    ranks: Option<ranks::FaceRanks>,
+    /// The face this rank holds of each active face of the last step, in the global order
+    /// (`None` where it holds none).
+    last_active: Vec<Option<u32>>,
     /// Traction `T_f` at the end of the last step where it was evaluated (Pa), NaN elsewhere.
     pub traction: Vec<f64>,
     /// Cohesive faces cut by damage.
@@ -442,6 +453,7 @@ impl<const D: usize> Cracks<D> {
                     None => Vector::<D>::zeros(),
                 };
                 face_of.insert((p as u32, a), cracks.kind.len() as u32);
+                cracks.key.push((p * D + a) as u64);
                 cracks.kind.push(kind);
                 cracks.sides.push([p as u32, q]);
                 cracks.normal.push(normal);
@@ -470,6 +482,7 @@ impl<const D: usize> Cracks<D> {
         for p in 0..g.real {
             if let Some(kind) = embedded_of(p) {
                 any_embedded = true;
+                cracks.key.push((g.real * D + p) as u64);
                 cracks.kind.push(kind);
                 cracks.sides.push([p as u32, p as u32]);
                 cracks.normal.push(Vector::<D>::zeros());
@@ -483,7 +496,6 @@ impl<const D: usize> Cracks<D> {
         cracks.damage_opening = vec![0.0; entities];
         cracks.damage_opening_old = vec![0.0; entities];
         cracks.increment = vec![0.0; entities];
-        cracks.share = vec![1.0; entities];
         cracks.traction = vec![f64::NAN; entities];
         cracks.cut = vec![false; entities];
         cracks.cut_time = vec![f64::NAN; entities];
@@ -631,14 +643,96 @@ impl<const D: usize> Cracks<D> {
         (self.jumps.start[o] + x.bond - self.rows[o]) as usize
     }
 
-    /// Number of faces.
+    /// Number of faces (this rank's, over several ranks).
     pub fn len(&self) -> usize {
         self.kind.len()
     }
 
-    /// Whether there are no faces.
+    /// Whether there are no faces (on any rank: a rank without faces of its own still takes
+    /// part in the return map of the others).
     pub fn is_empty(&self) -> bool {
-        self.kind.is_empty()
+        self.kind.is_empty() && self.ranks.is_none()
+    }
+
+    /// The faces this rank owns (all of them in one process).
+    pub fn owned_faces(&self) -> std::ops::Range<usize> {
+        self.ranks
+            .as_ref()
+            .map_or(0..self.len(), |r| r.owned.clone())
+    }
+
+    /// The real particles this rank owns (all of them in one process).
+    fn owned_particles(&self) -> std::ops::Range<usize> {
+        self.ranks
+            .as_ref()
+            .map_or(0..self.rows.len().saturating_sub(1), |r| {
+                r.particles.clone()
+            })
+    }
+
+    /// The index of the face with key `key`, if this rank holds it.
+    fn local_of(&self, key: u64) -> Option<usize> {
+        self.key.binary_search(&key).ok()
+    }
+
+    /// The index of face `f` (one this rank owns) in the face order of one process.
+    pub fn global_face(&self, f: usize) -> usize {
+        self.ranks
+            .as_ref()
+            .map_or(f, |r| r.base + f - r.owned.start)
+    }
+
+    /// Takes the faces over several ranks (`ranks`): this rank's slab and halo, its owned
+    /// particles `owned` (local indices) and the particles it shares with other ranks
+    /// (`shared`: halo slots and the owned particles sent to a halo). The keys become global
+    /// (`first`, the global index of the first local particle). Collective; `any` whether any
+    /// rank has faces (a rank without faces of its own then takes part in their return map).
+    pub(crate) fn distribute(
+        &mut self,
+        comm: std::sync::Arc<dyn crate::domain::Communicator>,
+        first: usize,
+        owned: std::ops::Range<usize>,
+        shared: impl Fn(usize) -> bool,
+        any: bool,
+    ) {
+        if !any {
+            return;
+        }
+        let faces = self.embedded.iter().filter(|&&e| !e).count();
+        for k in &mut self.key[..faces] {
+            *k += (first * D) as u64;
+        }
+        let lower = |f: usize| self.sides[f][0] as usize;
+        let start = (0..faces)
+            .find(|&f| lower(f) >= owned.start)
+            .unwrap_or(faces);
+        let end = (start..faces)
+            .find(|&f| lower(f) >= owned.end)
+            .unwrap_or(faces);
+        let boundary = (0..self.len())
+            .map(|f| self.crossings(f).iter().any(|x| shared(x.owner as usize)))
+            .collect();
+        // The global index of the first owned face: the owned faces of the ranks below.
+        let below = {
+            let mut carry = vec![0.0];
+            let rank = comm.rank();
+            if rank > 0 {
+                comm.receive_from_lower(&mut carry);
+            }
+            let before = carry[0];
+            carry[0] += (end - start) as f64;
+            if rank + 1 < comm.size() {
+                comm.send_to_upper(&carry);
+            }
+            before as usize
+        };
+        self.ranks = Some(ranks::FaceRanks {
+            comm,
+            owned: start..end,
+            particles: owned,
+            base: below,
+            boundary,
+        });
     }
 
     /// The crossings of face `f`.

@@ -3,6 +3,8 @@
 
 use super::anderson::Anderson;
 use super::band::Candidate;
+use super::law::Law;
+use super::ranks::{self, Record};
 use super::{bound, principal, CrackHost, Cracks, Crossing, FaceKind, MIN_PROJECTION};
 use crate::dim::Vector;
 use std::collections::HashMap;
@@ -45,82 +47,11 @@ impl<const D: usize> Cracks<D> {
         out.dedup();
     }
 
-    /// The damage opening `omega_f` of face `f` at the opening `d` (module docs, "The comb's
-    /// share"): `omega^n + (d - delta^n)/m_f` while it opens, within `[0, d]`, and
-    /// `omega^n d / delta^n` while it closes; the opening itself where the face has stood for
-    /// itself alone.
-    fn damage_opening_at(&self, f: usize, d: f64) -> f64 {
-        let (w0, d0, m) = (
-            self.damage_opening_old[f],
-            self.opening_old[f],
-            self.share[f],
-        );
-        if m == 1.0 && w0 == d0 {
-            d
-        } else if d < d0 {
-            w0 * d.max(0.0) / d0
-        } else {
-            (w0 + (d - d0) / m).clamp(0.0, d)
-        }
-    }
-
-    /// The opening at which face `f`'s damage opening reaches `D_c` in this step.
-    fn cut_opening(&self, f: usize, dc: f64) -> f64 {
-        let (w0, d0, m) = (
-            self.damage_opening_old[f],
-            self.opening_old[f],
-            self.share[f],
-        );
-        if m == 1.0 && w0 == d0 {
-            dc
-        } else {
-            d0 + (dc - w0) * m
-        }
-    }
-
-    /// The opening of face `f` after one projected Newton correction from the traction `t`,
-    /// the opening `d` and the stiffness `a` (Pa/m).
-    fn corrected(&self, f: usize, t: f64, d: f64, a: f64) -> f64 {
-        let d0 = self.opening_old[f];
-        let closing = |d: f64| (d + t / a).max(0.0);
-        if self.is_cut(f) {
-            return if t > 0.0 || d > 0.0 { closing(d) } else { d };
-        }
-        let FaceKind::Cohesive {
-            spall_strength: s,
-            critical_opening: dc,
-        } = self.kind[f]
-        else {
-            return d;
-        };
-        let soft = s / (dc * self.share[f]);
-        let limit = s * (1.0 - self.damage_opening_at(f, d) / dc);
-        let reg = self.regularisation * s / dc;
-        if d >= d0 {
-            let r = t - limit - reg * (d - d0);
-            if r > 0.0 || d > d0 {
-                let slope = a + reg - soft;
-                if !(slope > 0.0) {
-                    // The softening outruns the unloading of the solid: the face snaps open.
-                    return d.max(self.cut_opening(f, dc));
-                }
-                (d + r / slope).max(d0)
-            } else if t < 0.0 && d > 0.0 {
-                closing(d)
-            } else {
-                d
-            }
-        } else if t < 0.0 {
-            closing(d)
-        } else {
-            (d + t / a).min(d0)
-        }
-    }
-
     /// The return map of the faces for one step (see the module docs): initiation of cohesive
-    /// faces, Gauss-Seidel sweeps in face order with the particles of a changed face updated
-    /// again, then the cuts, the jump rates and the cut flags. `time` is the time at the end of
-    /// the step.
+    /// faces, the coupled Newton iteration in face order with the particles of a changed face
+    /// updated again, then the cuts, the jump rates and the cut flags. `time` is the time at the
+    /// end of the step. Over several ranks it is collective, and every rank solves the whole
+    /// step's problem (`ranks`).
     pub fn resolve(
         &mut self,
         dt: f64,
@@ -132,22 +63,142 @@ impl<const D: usize> Cracks<D> {
         if self.is_empty() {
             return;
         }
-        // Faces to solve: open, cut or contact faces in tension, cohesive faces above their
-        // limit (a face starts to open along the principal direction of its particles).
-        let mut active: Vec<u32> = Vec::new();
-        let mut candidates: Vec<Candidate> = Vec::new();
-        // Of each candidate: whether it was dormant, and its trial traction.
-        let mut trial: Vec<(bool, f64)> = Vec::new();
-        // The cohesive faces that are open or cut, for the band (`band`).
-        let mut open: Vec<u32> = Vec::new();
-        for f in 0..self.len() {
-            let d = self.opening[f];
-            if !self.embedded[f]
-                && matches!(self.kind[f], FaceKind::Cohesive { .. })
-                && (d > 0.0 || self.cut[f])
-            {
-                open.push(f as u32);
+        let (mut records, dormant) = self.find_active(host);
+        let records_all = ranks::gather_records(self.ranks.as_ref(), records.split_off(0));
+        let accepted = self.choose(&records_all);
+        let mut records: Vec<Record<D>> = records_all
+            .into_iter()
+            .filter(|r| !r.candidate || accepted.binary_search(&r.key).is_ok())
+            .collect();
+        // The candidates the band refuses close again; the others take their state from the
+        // faces' owners.
+        for f in dormant {
+            if accepted.binary_search(&self.key[f as usize]).is_err() {
+                self.direction[f as usize] = Vector::<D>::zeros();
             }
+        }
+        let local: Vec<Option<u32>> = records
+            .iter()
+            .map(|r| self.local_of(r.key).map(|f| f as u32))
+            .collect();
+        for (r, f) in records.iter().zip(&local) {
+            let Some(f) = f.map(|f| f as usize) else {
+                continue;
+            };
+            self.direction[f] = r.direction;
+            self.traction[f] = r.traction;
+            if r.candidate {
+                self.ensure_slots(f);
+            }
+        }
+        // An instant cut-off (D_c = 0): a face above sigma_s is cut at once.
+        let damage: Vec<f64> = records.iter().map(|r| r.law.damage_old).collect();
+        self.cut_where(&mut records, &local, &damage, time, |_, dc| dc <= 0.0);
+        self.step_tangent.clear();
+        // The faces this rank holds, and which of them it owns (the rows it computes).
+        let held: Vec<u32> = local.iter().flatten().copied().collect();
+        let owned = self.owned_faces();
+        let rows = held
+            .iter()
+            .position(|&f| owned.contains(&(f as usize)))
+            .map_or(0..0, |a| {
+                a..a + held[a..]
+                    .iter()
+                    .take_while(|&&f| owned.contains(&(f as usize)))
+                    .count()
+            });
+        let column: Vec<u32> = (0..records.len())
+            .filter(|&a| local[a].is_some())
+            .map(|a| a as u32)
+            .collect();
+        let system = System {
+            held: &held,
+            rows,
+            column: &column,
+        };
+        // The Newton iteration of the faces, accelerated by Anderson mixing (`anderson`): the
+        // same fixed point, reached in fewer iterations where the particles' stiffness model is
+        // stiffer than their response (plastic flow, the bulk viscosity).
+        let mut mixing = Anderson::new(ANDERSON_DEPTH);
+        let coupling = self.coupling(&held, host);
+        let mut current: Vec<f64> = records.iter().map(|r| r.opening).collect();
+        let mut previous = f64::INFINITY;
+        for _ in 0..sweeps {
+            let inner = if previous.is_finite() {
+                (INNER_RATIO * previous).max(0.1 * tol)
+            } else {
+                0.1 * tol
+            };
+            let target = self.newton_target(&records, &system, &coupling, &current, inner, host);
+            let residual = target
+                .iter()
+                .zip(&current)
+                .fold(0.0f64, |m, (g, x)| m.max((g - x).abs()));
+            if residual <= tol {
+                self.apply_openings(&records, &local, &current, &target, host);
+                current = target;
+                break;
+            }
+            previous = residual;
+            let mut next = mixing.next(&current, &target);
+            let mixed = next
+                .iter()
+                .zip(&current)
+                .fold(0.0f64, |m, (y, x)| m.max((y - x).abs()));
+            if !(mixed <= SAFEGUARD * residual) {
+                // The mixing extrapolates far beyond the plain Newton step (its history nearly
+                // singular): take the plain step, and start the mixing again from it.
+                mixing = Anderson::new(ANDERSON_DEPTH);
+                next.clone_from(&target);
+            }
+            for (a, r) in records.iter().enumerate() {
+                next[a] = r.law.accelerated(next[a], target[a]);
+            }
+            self.apply_openings(&records, &local, &current, &next, host);
+            current = next;
+        }
+        // Damage openings, cuts, rates, the faces whose traction is current.
+        let damage: Vec<f64> = records
+            .iter()
+            .zip(&current)
+            .map(|(r, &d)| r.law.damage_opening_at(d))
+            .collect();
+        for (f, &w) in local.iter().zip(&damage) {
+            if let Some(f) = f {
+                self.damage_opening[*f as usize] = w;
+            }
+        }
+        self.cut_where(&mut records, &local, &damage, time, |w, dc| {
+            w > 0.0 && w >= dc
+        });
+        for s in &mut self.jumps.slots {
+            s.rate = Vector::<D>::zeros();
+        }
+        for f in 0..self.len() {
+            let d = self.opening[f] - self.opening_old[f];
+            if d != 0.0 {
+                self.scatter(f, d / dt, true);
+            }
+        }
+        self.evaluated.iter_mut().for_each(|e| *e = false);
+        for &f in &held {
+            self.evaluated[f as usize] = true;
+        }
+        self.last_active = local;
+    }
+
+    /// The faces this rank owns that are active in this step, and the candidates that may start
+    /// to open (in face order), as records; and the candidates that had no direction before it
+    /// (which close again if the band refuses them). Open, cut or contact faces in tension and
+    /// cohesive faces above their limit are active; a face starts to open along the principal
+    /// direction of its particles.
+    fn find_active(&mut self, host: &impl CrackHost<D>) -> (Vec<Record<D>>, Vec<u32>) {
+        let mut records: Vec<Record<D>> = Vec::new();
+        let mut dormant_candidates: Vec<u32> = Vec::new();
+        // The records that stand for a share of a comb.
+        let mut comb: Vec<(usize, u32)> = Vec::new();
+        for f in self.owned_faces() {
+            let d = self.opening[f];
             let dormant = self.direction[f] == Vector::<D>::zeros();
             let [p, q] = self.sides[f];
             if d == 0.0 {
@@ -170,6 +221,7 @@ impl<const D: usize> Cracks<D> {
                     continue;
                 }
             }
+            let mut embedded = false;
             if self.direction[f] == Vector::<D>::zeros() {
                 let FaceKind::Cohesive { spall_strength, .. } = self.kind[f] else {
                     continue;
@@ -182,22 +234,26 @@ impl<const D: usize> Cracks<D> {
                 if self.embedded[f] {
                     self.embed(f, n, host.bonds());
                     self.direction[f] = n;
-                    active.push(f as u32);
                     self.traction[f] = self.traction_along(f, &n, host).0;
-                    continue;
+                    embedded = true;
+                } else {
+                    let n = n * n.dot(&self.normal[f]).signum();
+                    if n.dot(&self.normal[f]) < MIN_PROJECTION {
+                        continue;
+                    }
+                    let (t, _) = self.traction_along(f, &n, host);
+                    if t <= spall_strength {
+                        continue;
+                    }
+                    self.direction[f] = n;
                 }
-                let n = n * n.dot(&self.normal[f]).signum();
-                if n.dot(&self.normal[f]) < MIN_PROJECTION {
-                    continue;
-                }
-                let (t, _) = self.traction_along(f, &n, host);
-                if t <= spall_strength {
-                    continue;
-                }
-                self.direction[f] = n;
             }
             let n = self.direction[f];
-            let (t, _) = self.traction_along(f, &n, host);
+            let (t, _) = if embedded {
+                (self.traction[f], 0.0)
+            } else {
+                self.traction_along(f, &n, host)
+            };
             let limit = match self.kind[f] {
                 FaceKind::Cohesive {
                     spall_strength,
@@ -211,130 +267,62 @@ impl<const D: usize> Cracks<D> {
                 }
                 _ => 0.0,
             };
-            if d > 0.0 || t > limit {
-                let fresh = d == 0.0
-                    && !self.cut[f]
-                    && !self.embedded[f]
-                    && matches!(self.kind[f], FaceKind::Cohesive { .. });
-                if fresh {
-                    candidates.push(Candidate {
-                        excess: t - limit,
-                        face: f as u32,
-                    });
-                    trial.push((dormant, t));
-                    continue;
-                }
-                if !self.evaluated[f] && d == self.opening_old[f] {
-                    // The work of this step starts from the trial traction.
-                    self.traction[f] = t;
-                }
-                active.push(f as u32);
+            if !(embedded || d > 0.0 || t > limit) {
+                continue;
             }
-        }
-        // One opening per band (`band`): of the faces that start in this step, those that no
-        // open or cut cohesive face (or one taken before them) blocks, so the rule depends on
-        // no order.
-        if !candidates.is_empty() {
-            let accepted = self
-                .band
-                .select(&candidates, &open, &self.direction, &self.normal);
-            for (c, &(dormant, t)) in candidates.iter().zip(&trial) {
-                let f = c.face as usize;
-                if accepted.binary_search(&c.face).is_err() {
-                    if dormant {
-                        self.direction[f] = Vector::<D>::zeros();
-                    }
-                    continue;
-                }
-                self.ensure_slots(f);
-                if !self.evaluated[f] && self.opening[f] == self.opening_old[f] {
-                    // The work of this step starts from the trial traction.
-                    self.traction[f] = t;
-                }
-                active.push(f as u32);
+            let fresh = !embedded
+                && d == 0.0
+                && !self.cut[f]
+                && !self.embedded[f]
+                && matches!(self.kind[f], FaceKind::Cohesive { .. });
+            // The work of this step starts from the trial traction (a candidate's once the band
+            // takes it, `resolve`).
+            let from_trial = !embedded && !self.evaluated[f] && d == self.opening_old[f];
+            if from_trial && !fresh {
+                self.traction[f] = t;
             }
-        }
-        active.sort_unstable();
-        self.shares(&active);
-        // An instant cut-off (D_c = 0): a face above sigma_s is cut at once.
-        self.cut_where(&active, time, |_, dc| dc <= 0.0);
-        self.step_tangent.clear();
-        // The Newton iteration of the faces, accelerated by Anderson mixing (`anderson`): the
-        // same fixed point, reached in fewer iterations where the particles' stiffness model is
-        // stiffer than their response (plastic flow, the bulk viscosity).
-        let mut mixing = Anderson::new(ANDERSON_DEPTH);
-        let coupling = self.coupling(&active, host);
-        let mut previous = f64::INFINITY;
-        for _ in 0..sweeps {
-            let current: Vec<f64> = active.iter().map(|&f| self.opening[f as usize]).collect();
-            let inner = if previous.is_finite() {
-                (INNER_RATIO * previous).max(0.1 * tol)
+            let traction = if from_trial && fresh {
+                t
             } else {
-                0.1 * tol
+                self.traction[f]
             };
-            let target = self.newton_target(&active, &coupling, inner, host);
-            let residual = target
-                .iter()
-                .zip(&current)
-                .fold(0.0f64, |m, (g, x)| m.max((g - x).abs()));
-            if residual <= tol {
-                self.apply_openings(&active, &target, host);
-                break;
+            if fresh && dormant {
+                dormant_candidates.push(f as u32);
             }
-            previous = residual;
-            let mut next = mixing.next(&current, &target);
-            let mixed = next
-                .iter()
-                .zip(&current)
-                .fold(0.0f64, |m, (y, x)| m.max((y - x).abs()));
-            if !(mixed <= SAFEGUARD * residual) {
-                // The mixing extrapolates far beyond the plain Newton step (its history nearly
-                // singular): take the plain step, and start the mixing again from it.
-                mixing = Anderson::new(ANDERSON_DEPTH);
-                next.clone_from(&target);
+            if !(self.embedded[f] || self.is_cut(f)) {
+                comb.push((records.len(), f as u32));
             }
-            for (a, &f) in active.iter().enumerate() {
-                next[a] = self.accelerated(f as usize, next[a], target[a]);
-            }
-            self.apply_openings(&active, &next, host);
+            records.push(Record {
+                key: self.key[f],
+                law: self.law(f, 1.0),
+                opening: d,
+                traction,
+                direction: self.direction[f],
+                boundary: self.ranks.as_ref().is_some_and(|r| r.boundary[f]),
+                candidate: fresh,
+                excess: t - limit,
+                centre: self.band.centre(f),
+                normal: self.normal[f],
+            });
         }
-        // Damage openings, cuts, rates, the faces whose traction is current.
-        for &f in &active {
-            let f = f as usize;
-            self.damage_opening[f] = self.damage_opening_at(f, self.opening[f]);
-        }
-        self.cut_where(&active, time, |w, dc| w > 0.0 && w >= dc);
-        for s in &mut self.jumps.slots {
-            s.rate = Vector::<D>::zeros();
-        }
-        for f in 0..self.len() {
-            let d = self.opening[f] - self.opening_old[f];
-            if d != 0.0 {
-                self.scatter(f, d / dt, true);
+        // The comb's share of the intact cohesive faces (`Band::shares`, from the openings of
+        // the last step; 1 for the embedded cracks and the cut and contact faces).
+        if !comb.is_empty() {
+            let faces: Vec<u32> = comb.iter().map(|c| c.1).collect();
+            let shares = self
+                .band
+                .shares(&faces, &self.comb_increments(), &self.direction);
+            for (&(r, _), m) in comb.iter().zip(shares) {
+                records[r].law.share = m;
             }
         }
-        self.evaluated.iter_mut().for_each(|e| *e = false);
-        for &f in &active {
-            self.evaluated[f as usize] = true;
-        }
+        (records, dormant_candidates)
     }
 
-    /// The number of lattice faces `m_f` each of the `active` faces stands for in this step
-    /// (`Band::shares`, from the openings of the last step among the intact cohesive faces; 1
-    /// for the embedded cracks and the cut and contact faces).
-    fn shares(&mut self, active: &[u32]) {
-        for &f in active {
-            self.share[f as usize] = 1.0;
-        }
-        let faces: Vec<u32> = active
-            .iter()
-            .copied()
-            .filter(|&f| !self.embedded[f as usize] && !self.is_cut(f as usize))
-            .collect();
-        if faces.is_empty() {
-            return;
-        }
-        let increment: Vec<f64> = (0..self.len())
+    /// The opening of every face in the last step for the comb's share (`Band::shares`): 0 for
+    /// the embedded cracks and the cut and contact faces.
+    fn comb_increments(&self) -> Vec<f64> {
+        (0..self.len())
             .map(|g| {
                 if self.embedded[g] || self.is_cut(g) {
                     0.0
@@ -342,11 +330,76 @@ impl<const D: usize> Cracks<D> {
                     self.increment[g]
                 }
             })
-            .collect();
-        let shares = self.band.shares(&faces, &increment, &self.direction);
-        for (&f, m) in faces.iter().zip(shares) {
-            self.share[f as usize] = m;
+            .collect()
+    }
+
+    /// The law of face `f` in this step, standing for `share` lattice faces.
+    fn law(&self, f: usize, share: f64) -> Law {
+        Law {
+            kind: self.kind[f],
+            cut: self.cut[f],
+            opening_old: self.opening_old[f],
+            damage_old: self.damage_opening_old[f],
+            share,
+            regularisation: self.regularisation,
         }
+    }
+
+    /// One opening per band (`band`): of the candidates among `records` (all ranks'), the keys
+    /// of those that no open or cut cohesive face (or one taken before them) blocks, ascending,
+    /// so the rule depends on no order. Collective over ranks where any rank has a candidate.
+    fn choose(&self, records: &[Record<D>]) -> Vec<u64> {
+        if !records.iter().any(|r| r.candidate) {
+            return Vec::new();
+        }
+        // The open and cut cohesive faces, from their owners.
+        let mut mine = Vec::new();
+        for f in self.owned_faces() {
+            if !self.embedded[f]
+                && matches!(self.kind[f], FaceKind::Cohesive { .. })
+                && (self.opening[f] > 0.0 || self.cut[f])
+            {
+                mine.push(self.key[f] as f64);
+                mine.extend(self.band.centre(f).iter());
+                mine.extend(self.normal[f].iter());
+                mine.extend(self.direction[f].iter());
+            }
+        }
+        let words = 1 + 3 * D;
+        let open = ranks::gather(self.ranks.as_ref(), mine);
+        // Candidates and open faces together, in face order.
+        let mut faces: Vec<(u64, Vector<D>, Vector<D>, Vector<D>, Option<f64>)> = open
+            .chunks_exact(words)
+            .map(|w| {
+                let v = |at: usize| Vector::<D>::from_fn(|a, _| w[at + a]);
+                (w[0] as u64, v(1), v(1 + D), v(1 + 2 * D), None)
+            })
+            .collect();
+        faces.extend(
+            records
+                .iter()
+                .filter(|r| r.candidate)
+                .map(|r| (r.key, r.centre, r.normal, r.direction, Some(r.excess))),
+        );
+        faces.sort_by_key(|e| e.0);
+        let band = self.band.with_centres(faces.iter().map(|e| e.1).collect());
+        let normal: Vec<Vector<D>> = faces.iter().map(|e| e.2).collect();
+        let direction: Vec<Vector<D>> = faces.iter().map(|e| e.3).collect();
+        let mut candidates = Vec::new();
+        let mut open = Vec::new();
+        for (i, e) in faces.iter().enumerate() {
+            match e.4 {
+                Some(excess) => candidates.push(Candidate {
+                    excess,
+                    face: i as u32,
+                }),
+                None => open.push(i as u32),
+            }
+        }
+        band.select(&candidates, &open, &direction, &normal)
+            .into_iter()
+            .map(|i| faces[i as usize].0)
+            .collect()
     }
 
     /// The coupling of the `active` faces through the particles their bonds share: the weight
@@ -442,37 +495,32 @@ impl<const D: usize> Cracks<D> {
         }
     }
 
-    /// The openings of all `active` faces after one Newton correction together: the tractions
-    /// at the current openings and the coupling `K_fg = -dT_f/d delta_g` through the particles
-    /// the faces share (from the elastic stiffness of each particle, `CrackHost::tangent`) give
-    /// a linear complementarity problem of the step's law, which is solved by projected
-    /// Gauss-Seidel on the matrix (no stress update per face). Solving the coupled problem to
-    /// convergence, rather than sweeping the faces with a stress update each, is what makes the
-    /// result the step's one solution: near-null patterns of openings (alternating ones,
-    /// docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about `(kappa - 1) sigma_s / (D_c K)` per
-    /// sweep, which takes hundreds of sweeps.
+    /// The openings of all active faces (`records`, at the openings `current`) after one
+    /// Newton correction together: the tractions at the current openings and the coupling
+    /// `K_fg = -dT_f/d delta_g` through the particles the faces share (from the elastic
+    /// stiffness of each particle, `CrackHost::tangent`) give a linear complementarity problem
+    /// of the step's law, which is solved by projected Gauss-Seidel on the matrix (no stress
+    /// update per face). Solving the coupled problem to convergence, rather than sweeping the
+    /// faces with a stress update each, is what makes the result the step's one solution:
+    /// near-null patterns of openings (alternating ones, docs/physics.md 3.8 2(ii)) converge in
+    /// Gauss-Seidel by about `(kappa - 1) sigma_s / (D_c K)` per sweep, which takes hundreds of
+    /// sweeps. Each rank computes the rows of the faces it owns; every rank solves all of them.
     fn newton_target(
         &mut self,
-        active: &[u32],
+        records: &[Record<D>],
+        system: &System,
         coupling: &Coupling,
+        current: &[f64],
         tol: f64,
         host: &mut impl CrackHost<D>,
     ) -> Vec<f64> {
-        let n = active.len();
+        let n = records.len();
         let Coupling {
             projected,
             owners,
             pattern,
             terms,
         } = coupling;
-        // Tractions at the current openings, and the stiffness of each owner.
-        let t0: Vec<f64> = active
-            .iter()
-            .map(|&f| {
-                self.traction_along(f as usize, &self.direction[f as usize], host)
-                    .0
-            })
-            .collect();
         // The stiffness of a particle only grows within a step: its tangent switches with its
         // state (the bulk viscosity's while it is compressed), and Newton steps from the two
         // tangents in turn would cycle (docs/cracks.md, the free-edge plate).
@@ -487,30 +535,56 @@ impl<const D: usize> Cracks<D> {
                     .or_insert(m)
             })
             .collect();
-        let mut rows: Vec<Vec<(u32, f64)>> = pattern
+        // The rows of the owned faces, with their tractions at the current openings.
+        let rows = system.rows.clone();
+        let mut values: Vec<Vec<f64>> = pattern[rows.clone()]
             .iter()
-            .map(|r| r.iter().map(|&b| (b, 0.0)).collect())
+            .map(|r| vec![0.0; r.len()])
             .collect();
         for t in terms {
-            let v = t.dot * m[t.group as usize] * t.along / projected[t.row as usize];
-            let e = &mut rows[t.row as usize][t.pos as usize].1;
+            let h = t.row as usize;
+            if !rows.contains(&h) {
+                continue;
+            }
+            let v = t.dot * m[t.group as usize] * t.along / projected[h];
+            let e = &mut values[h - rows.start][t.pos as usize];
             if t.first {
                 *e = v;
             } else {
                 *e += v;
             }
         }
+        let mut mine = Vec::new();
+        for h in rows.clone() {
+            let f = system.held[h] as usize;
+            mine.push(self.traction_along(f, &self.direction[f], host).0);
+            mine.push(pattern[h].len() as f64);
+            for (&b, &v) in pattern[h].iter().zip(&values[h - rows.start]) {
+                mine.push(system.column[b as usize] as f64);
+                mine.push(v);
+            }
+        }
+        let all = ranks::gather(self.ranks.as_ref(), mine);
+        let mut t0 = Vec::with_capacity(n);
+        let mut matrix: Vec<&[f64]> = Vec::with_capacity(n);
+        let mut at = 0;
+        while at < all.len() {
+            t0.push(all[at]);
+            let len = all[at + 1] as usize;
+            matrix.push(&all[at + 2..at + 2 + 2 * len]);
+            at += 2 + 2 * len;
+        }
         let diagonal: Vec<f64> = (0..n)
             .map(|a| {
-                rows[a]
-                    .iter()
-                    .find(|e| e.0 as usize == a)
-                    .map_or(0.0, |e| e.1)
+                matrix[a]
+                    .chunks_exact(2)
+                    .find(|e| e[0] as usize == a)
+                    .map_or(0.0, |e| e[1])
             })
             .collect();
         // Projected Gauss-Seidel on the linearised law.
-        let start: Vec<f64> = active.iter().map(|&f| self.opening[f as usize]).collect();
-        let mut d = start.clone();
+        let start = current;
+        let mut d = start.to_vec();
         for _ in 0..10_000 {
             let mut change: f64 = 0.0;
             for a in 0..n {
@@ -518,10 +592,11 @@ impl<const D: usize> Cracks<D> {
                     continue;
                 }
                 let mut t = t0[a];
-                for &(b, v) in &rows[a] {
-                    t -= v * (d[b as usize] - start[b as usize]);
+                for e in matrix[a].chunks_exact(2) {
+                    let b = e[0] as usize;
+                    t -= e[1] * (d[b] - start[b]);
                 }
-                let nd = self.corrected(active[a] as usize, t, d[a], diagonal[a]);
+                let nd = records[a].law.corrected(t, d[a], diagonal[a]);
                 change = change.max((nd - d[a]).abs());
                 d[a] = nd;
             }
@@ -532,19 +607,32 @@ impl<const D: usize> Cracks<D> {
         d
     }
 
-    /// Sets the openings of the `active` faces to `d` and updates the particles of the changed
-    /// faces once.
-    fn apply_openings(&mut self, active: &[u32], d: &[f64], host: &mut impl CrackHost<D>) {
+    /// Sets the openings of the active faces (`records`, at `current`) to `d`, updates this
+    /// rank's particles of the changed faces once, and refreshes the halo where a changed face
+    /// reaches it.
+    fn apply_openings(
+        &mut self,
+        records: &[Record<D>],
+        local: &[Option<u32>],
+        current: &[f64],
+        d: &[f64],
+        host: &mut impl CrackHost<D>,
+    ) {
+        let particles = self.owned_particles();
         let mut stencil: Vec<u32> = Vec::new();
         let mut part = Vec::new();
-        for (a, &f) in active.iter().enumerate() {
-            let f = f as usize;
+        let mut exchange = false;
+        for (a, r) in records.iter().enumerate() {
+            exchange |= r.boundary && d[a] != current[a];
+            let Some(f) = local[a].map(|f| f as usize) else {
+                continue;
+            };
             let dd = d[a] - self.opening[f];
             if dd != 0.0 {
                 self.opening[f] = d[a];
                 self.scatter(f, dd, false);
                 self.stencil(f, &mut part);
-                stencil.extend_from_slice(&part);
+                stencil.extend(part.iter().filter(|&&i| particles.contains(&(i as usize))));
             }
         }
         if !stencil.is_empty() {
@@ -552,44 +640,35 @@ impl<const D: usize> Cracks<D> {
             stencil.dedup();
             host.restress(&self.jumps, &stencil);
         }
-    }
-
-    /// The accelerated opening `x` of face `f` kept where the law allows it, `g` its Newton
-    /// target: never negative, and for an intact cohesive face never past its cut opening by
-    /// extrapolation (the opening at which its damage opening reaches `D_c`: it goes at most
-    /// half of the way from the target to it, and a target at or past it, a face that snaps
-    /// open, is taken as it is), so that the acceleration cuts no face that the law would not.
-    fn accelerated(&self, f: usize, x: f64, g: f64) -> f64 {
-        let x = x.max(0.0);
-        match self.kind[f] {
-            FaceKind::Cohesive {
-                critical_opening, ..
-            } if !self.is_cut(f) => {
-                let cut = self.cut_opening(f, critical_opening);
-                if g >= cut {
-                    g
-                } else {
-                    x.min(g + 0.5 * (cut - g))
-                }
-            }
-            _ => x,
+        if exchange {
+            host.exchange_restressed();
         }
     }
 
-    /// Cuts the intact cohesive faces of `active` for which `cut(omega, D_c)` holds, at `time`,
-    /// and refreshes the cut flags of the bonds if any was cut.
-    fn cut_where(&mut self, active: &[u32], time: f64, cut: impl Fn(f64, f64) -> bool) {
+    /// Cuts the intact cohesive faces of `records` for which `cut(omega, D_c)` holds (`damage`
+    /// their damage openings), at `time`, and refreshes the cut flags of the bonds if a face
+    /// this rank holds was cut.
+    fn cut_where(
+        &mut self,
+        records: &mut [Record<D>],
+        local: &[Option<u32>],
+        damage: &[f64],
+        time: f64,
+        cut: impl Fn(f64, f64) -> bool,
+    ) {
         let mut newly_cut = false;
-        for &f in active {
-            let f = f as usize;
+        for (a, r) in records.iter_mut().enumerate() {
             if let FaceKind::Cohesive {
                 critical_opening, ..
-            } = self.kind[f]
+            } = r.law.kind
             {
-                if !self.cut[f] && cut(self.damage_opening[f], critical_opening) {
-                    self.cut[f] = true;
-                    self.cut_time[f] = time;
-                    newly_cut = true;
+                if !r.law.cut && cut(damage[a], critical_opening) {
+                    r.law.cut = true;
+                    if let Some(f) = local[a].map(|f| f as usize) {
+                        self.cut[f] = true;
+                        self.cut_time[f] = time;
+                        newly_cut = true;
+                    }
                 }
             }
         }
@@ -600,14 +679,28 @@ impl<const D: usize> Cracks<D> {
 
     /// The opening work of the step, `1/2 (G^n + G^(n+1)) d delta` of every face whose opening
     /// changed, added to `heat` (J) of the particles whose bonds cross it in proportion to
-    /// their weight in `G`; stores the new tractions.
+    /// their weight in `G` (over several ranks: of this rank's particles, from the new
+    /// tractions and the sums of the weights of the faces' owners); stores the new tractions.
+    /// Collective over ranks.
     pub fn opening_work(&mut self, host: &impl CrackHost<D>, heat: &mut [f64]) {
-        for f in 0..self.len() {
-            if !self.evaluated[f] {
-                continue;
+        let weight =
+            |x: &Crossing| (host.bond_area(x.bond as usize, x.owner as usize) * x.coef).norm();
+        let mut mine = Vec::new();
+        for f in self.owned_faces() {
+            if self.evaluated[f] {
+                let (t, _) = self.traction_along(f, &self.direction[f], host);
+                let total: f64 = self.crossings(f).iter().map(weight).sum();
+                mine.extend([t, total]);
             }
-            let n = self.direction[f];
-            let (t_new, projected) = self.traction_along(f, &n, host);
+        }
+        let all = ranks::gather(self.ranks.as_ref(), mine);
+        let particles = self.owned_particles();
+        for (a, f) in self.last_active.iter().enumerate() {
+            let Some(f) = f.map(|f| f as usize) else {
+                continue;
+            };
+            let (t_new, total) = (all[2 * a], all[2 * a + 1]);
+            let projected = self.area * self.direction[f].dot(&self.normal[f]);
             let dd = self.opening[f] - self.opening_old[f];
             let t_old = if self.traction[f].is_nan() {
                 t_new
@@ -616,20 +709,26 @@ impl<const D: usize> Cracks<D> {
             };
             self.traction[f] = t_new;
             let work = 0.5 * (t_old + t_new) * projected * dd;
-            if work == 0.0 {
+            if work == 0.0 || !(total > 0.0) {
                 continue;
             }
-            let list = self.crossings(f);
-            let weight =
-                |x: &Crossing| (host.bond_area(x.bond as usize, x.owner as usize) * x.coef).norm();
-            let total: f64 = list.iter().map(weight).sum();
-            if total > 0.0 {
-                for x in list {
+            for x in self.crossings(f) {
+                if particles.contains(&(x.owner as usize)) {
                     heat[x.owner as usize] += work * weight(x) / total;
                 }
             }
         }
     }
+}
+
+/// Where a rank's faces sit in the step's system of all active faces.
+struct System<'a> {
+    /// The active faces this rank holds, in face order.
+    held: &'a [u32],
+    /// The positions in `held` of the faces it owns, whose rows it computes.
+    rows: std::ops::Range<usize>,
+    /// The position of each held face among all active faces.
+    column: &'a [u32],
 }
 
 /// The coupling of a step's active faces (`Cracks::coupling`): what does not change between

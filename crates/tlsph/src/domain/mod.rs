@@ -48,6 +48,8 @@ pub trait Communicator: Send + Sync {
         from_lower: &mut [f64],
         from_upper: &mut [f64],
     );
+    /// The concatenation, in rank order, of every rank's `mine` (any lengths), on every rank.
+    fn all_gather_f64(&self, mine: &[f64]) -> Vec<f64>;
     /// Receives `carry` from rank `rank - 1` (not called on rank 0); point to point.
     fn receive_from_lower(&self, carry: &mut [f64]);
     /// Sends `carry` to rank `rank + 1` (not called on the last rank); point to point.

@@ -55,6 +55,9 @@ impl Communicator for Timed {
     ) {
         self.time(|c| c.exchange(to_lower, to_upper, from_lower, from_upper))
     }
+    fn all_gather_f64(&self, mine: &[f64]) -> Vec<f64> {
+        self.time(|c| c.all_gather_f64(mine))
+    }
     fn receive_from_lower(&self, carry: &mut [f64]) {
         self.time(|c| c.receive_from_lower(carry))
     }

@@ -53,6 +53,7 @@ pub fn spall_of_run<const D: usize>(
     let sim = &p.sim;
     // The body across each gauge's face, first, while every rank is here (collective).
     let across: Vec<Option<usize>> = p.gauges.iter().map(|g| body_across(p, g)).collect();
+    let cut_x_planes = sim.cut_x_planes();
     if sim.domain.as_ref().is_some_and(|d| d.rank() != 0) {
         return Ok(None);
     }
@@ -90,9 +91,9 @@ pub fn spall_of_run<const D: usize>(
             let (face, _) = sim.gauge_face(g);
             let b = &sim.bodies[g.body];
             let inside = |x: f64| x > b.lo[0] + 1e-9 && x < b.hi[0] - 1e-9;
-            let scab = sim
-                .cut_x_planes()
-                .into_iter()
+            let scab = cut_x_planes
+                .iter()
+                .copied()
                 .map(|(x, _)| x)
                 .filter(|&x| inside(x))
                 .map(|x| (x - face).abs())

@@ -64,7 +64,7 @@ fn surface<const D: usize>(sim: &Simulation<D>) -> Option<Surface> {
         direction: Vec::new(),
         normal: Vec::new(),
     };
-    for f in 0..c.len() {
+    for f in c.owned_faces() {
         let d = c.damage(f);
         if d <= 0.0 {
             continue;
@@ -102,7 +102,7 @@ fn surface<const D: usize>(sim: &Simulation<D>) -> Option<Surface> {
             s.connectivity.push(s.points.len() as i64);
             s.points.push(pad3(corner));
         }
-        s.face.push(f as f64);
+        s.face.push(c.global_face(f) as f64);
         s.damage.push(d);
         s.opening.push(c.opening[f]);
         s.cut.push(f64::from(u8::from(c.cut[f])));
@@ -113,12 +113,47 @@ fn surface<const D: usize>(sim: &Simulation<D>) -> Option<Surface> {
     Some(s)
 }
 
-/// Adds a snapshot of the crack surface to its series (nothing in 1D).
+impl Surface {
+    /// The surfaces of every rank, in rank order (collective): the cells of the faces in the
+    /// global order.
+    fn gathered(self, comm: &dyn crate::domain::Communicator) -> Self {
+        let points: Vec<f64> = self.points.iter().flatten().copied().collect();
+        let points: Vec<[f64; 3]> = comm
+            .all_gather_f64(&points)
+            .chunks_exact(3)
+            .map(|p| [p[0], p[1], p[2]])
+            .collect();
+        // Each cell's corners follow one another: the cells of all ranks number them in turn.
+        let connectivity = (0..points.len() as i64).collect();
+        Surface {
+            shape: self.shape,
+            points,
+            connectivity,
+            face: comm.all_gather_f64(&self.face),
+            damage: comm.all_gather_f64(&self.damage),
+            opening: comm.all_gather_f64(&self.opening),
+            cut: comm.all_gather_f64(&self.cut),
+            cut_time: comm.all_gather_f64(&self.cut_time),
+            direction: comm.all_gather_f64(&self.direction),
+            normal: comm.all_gather_f64(&self.normal),
+        }
+    }
+}
+
+/// Adds a snapshot of the crack surface to its series (nothing in 1D). Over several ranks it
+/// is collective, and the rank with the series (rank 0) writes every rank's cells.
 pub fn write_crack_surface<const D: usize>(
-    series: &mut PvdSeries,
+    series: Option<&mut PvdSeries>,
     sim: &Simulation<D>,
 ) -> Result<()> {
     let Some(s) = surface(sim) else {
+        return Ok(());
+    };
+    let s = match &sim.domain {
+        Some(d) => s.gathered(d.comm.as_ref()),
+        None => s,
+    };
+    let Some(series) = series else {
         return Ok(());
     };
     let field = |name, components, data| PointField {

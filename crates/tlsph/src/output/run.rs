@@ -223,7 +223,7 @@ impl Recorder {
             write_snapshot(s, sim)?;
         }
         match &mut self.crack_surface {
-            Some(s) => write_crack_surface(s, sim),
+            Some(s) => write_crack_surface(Some(s), sim),
             None => Ok(()),
         }
     }
@@ -362,13 +362,15 @@ pub fn run<const D: usize>(
         }
         // Every piece is complete before the collection names it.
         d.comm.max_u64(0);
-        match rec.as_mut().and_then(|r| r.snapshots.as_mut()) {
-            Some(series) => series
+        if let Some(series) = rec.as_mut().and_then(|r| r.snapshots.as_mut()) {
+            series
                 .add_pieces(sim.time, d.size(), &SNAPSHOT_FIELDS)
-                .map(|_| ())
-                .map_err(|e| Error::io(series.pvd_path(), e)),
-            None => Ok(()),
+                .map_err(|e| Error::io(series.pvd_path(), e))?;
         }
+        if snap > 0.0 && has_crack_surface(sim) {
+            write_crack_surface(rec.as_mut().and_then(|r| r.crack_surface.as_mut()), sim)?;
+        }
+        Ok(())
     };
     if !opts.restart {
         driver.initial_energy = p.sim.kinetic_energy() + p.sim.internal_energy();
@@ -504,11 +506,11 @@ pub fn run<const D: usize>(
         snapshot(sim, &mut rec, driver.snapshot_times.len())?;
     }
     write_final(&dir.join("final.csv"), sim)?;
+    if !sim.cracks.is_empty() {
+        write_faces(&dir.join("faces.csv"), sim)?;
+    }
     if root {
         write_cracks(&dir.join("cracks.csv"), sim)?;
-        if !sim.cracks.is_empty() {
-            write_faces(&dir.join("faces.csv"), sim)?;
-        }
     }
     // The histories are complete on disk before any rank reads them back.
     drop(rec);

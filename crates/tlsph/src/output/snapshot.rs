@@ -69,7 +69,7 @@ impl<const D: usize> Simulation<D> {
     /// planes).
     fn x_faces(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         let c = &self.cracks;
-        (0..c.len())
+        c.owned_faces()
             .filter(|&f| {
                 !c.embedded[f]
                     && c.kind[f] != crate::cracks::FaceKind::Contact
@@ -84,7 +84,8 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// The largest damage of the cohesive cell faces normal to x on each lattice plane: the
-    /// faces' part of the x-t damage diagram.
+    /// faces' part of the x-t damage diagram (collective over ranks: each rank's owned faces,
+    /// the largest over the ranks).
     pub fn face_damage_by_plane(&self) -> Vec<f64> {
         let mut d = vec![0.0; self.planes.kind.len()];
         for (f, k) in self.x_faces() {
@@ -92,7 +93,14 @@ impl<const D: usize> Simulation<D> {
                 *slot = self.cracks.damage(f).max(*slot);
             }
         }
-        d
+        match &self.domain {
+            Some(dom) if !self.cracks.is_empty() => dom.fold(&d.clone(), |carry| {
+                for (c, v) in carry.iter_mut().zip(&d) {
+                    *c = c.max(*v);
+                }
+            }),
+            _ => d,
+        }
     }
 
     /// Whether plane `k` is cut by damage: a spall plane at `D_c`, or every bond across it
@@ -157,17 +165,49 @@ impl<const D: usize> Simulation<D> {
     /// The planes normal to x cut by damage, whichever model cut them: the lattice planes cut
     /// by the plane model, and the lattice planes whose cohesive cell faces normal to x are all
     /// cut (on an unturned lattice; in 1D a face is a plane). One entry per plane: (reference
-    /// position X (m), time of its first cut (s)), in the order of X.
+    /// position X (m), time of its first cut (s)), in the order of X. Collective over ranks
+    /// where there are cell faces.
     pub fn cut_x_planes(&self) -> Vec<(f64, f64)> {
         let mut cuts: Vec<(f64, f64)> = self.cut_planes().iter().map(|c| (c.1, c.2)).collect();
         let c = &self.cracks;
         // Per plane: whether every face is cut, and the first cut time.
         let mut planes: std::collections::BTreeMap<usize, (bool, f64)> = Default::default();
-        for (f, k) in self.x_faces() {
+        let mut add = |k: usize, cut: bool, t: f64| {
             let e = planes.entry(k).or_insert((true, f64::INFINITY));
-            e.0 &= c.cut[f];
-            if c.cut[f] {
-                e.1 = e.1.min(c.cut_time[f]);
+            e.0 &= cut;
+            e.1 = e.1.min(t);
+        };
+        match &self.domain {
+            Some(d) if !c.is_empty() => {
+                // Each rank's owned faces, plane by plane.
+                let mut mine: std::collections::BTreeMap<usize, (bool, f64)> = Default::default();
+                for (f, k) in self.x_faces() {
+                    let e = mine.entry(k).or_insert((true, f64::INFINITY));
+                    e.0 &= c.cut[f];
+                    if c.cut[f] {
+                        e.1 = e.1.min(c.cut_time[f]);
+                    }
+                }
+                let words: Vec<f64> = mine
+                    .into_iter()
+                    .flat_map(|(k, (all, t))| [k as f64, f64::from(u8::from(all)), t])
+                    .collect();
+                for w in d.comm.all_gather_f64(&words).chunks_exact(3) {
+                    add(w[0] as usize, w[1] != 0.0, w[2]);
+                }
+            }
+            _ => {
+                for (f, k) in self.x_faces() {
+                    add(
+                        k,
+                        c.cut[f],
+                        if c.cut[f] {
+                            c.cut_time[f]
+                        } else {
+                            f64::INFINITY
+                        },
+                    );
+                }
             }
         }
         cuts.extend(
@@ -293,7 +333,7 @@ pub fn write_cracks<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<
     write_atomic(path, out.as_bytes())
 }
 
-/// Writes `faces.csv` atomically: every cell face with damage (`cracks`),
+/// Writes `faces.csv` atomically (collective over ranks): every cell face with damage (`cracks`),
 /// `face,X,(Y,Z,)Nx,(Ny,Nz,)nx,(ny,nz,)opening,damage,cut,cut_time` (the centre of the face in
 /// the reference configuration, m; the face's normal `N_f`; the opening direction `n_f`; m, -,
 /// 0/1, s).
@@ -310,12 +350,14 @@ pub fn write_faces<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<(
     out.push('\n');
     let c = &sim.cracks;
     let x0 = &sim.particles.reference.x0;
-    for f in 0..c.len() {
+    let mut rows = String::new();
+    for f in c.owned_faces() {
+        let out = &mut rows;
         let d = c.damage(f);
         if d > 0.0 {
             let [p, q] = c.sides[f];
             let centre = (x0[p as usize] + x0[q as usize]) * 0.5;
-            let _ = write!(out, "{f}");
+            let _ = write!(out, "{}", c.global_face(f));
             for a in 0..D {
                 let _ = write!(out, ",{:e}", centre[a]);
             }
@@ -335,7 +377,24 @@ pub fn write_faces<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<(
             );
         }
     }
-    write_atomic(path, out.as_bytes())
+    // Over several ranks each rank's owned faces, to rank 0 in rank order (the global order).
+    match &sim.domain {
+        None => {
+            out.push_str(&rows);
+            write_atomic(path, out.as_bytes())
+        }
+        Some(d) if d.rank() != 0 => {
+            d.comm.send_bytes(0, rows.as_bytes());
+            Ok(())
+        }
+        Some(d) => {
+            out.push_str(&rows);
+            for r in 1..d.size() {
+                out.push_str(&String::from_utf8_lossy(&d.comm.receive_bytes(r)));
+            }
+            write_atomic(path, out.as_bytes())
+        }
+    }
 }
 
 /// Writes `final.csv` atomically: one row per particle,
