@@ -48,6 +48,8 @@ pub(super) struct Band<const D: usize> {
     width: f64,
     /// The spacing `dx` (m).
     spacing: f64,
+    /// The smallest and largest centre along each periodic axis (m).
+    bounds: Vec<(f64, f64)>,
 }
 
 /// A face that reaches the criterion in a step: its excess `T_f - sigma_lim` (Pa) and index.
@@ -86,11 +88,13 @@ impl<const D: usize> Band<D> {
     /// The band of faces with centres `centre`, on a lattice of spacing `dx` whose bonds reach
     /// `reach` lattice steps, with the periodic axes `periods` (axis, period).
     pub fn new(centre: Vec<Vector<D>>, periods: Vec<(usize, f64)>, dx: f64, reach: i64) -> Self {
+        let bounds = bounds(&centre, &periods);
         Band {
             centre,
             periods,
             width: ((2 * reach - 1).max(0) as f64 + 0.5) * dx,
             spacing: dx,
+            bounds,
         }
     }
 
@@ -103,6 +107,7 @@ impl<const D: usize> Band<D> {
     /// choice of its candidates reads, `Cracks::choose`).
     pub fn with_centres(&self, centre: Vec<Vector<D>>) -> Self {
         Band {
+            bounds: bounds(&centre, &self.periods),
             centre,
             periods: self.periods.clone(),
             width: self.width,
@@ -134,12 +139,20 @@ impl<const D: usize> Band<D> {
     fn near(&self, grid: &Grid<D>, f: usize, out: &mut Vec<u32>) {
         out.clear();
         let images = 3usize.pow(self.periods.len() as u32);
+        // The bins looked up around a point lie within two cells of it: an image farther than
+        // that from every centre along a periodic axis finds none.
+        let reach = 2.0 * grid.cell;
         for image in 0..images {
             let mut x = self.centre[f];
             let mut code = image;
-            for &(a, l) in &self.periods {
+            let mut outside = false;
+            for (&(a, l), &(lo, hi)) in self.periods.iter().zip(&self.bounds) {
                 x[a] += l * ((code % 3) as f64 - 1.0);
                 code /= 3;
+                outside |= x[a] < lo - reach || x[a] > hi + reach;
+            }
+            if outside {
+                continue;
             }
             let key = grid.key(&x);
             for cell in 0..3usize.pow(D as u32) {
@@ -283,6 +296,20 @@ impl<const D: usize> Band<D> {
         accepted.sort_unstable();
         accepted
     }
+}
+
+/// The smallest and largest of `centre` along each periodic axis of `periods`.
+fn bounds<const D: usize>(centre: &[Vector<D>], periods: &[(usize, f64)]) -> Vec<(f64, f64)> {
+    periods
+        .iter()
+        .map(|&(a, _)| {
+            centre
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+                    (lo.min(c[a]), hi.max(c[a]))
+                })
+        })
+        .collect()
 }
 
 #[cfg(test)]

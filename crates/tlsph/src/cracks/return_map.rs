@@ -565,21 +565,31 @@ impl<const D: usize> Cracks<D> {
             }
         }
         let all = ranks::gather(self.ranks.as_ref(), mine);
+        // Every row, in face order: the matrix as rows of (column, entry).
         let mut t0 = Vec::with_capacity(n);
-        let mut matrix: Vec<&[f64]> = Vec::with_capacity(n);
+        let mut start_of = Vec::with_capacity(n + 1);
+        let mut entries: Vec<(u32, f64)> = Vec::with_capacity((all.len() - 2 * n) / 2);
         let mut at = 0;
         while at < all.len() {
             t0.push(all[at]);
             let len = all[at + 1] as usize;
-            matrix.push(&all[at + 2..at + 2 + 2 * len]);
+            start_of.push(entries.len());
+            entries.extend(
+                all[at + 2..at + 2 + 2 * len]
+                    .chunks_exact(2)
+                    .map(|e| (e[0] as u32, e[1])),
+            );
             at += 2 + 2 * len;
         }
+        start_of.push(entries.len());
+        let matrix: Vec<&[(u32, f64)]> =
+            start_of.windows(2).map(|w| &entries[w[0]..w[1]]).collect();
         let diagonal: Vec<f64> = (0..n)
             .map(|a| {
                 matrix[a]
-                    .chunks_exact(2)
-                    .find(|e| e[0] as usize == a)
-                    .map_or(0.0, |e| e[1])
+                    .iter()
+                    .find(|e| e.0 as usize == a)
+                    .map_or(0.0, |e| e.1)
             })
             .collect();
         // Projected Gauss-Seidel on the linearised law.
@@ -592,9 +602,8 @@ impl<const D: usize> Cracks<D> {
                     continue;
                 }
                 let mut t = t0[a];
-                for e in matrix[a].chunks_exact(2) {
-                    let b = e[0] as usize;
-                    t -= e[1] * (d[b] - start[b]);
+                for &(b, v) in matrix[a] {
+                    t -= v * (d[b as usize] - start[b as usize]);
                 }
                 let nd = records[a].law.corrected(t, d[a], diagonal[a]);
                 change = change.max((nd - d[a]).abs());
@@ -685,12 +694,24 @@ impl<const D: usize> Cracks<D> {
     pub fn opening_work(&mut self, host: &impl CrackHost<D>, heat: &mut [f64]) {
         let weight =
             |x: &Crossing| (host.bond_area(x.bond as usize, x.owner as usize) * x.coef).norm();
+        // The owner's new traction, and the sum of the weights where the face did work.
         let mut mine = Vec::new();
         for f in self.owned_faces() {
             if self.evaluated[f] {
-                let (t, _) = self.traction_along(f, &self.direction[f], host);
-                let total: f64 = self.crossings(f).iter().map(weight).sum();
-                mine.extend([t, total]);
+                let (t_new, projected) = self.traction_along(f, &self.direction[f], host);
+                let t_old = if self.traction[f].is_nan() {
+                    t_new
+                } else {
+                    self.traction[f]
+                };
+                let work =
+                    0.5 * (t_old + t_new) * projected * (self.opening[f] - self.opening_old[f]);
+                let total: f64 = if work == 0.0 {
+                    0.0
+                } else {
+                    self.crossings(f).iter().map(weight).sum()
+                };
+                mine.extend([t_new, total]);
             }
         }
         let all = ranks::gather(self.ranks.as_ref(), mine);
