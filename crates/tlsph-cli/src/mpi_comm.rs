@@ -92,8 +92,11 @@ impl tlsph::domain::Communicator for World {
 
     fn all_gather_f64(&self, mine: &[f64]) -> Vec<f64> {
         let w = world();
+        // MPI counts are 32-bit; what is gathered (a step's active faces, a snapshot's crack
+        // cells) is far below that.
+        let len = i32::try_from(mine.len()).expect("an all-gather of fewer than 2^31 values");
         let mut counts = vec![0i32; w.size() as usize];
-        w.all_gather_into(&(mine.len() as i32), &mut counts[..]);
+        w.all_gather_into(&len, &mut counts[..]);
         let displs: Vec<i32> = counts
             .iter()
             .scan(0i32, |at, &c| {

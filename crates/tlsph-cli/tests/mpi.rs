@@ -91,8 +91,17 @@ fn same_outputs(a: &Path, b: &Path, what: &str) {
         assert!(x == y, "{file} differs {what}");
     }
     let mut optional = vec![PathBuf::from("faces.csv")];
-    if let Ok(dir) = std::fs::read_dir(a.join("cracks")) {
-        optional.extend(dir.map(|e| Path::new("cracks").join(e.unwrap().file_name())));
+    let listing = |d: &Path| -> Vec<_> {
+        let mut names: Vec<_> = std::fs::read_dir(d.join("cracks"))
+            .map(|dir| dir.map(|e| e.unwrap().file_name()).collect())
+            .unwrap_or_default();
+        names.sort();
+        names
+    };
+    let cells = listing(a);
+    if !cells.is_empty() {
+        assert_eq!(cells, listing(b), "the crack surface's files differ {what}");
+        optional.extend(cells.iter().map(|n| Path::new("cracks").join(n)));
         optional.push(PathBuf::from("cracks.pvd"));
     }
     for file in optional {
@@ -242,12 +251,19 @@ fn a_run_with_cracks_restarts_on_its_number_of_ranks_and_is_refused_on_another()
         &run_args(&case, &out, &["--set", "output.checkpoint_interval=3.6e-7"]),
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for r in 0..3 {
+        assert!(out.join(format!("checkpoint.rank{r}.bin")).is_file());
+    }
+    // The checkpoints and the histories; not the outputs of the run's end, which the restart
+    // must write again.
     let copy = |name: &str| {
         let dir = root.join(name);
         std::fs::create_dir_all(&dir).unwrap();
         for entry in std::fs::read_dir(&out).unwrap() {
             let entry = entry.unwrap();
-            if entry.file_type().unwrap().is_file() {
+            let end = ["final.csv", "faces.csv", "cracks.csv", "summary.json"];
+            if entry.file_type().unwrap().is_file() && !end.iter().any(|e| entry.file_name() == *e)
+            {
                 std::fs::copy(entry.path(), dir.join(entry.file_name())).unwrap();
             }
         }
@@ -264,6 +280,26 @@ fn a_run_with_cracks_restarts_on_its_number_of_ranks_and_is_refused_on_another()
     assert!(
         stderr.contains("written by 3 rank(s) and this restart runs on 2")
             && stderr.contains("cell faces"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn embedded_cracks_over_several_ranks_are_refused_with_a_message() {
+    let out = scratch("embedded");
+    let case = case("column_3d_cracks.toml");
+    let o = mpirun(
+        2,
+        &run_args(
+            &case,
+            &out,
+            &["--set", "material.copper.damage.variant=embedded"],
+        ),
+    );
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("`ranks`") && stderr.contains("embedded cracks"),
         "{stderr}"
     );
 }

@@ -24,8 +24,8 @@
 //! **The comb's share.** Within a spall zone the band leaves a comb of open faces `W + dx/2`
 //! apart, and each of them carries the opening of the lattice faces around it that the band keeps
 //! shut. [`Band::shares`] gives the number of lattice faces `m_f` a face stands for, from the
-//! faces beside it in its comb and how fast they opened in the last step (`Cracks::shares` and
-//! docs/cracks.md, "The comb's share").
+//! faces beside it in its comb and how fast they opened in the last step (`Cracks::share_combs`
+//! and docs/cracks.md, "The comb's share").
 //!
 //! Of the faces that reach the criterion in the same step, those of the most strained crack
 //! plane go first: each candidate is ranked by the mean excess `T_g - sigma_lim,g` of the
@@ -50,6 +50,8 @@ pub(super) struct Band<const D: usize> {
     spacing: f64,
     /// The smallest and largest centre along each periodic axis (m).
     bounds: Vec<(f64, f64)>,
+    /// The bonds' reach `r` in lattice steps.
+    reach: i64,
 }
 
 /// A face that reaches the criterion in a step: its excess `T_f - sigma_lim` (Pa) and index.
@@ -92,10 +94,22 @@ impl<const D: usize> Band<D> {
         Band {
             centre,
             periods,
-            width: ((2 * reach - 1).max(0) as f64 + 0.5) * dx,
+            width: width(reach, dx),
             spacing: dx,
             bounds,
+            reach,
         }
+    }
+
+    /// The bonds' reach `r` in lattice steps.
+    pub fn reach(&self) -> i64 {
+        self.reach
+    }
+
+    /// Takes the bonds' reach `r` (the largest of every rank's, over several ranks).
+    pub fn set_reach(&mut self, reach: i64) {
+        self.reach = reach;
+        self.width = width(reach, self.spacing);
     }
 
     /// Reference centre of face `f` (m).
@@ -112,6 +126,7 @@ impl<const D: usize> Band<D> {
             periods: self.periods.clone(),
             width: self.width,
             spacing: self.spacing,
+            reach: self.reach,
         }
     }
 
@@ -296,6 +311,11 @@ impl<const D: usize> Band<D> {
         accepted.sort_unstable();
         accepted
     }
+}
+
+/// `W = (2 r - 1 + 1/2) dx` of bonds that reach `r` lattice steps (m).
+fn width(reach: i64, dx: f64) -> f64 {
+    ((2 * reach - 1).max(0) as f64 + 0.5) * dx
 }
 
 /// The smallest and largest of `centre` along each periodic axis of `periods`.

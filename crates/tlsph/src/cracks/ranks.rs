@@ -19,10 +19,12 @@
 //! - the opening work of a face is computed by its owner and booked by each rank to its owned
 //!   particles.
 //!
-//! So every rank holds every face it holds as one process does, to the bit.
+//! So every rank keeps the state of every face it holds as one process does, to the bit (a face
+//! at the outer edge of a halo may lack some of its crossings, but its state comes from its
+//! owner).
 
 use super::law::Law;
-use super::FaceKind;
+use super::{Cracks, FaceKind};
 use crate::dim::Vector;
 use crate::domain::Communicator;
 use std::ops::Range;
@@ -53,6 +55,92 @@ impl std::fmt::Debug for FaceRanks {
     }
 }
 
+impl<const D: usize> Cracks<D> {
+    /// The faces this rank owns (all of them in one process).
+    pub fn owned_faces(&self) -> std::ops::Range<usize> {
+        self.ranks
+            .as_ref()
+            .map_or(0..self.len(), |r| r.owned.clone())
+    }
+
+    /// The real particles this rank owns (all of them in one process).
+    pub(super) fn owned_particles(&self) -> std::ops::Range<usize> {
+        self.ranks
+            .as_ref()
+            .map_or(0..self.rows.len().saturating_sub(1), |r| {
+                r.particles.clone()
+            })
+    }
+
+    /// The index of the face with key `key`, if this rank holds it.
+    pub(super) fn local_of(&self, key: u64) -> Option<usize> {
+        self.key.binary_search(&key).ok()
+    }
+
+    /// The index of face `f` (one this rank owns) in the face order of one process.
+    pub fn global_face(&self, f: usize) -> usize {
+        self.ranks
+            .as_ref()
+            .map_or(f, |r| r.base + f - r.owned.start)
+    }
+
+    /// Takes the faces over several ranks (`ranks`): this rank's slab and halo, its owned
+    /// particles `owned` (local indices) and the particles it shares with other ranks
+    /// (`shared`: halo slots and the owned particles sent to a halo). The keys become global
+    /// (`first`, the global index of the first local particle). Collective; `any` whether any
+    /// rank has faces (a rank without faces of its own then takes part in their return map).
+    pub(crate) fn distribute(
+        &mut self,
+        comm: std::sync::Arc<dyn crate::domain::Communicator>,
+        first: usize,
+        owned: std::ops::Range<usize>,
+        shared: impl Fn(usize) -> bool,
+        any: bool,
+    ) {
+        if !any {
+            return;
+        }
+        // The band's width from the longest bond of any rank, so that every rank chooses alike.
+        let reach = comm.max_u64(self.band.reach().max(0) as u64) as i64;
+        self.band.set_reach(reach);
+        let faces = self.embedded.iter().filter(|&&e| !e).count();
+        for k in &mut self.key[..faces] {
+            *k += (first * D) as u64;
+        }
+        let lower = |f: usize| self.sides[f][0] as usize;
+        let start = (0..faces)
+            .find(|&f| lower(f) >= owned.start)
+            .unwrap_or(faces);
+        let end = (start..faces)
+            .find(|&f| lower(f) >= owned.end)
+            .unwrap_or(faces);
+        let boundary = (0..self.len())
+            .map(|f| self.crossings(f).iter().any(|x| shared(x.owner as usize)))
+            .collect();
+        // The global index of the first owned face: the owned faces of the ranks below.
+        let below = {
+            let mut carry = vec![0.0];
+            let rank = comm.rank();
+            if rank > 0 {
+                comm.receive_from_lower(&mut carry);
+            }
+            let before = carry[0];
+            carry[0] += (end - start) as f64;
+            if rank + 1 < comm.size() {
+                comm.send_to_upper(&carry);
+            }
+            before as usize
+        };
+        self.ranks = Some(FaceRanks {
+            comm,
+            owned: start..end,
+            particles: owned,
+            base: below,
+            boundary,
+        });
+    }
+}
+
 /// `mine` of every rank, in rank order (`mine` itself in one process).
 pub(super) fn gather(ranks: Option<&FaceRanks>, mine: Vec<f64>) -> Vec<f64> {
     match ranks {
@@ -79,6 +167,9 @@ pub(super) struct Record<const D: usize> {
     pub boundary: bool,
     /// Whether it starts to open in this step if the band lets it.
     pub candidate: bool,
+    /// Whether it is an intact cohesive face, which stands for a share of a comb
+    /// (`Cracks::share_combs`).
+    pub comb: bool,
     /// A candidate's excess `T_f - sigma_lim` (Pa).
     pub excess: f64,
     /// Reference centre of the face (m).
@@ -113,7 +204,7 @@ impl<const D: usize> Record<D> {
             self.law.regularisation,
             self.opening,
             self.traction,
-            flag(self.boundary) + 2.0 * flag(self.candidate),
+            flag(self.boundary) + 2.0 * flag(self.candidate) + 4.0 * flag(self.comb),
             self.excess,
         ]);
         out.extend(self.direction.iter());
@@ -147,6 +238,7 @@ impl<const D: usize> Record<D> {
             traction: w[10],
             boundary: flags & 1 != 0,
             candidate: flags & 2 != 0,
+            comb: flags & 4 != 0,
             excess: w[12],
             direction: vector(13),
             centre: vector(13 + D),

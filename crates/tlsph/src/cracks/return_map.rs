@@ -63,8 +63,9 @@ impl<const D: usize> Cracks<D> {
         if self.is_empty() {
             return;
         }
-        let (mut records, dormant) = self.find_active(host);
-        let records_all = ranks::gather_records(self.ranks.as_ref(), records.split_off(0));
+        let (records, dormant) = self.find_active(host);
+        let mut records_all = ranks::gather_records(self.ranks.as_ref(), records);
+        self.share_combs(&mut records_all);
         let accepted = self.choose(&records_all);
         let mut records: Vec<Record<D>> = records_all
             .into_iter()
@@ -136,7 +137,7 @@ impl<const D: usize> Cracks<D> {
                 .fold(0.0f64, |m, (g, x)| m.max((g - x).abs()));
             if residual <= tol {
                 self.apply_openings(&records, &local, &current, &target, host);
-                current = target;
+                current = applied(&current, &target);
                 break;
             }
             previous = residual;
@@ -155,7 +156,7 @@ impl<const D: usize> Cracks<D> {
                 next[a] = r.law.accelerated(next[a], target[a]);
             }
             self.apply_openings(&records, &local, &current, &next, host);
-            current = next;
+            current = applied(&current, &next);
         }
         // Damage openings, cuts, rates, the faces whose traction is current.
         let damage: Vec<f64> = records
@@ -195,8 +196,6 @@ impl<const D: usize> Cracks<D> {
     fn find_active(&mut self, host: &impl CrackHost<D>) -> (Vec<Record<D>>, Vec<u32>) {
         let mut records: Vec<Record<D>> = Vec::new();
         let mut dormant_candidates: Vec<u32> = Vec::new();
-        // The records that stand for a share of a comb.
-        let mut comb: Vec<(usize, u32)> = Vec::new();
         for f in self.owned_faces() {
             let d = self.opening[f];
             let dormant = self.direction[f] == Vector::<D>::zeros();
@@ -289,9 +288,6 @@ impl<const D: usize> Cracks<D> {
             if fresh && dormant {
                 dormant_candidates.push(f as u32);
             }
-            if !(self.embedded[f] || self.is_cut(f)) {
-                comb.push((records.len(), f as u32));
-            }
             records.push(Record {
                 key: self.key[f],
                 law: self.law(f, 1.0),
@@ -300,21 +296,11 @@ impl<const D: usize> Cracks<D> {
                 direction: self.direction[f],
                 boundary: self.ranks.as_ref().is_some_and(|r| r.boundary[f]),
                 candidate: fresh,
+                comb: !(self.embedded[f] || self.is_cut(f)),
                 excess: t - limit,
                 centre: self.band.centre(f),
                 normal: self.normal[f],
             });
-        }
-        // The comb's share of the intact cohesive faces (`Band::shares`, from the openings of
-        // the last step; 1 for the embedded cracks and the cut and contact faces).
-        if !comb.is_empty() {
-            let faces: Vec<u32> = comb.iter().map(|c| c.1).collect();
-            let shares = self
-                .band
-                .shares(&faces, &self.comb_increments(), &self.direction);
-            for (&(r, _), m) in comb.iter().zip(shares) {
-                records[r].law.share = m;
-            }
         }
         (records, dormant_candidates)
     }
@@ -331,6 +317,65 @@ impl<const D: usize> Cracks<D> {
                 }
             })
             .collect()
+    }
+
+    /// The comb's share `m_f` of the intact cohesive faces among `records` (all ranks'), from
+    /// the faces that opened in the last step (`Band::shares`): gathered from their owners, so
+    /// that every rank finds a face's comb neighbours wherever they lie. Collective over ranks
+    /// where any record needs it.
+    fn share_combs(&self, records: &mut [Record<D>]) {
+        if !records.iter().any(|r| r.comb) {
+            return;
+        }
+        let increment = self.comb_increments();
+        let mut mine = Vec::new();
+        for f in self.owned_faces() {
+            if increment[f] > 0.0 {
+                mine.push(self.key[f] as f64);
+                mine.extend(self.band.centre(f).iter());
+                mine.push(increment[f]);
+            }
+        }
+        let opened = ranks::gather(self.ranks.as_ref(), mine);
+        // The faces that opened and the faces to share, together in face order: (key, centre,
+        // increment, the record it shares).
+        let mut faces: Vec<(u64, Vector<D>, f64, Option<usize>)> = opened
+            .chunks_exact(2 + D)
+            .map(|w| {
+                let centre = Vector::<D>::from_fn(|a, _| w[1 + a]);
+                (w[0] as u64, centre, w[1 + D], None)
+            })
+            .collect();
+        let mut at = 0;
+        for (r, rec) in records.iter().enumerate().filter(|(_, r)| r.comb) {
+            while at < faces.len() && faces[at].0 < rec.key {
+                at += 1;
+            }
+            if at < faces.len() && faces[at].0 == rec.key {
+                faces[at].3 = Some(r);
+            } else {
+                faces.insert(at, (rec.key, rec.centre, 0.0, Some(r)));
+            }
+        }
+        let band = self.band.with_centres(faces.iter().map(|e| e.1).collect());
+        let increment: Vec<f64> = faces.iter().map(|e| e.2).collect();
+        let direction: Vec<Vector<D>> = faces
+            .iter()
+            .map(|e| {
+                e.3.map_or_else(Vector::<D>::zeros, |r| records[r].direction)
+            })
+            .collect();
+        let query: Vec<u32> = (0..faces.len() as u32)
+            .filter(|&i| faces[i as usize].3.is_some())
+            .collect();
+        for (&i, m) in query
+            .iter()
+            .zip(band.shares(&query, &increment, &direction))
+        {
+            if let Some(r) = faces[i as usize].3 {
+                records[r].law.share = m;
+            }
+        }
     }
 
     /// The law of face `f` in this step, standing for `share` lattice faces.
@@ -740,6 +785,16 @@ impl<const D: usize> Cracks<D> {
             }
         }
     }
+}
+
+/// The openings after `apply_openings` from `current` to `d`: an opening changes only where
+/// the difference is not zero (so `-0` does not replace `+0`), as the faces hold them.
+fn applied(current: &[f64], d: &[f64]) -> Vec<f64> {
+    current
+        .iter()
+        .zip(d)
+        .map(|(&c, &n)| if n - c != 0.0 { n } else { c })
+        .collect()
 }
 
 /// Where a rank's faces sit in the step's system of all active faces.

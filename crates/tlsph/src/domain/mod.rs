@@ -8,7 +8,8 @@
 //! neighbour's state are filled by halo exchanges (`exchange.rs`). What is global becomes a
 //! collective: the time step a minimum, the sums of energy, momentum and the x-t history a
 //! fold handed from rank to rank in global particle order (`Domain::fold`), a gauge the value
-//! of the rank that owns its layer. So every rank computes exactly what one process computes
+//! of the rank that owns its layer; the small system of the cell faces' return map is gathered
+//! to every rank (`Communicator::all_gather_f64`) and solved on each alike. So every rank computes exactly what one process computes
 //! for its particles, in the same order, and the results are the same to the bit for any
 //! number of ranks and threads.
 

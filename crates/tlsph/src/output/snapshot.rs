@@ -94,7 +94,7 @@ impl<const D: usize> Simulation<D> {
             }
         }
         match &self.domain {
-            Some(dom) if !self.cracks.is_empty() => dom.fold(&d.clone(), |carry| {
+            Some(dom) if !self.cracks.is_empty() => dom.fold(&d, |carry| {
                 for (c, v) in carry.iter_mut().zip(&d) {
                     *c = c.max(*v);
                 }
