@@ -347,6 +347,41 @@ mod tests {
             .collect()
     }
 
+    /// The periodic images skipped by `near` (beyond two cells of every centre) find no face:
+    /// it finds what a look-up of every image finds, on a strip periodic along y whose period
+    /// (30 dx) is three times the cells' reach (2 x 1.5 W = 10.5 dx), so that the faces in the
+    /// middle skip both images.
+    #[test]
+    fn near_finds_the_faces_of_every_periodic_image() {
+        let (nx, ny) = (4, 30);
+        let centre: Vec<Vector<2>> = (0..nx * ny)
+            .map(|k| Vector::<2>::new((k / ny) as f64 * DX, (k % ny) as f64 * DX + 0.5))
+            .collect();
+        let band = Band::new(centre.clone(), vec![(1, ny as f64 * DX)], DX, 2);
+        let mut grid = Grid::new(1.5 * band.width);
+        for (f, c) in centre.iter().enumerate() {
+            grid.insert(c, f as u32);
+        }
+        let mut out = Vec::new();
+        for f in 0..centre.len() {
+            band.near(&grid, f, &mut out);
+            let mut every = Vec::new();
+            for shift in [-1.0, 0.0, 1.0] {
+                let mut x = centre[f];
+                x[1] += shift * ny as f64 * DX;
+                let key = grid.key(&x);
+                for (dx, dy) in (0..9).map(|c| (c % 3 - 1, c / 3 - 1)) {
+                    if let Some(list) = grid.bins.get(&[key[0] + dx, key[1] + dy]) {
+                        every.extend_from_slice(list);
+                    }
+                }
+            }
+            every.sort_unstable();
+            every.dedup();
+            assert_eq!(out, every, "face {f}");
+        }
+    }
+
     /// In 1D the rule is the band of the lattice line: no face opens within `2 r - 1` lattice
     /// steps of an open one, nor of one taken before it in the same step.
     #[test]
