@@ -223,8 +223,9 @@ fn the_3d_column_with_contact_cracks_and_a_bonded_interface_is_the_same_on_1_2_a
         "column_3d_cracks.toml",
         &["--set", "output.snapshot_interval=1e-7"],
     );
-    // The target's spall faces are cut (9 of them: the column's cross-section), at 0.39 us,
-    // across the boundary of the first two slabs on 3 ranks.
+    // The target's spall faces are cut (9 of them: the column's cross-section), at 0.39 us, at
+    // X = 0.36 mm: on 3 ranks beside the boundary of the first two slabs, their particles shared
+    // with the first rank's halo.
     assert!(cut_faces(&one) >= 9, "too few faces cut");
     assert!(one.join("cracks/cracks_000006.vtu").is_file());
 }
