@@ -582,31 +582,30 @@ impl<const D: usize> Cracks<D> {
             .collect();
         // The rows of the owned faces, with their tractions at the current openings.
         let rows = system.rows.clone();
-        let mut values: Vec<Vec<f64>> = pattern[rows.clone()]
-            .iter()
-            .map(|r| vec![0.0; r.len()])
-            .collect();
+        // Each owned row as it is sent, `[T_f, entries, (column, K_fg)...]`, its entries summed
+        // in place.
+        let mut mine = Vec::new();
+        let mut at = Vec::with_capacity(rows.len());
+        for h in rows.clone() {
+            let f = system.held[h] as usize;
+            mine.push(self.traction_along(f, &self.direction[f], host).0);
+            mine.push(pattern[h].len() as f64);
+            at.push(mine.len());
+            for &b in &pattern[h] {
+                mine.extend([system.column[b as usize] as f64, 0.0]);
+            }
+        }
         for t in terms {
             let h = t.row as usize;
             if !rows.contains(&h) {
                 continue;
             }
             let v = t.dot * m[t.group as usize] * t.along / projected[h];
-            let e = &mut values[h - rows.start][t.pos as usize];
+            let e = &mut mine[at[h - rows.start] + 2 * t.pos as usize + 1];
             if t.first {
                 *e = v;
             } else {
                 *e += v;
-            }
-        }
-        let mut mine = Vec::new();
-        for h in rows.clone() {
-            let f = system.held[h] as usize;
-            mine.push(self.traction_along(f, &self.direction[f], host).0);
-            mine.push(pattern[h].len() as f64);
-            for (&b, &v) in pattern[h].iter().zip(&values[h - rows.start]) {
-                mine.push(system.column[b as usize] as f64);
-                mine.push(v);
             }
         }
         let all = ranks::gather(self.ranks.as_ref(), mine);
