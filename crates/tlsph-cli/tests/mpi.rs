@@ -112,6 +112,13 @@ fn same_outputs(a: &Path, b: &Path, what: &str) {
     }
 }
 
+/// Asserts that the run `o` failed with a message that holds every one of `parts`.
+fn refused(o: &Output, parts: &[&str]) {
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(parts.iter().all(|p| stderr.contains(p)), "{stderr}");
+}
+
 /// The cell faces of `faces.csv` in `dir` that are cut.
 fn cut_faces(dir: &Path) -> usize {
     let faces = std::fs::read_to_string(dir.join("faces.csv")).unwrap();
@@ -276,12 +283,12 @@ fn a_run_with_cracks_restarts_on_its_number_of_ranks_and_is_refused_on_another()
     same_outputs(&one, Path::new(&same), "after the restart on 3 ranks");
     let other = copy("on2");
     let o = mpirun(2, &["run", "--restart", &other, "--quiet", "--no-plots"]);
-    assert!(!o.status.success());
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        stderr.contains("written by 3 rank(s) and this restart runs on 2")
-            && stderr.contains("cell faces"),
-        "{stderr}"
+    refused(
+        &o,
+        &[
+            "written by 3 rank(s) and this restart runs on 2",
+            "cell faces",
+        ],
     );
 }
 
@@ -297,12 +304,7 @@ fn embedded_cracks_over_several_ranks_are_refused_with_a_message() {
             &["--set", "material.copper.damage.variant=embedded"],
         ),
     );
-    assert!(!o.status.success());
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        stderr.contains("`ranks`") && stderr.contains("embedded cracks"),
-        "{stderr}"
-    );
+    refused(&o, &["`ranks`", "embedded cracks"]);
 }
 
 #[test]
@@ -345,12 +347,7 @@ fn a_bad_case_ends_every_rank_with_one_message() {
         2,
         &run_args(&case, &out, &["--set", "discretisation.spacing=-1"]),
     );
-    assert!(!o.status.success());
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        stderr.contains("tlsph: invalid case: `discretisation.spacing`"),
-        "{stderr}"
-    );
+    refused(&o, &["tlsph: invalid case: `discretisation.spacing`"]);
 }
 
 #[test]
@@ -408,12 +405,7 @@ snapshot_interval = 0.0
     )
     .unwrap();
     let o = mpirun(3, &run_args(&case, &out.join("out"), &[]));
-    assert!(!o.status.success());
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        stderr.contains("`ranks`") && stderr.contains("run on at most 2 ranks"),
-        "{stderr}"
-    );
+    refused(&o, &["`ranks`", "run on at most 2 ranks"]);
 }
 
 #[test]
