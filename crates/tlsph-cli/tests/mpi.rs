@@ -119,21 +119,31 @@ fn refused(o: &Output, parts: &[&str]) {
     assert!(parts.iter().all(|p| stderr.contains(p)), "{stderr}");
 }
 
-/// The cell faces of `faces.csv` in `dir` that are cut.
-fn cut_faces(dir: &Path) -> usize {
-    let faces = std::fs::read_to_string(dir.join("faces.csv")).unwrap();
-    let cut = faces
+/// The spall planes of `cracks.csv` in `dir` that are cut.
+fn cut_planes(dir: &Path) -> usize {
+    cut_rows(&dir.join("cracks.csv"))
+}
+
+/// The rows of the CSV table `path` whose column `cut` is 1.
+fn cut_rows(path: &Path) -> usize {
+    let table = std::fs::read_to_string(path).unwrap();
+    let cut = table
         .lines()
         .next()
         .unwrap()
         .split(',')
         .position(|c| c == "cut")
         .unwrap();
-    faces
+    table
         .lines()
         .skip(1)
         .filter(|l| l.split(',').nth(cut) == Some("1"))
         .count()
+}
+
+/// The cell faces of `faces.csv` in `dir` that are cut.
+fn cut_faces(dir: &Path) -> usize {
+    cut_rows(&dir.join("faces.csv"))
 }
 
 fn run_args<'a>(case: &'a Path, out: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
@@ -214,13 +224,7 @@ fn the_3d_column_with_contact_spall_planes_and_a_bonded_interface_is_the_same_on
     let one = same_on_any_ranks("column_3d.toml", &["--set", "time.end=1.0e-6"]);
     // The run exercises what it should: the flyer separates from the target at the contact
     // plane, and spall planes in the target are cut.
-    let cracks = std::fs::read_to_string(one.join("cracks.csv")).unwrap();
-    let cut = cracks
-        .lines()
-        .skip(1)
-        .filter(|l| l.split(',').nth(4) == Some("1"))
-        .count();
-    assert!(cut >= 1, "no plane was cut:\n{cracks}");
+    assert!(cut_planes(&one) >= 1, "no plane was cut");
 }
 
 #[test]
@@ -311,11 +315,7 @@ fn embedded_cracks_over_several_ranks_are_refused_with_a_message() {
 fn the_2d_periodic_column_is_the_same_on_1_2_and_3_ranks() {
     // Its periodic images are ghosts of every rank, refreshed from sources in the halo too.
     let one = same_on_any_ranks("column_2d_periodic.toml", &[]);
-    let cracks = std::fs::read_to_string(one.join("cracks.csv")).unwrap();
-    assert!(cracks
-        .lines()
-        .skip(1)
-        .any(|l| l.split(',').nth(4) == Some("1")));
+    assert!(cut_planes(&one) >= 1, "no plane was cut");
 }
 
 #[test]
@@ -332,11 +332,7 @@ fn the_1d_plate_impact_with_spall_planes_is_the_same_on_1_2_and_3_ranks() {
             "time.end=3e-6",
         ],
     );
-    let cracks = std::fs::read_to_string(one.join("cracks.csv")).unwrap();
-    assert!(cracks
-        .lines()
-        .skip(1)
-        .any(|l| l.split(',').nth(4) == Some("1")));
+    assert!(cut_planes(&one) >= 1, "no plane was cut");
 }
 
 #[test]
