@@ -269,14 +269,26 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
     out: &mut Block<D>,
 ) {
     let hg_scale = 1.0 / inp.h;
-    let volume0_i = inp.volume0[i];
-    let pk_i = inp.pk[i];
-    let material_i = inp.material[i];
-    let layer_i = inp.layer[i];
-    let z_i = inp.impedance[i];
-    let f_dot_i = inp.f_dot[i];
-    let xi_dot_i = inp.xi_dot[i];
-    let v_i = inp.v[i];
+    // Every array read at a neighbour `j` cut to one length: after the one test of `j`
+    // below, the compiler drops the bounds checks of the reads.
+    let n = inp.pk.len();
+    let (volume0, pk, material, layer, impedance) = (
+        &inp.volume0[..n],
+        &inp.pk[..n],
+        &inp.material[..n],
+        &inp.layer[..n],
+        &inp.impedance[..n],
+    );
+    let (f_dot, xi_dot, xi, v) = (&inp.f_dot[..n], &inp.xi_dot[..n], &inp.xi[..n], &inp.v[..n]);
+    let volume0_i = volume0[i];
+    let pk_i = pk[i];
+    let material_i = material[i];
+    let layer_i = layer[i];
+    let z_i = impedance[i];
+    let f_dot_i = f_dot[i];
+    let xi_dot_i = xi_dot[i];
+    let xi_i = xi[i];
+    let v_i = v[i];
     let row = inp.bonds.row(i);
     let start = row.start;
     for (k, &j) in inp.bonds.neighbour[row].iter().enumerate() {
@@ -285,6 +297,7 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
             // Computed from `j`'s row.
             continue;
         }
+        assert!(j < n, "bond {} of particle {i} to {j} of {n}", start + k);
         let slot = slots.slot(k);
         let damage = if DAMAGE {
             inp.damage[inp.bonds.pair[start + k] as usize]
@@ -294,20 +307,20 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
         let intact = 1.0 - damage;
         let bond = lookup.bond(start + k, inp.x0, i, j);
         let g = bond.grad_w0;
-        let volumes = volume0_i * inp.volume0[j];
+        let volumes = volume0_i * volume0[j];
         let area = g * volumes;
-        let stress_force = (pk_i + inp.pk[j]) * area;
+        let stress_force = (pk_i + pk[j]) * area;
         let f = stress_force * intact;
         let mut heat = 0.0;
         if damage > 0.0 && damage < 1.0 {
             // A partly damaged bond keeps its full weight in F (`damage::bond`): the work
             // of the force it no longer carries goes to heat, half to each particle.
-            heat += 0.5 * damage * stress_force.dot(&(v_i - inp.v[j]));
+            heat += 0.5 * damage * stress_force.dot(&(v_i - v[j]));
         }
-        let same_material = material_i == inp.material[j];
+        let same_material = material_i == material[j];
         // The gap control across a material interface is part of the coupling, not an option.
         if (same_material && inp.hourglass <= 0.0)
-            || inp.planes.crosses_cut(layer_i, inp.layer[j])
+            || inp.planes.crosses_cut(layer_i, layer[j])
             || slot.is_some_and(|s| s.cut)
         {
             out.add(i, j, f, Vector::<D>::zeros(), heat);
@@ -315,9 +328,9 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
         }
         let x0_ij = bond.x0_ij;
         let weight = volumes * bond.w * hg_scale * intact;
-        let z = 0.5 * (z_i + inp.impedance[j]);
-        let mut xi_dot_ij = inp.xi_dot[j] - xi_dot_i;
-        let mut xi_ij = inp.xi[j] - inp.xi[i];
+        let z = 0.5 * (z_i + impedance[j]);
+        let mut xi_dot_ij = xi_dot[j] - xi_dot_i;
+        let mut xi_ij = xi[j] - xi_i;
         if let Some(s) = slot {
             xi_dot_ij -= s.rate;
             xi_ij -= s.jump;
@@ -328,7 +341,7 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
                 z,
                 weight,
                 &f_dot_i,
-                &inp.f_dot[j],
+                &f_dot[j],
                 &x0_ij,
                 &xi_dot_ij,
             )
@@ -344,13 +357,13 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
                 &inp.f[i],
                 &inp.f[j],
                 &f_dot_i,
-                &inp.f_dot[j],
+                &f_dot[j],
                 &x0_ij,
                 &xi_ij,
                 &xi_dot_ij,
             )
         };
-        heat += 0.5 * now.dot(&(inp.v[j] - v_i));
+        heat += 0.5 * now.dot(&(v[j] - v_i));
         out.add(i, j, f + now, now, heat);
     }
 }

@@ -152,40 +152,51 @@ fn gradient_row_with<const D: usize>(
         return inp.f_old[i];
     }
     let detached = stencil == Stencil::Detached;
-    let material_i = inp.material_of[i];
-    let layer_i = inp.layer[i];
+    // Every array read at a neighbour `j` cut to one length: after the one test of `j`
+    // below, the compiler drops the bounds checks of the reads.
+    let n = inp.x.len();
+    let (x, layer, material_of, volume0) = (
+        &inp.x[..n],
+        &inp.layer[..n],
+        &inp.material_of[..n],
+        &inp.volume0[..n],
+    );
+    let material_i = material_of[i];
+    let layer_i = layer[i];
     let f_old_i = inp.f_old[i];
-    let xi_i = solid_position(inp.x, inp.layer, inp.offsets, i);
+    let xi_i = solid_position(x, layer, inp.offsets, i);
     let mut sum = Tensor::<D>::zeros();
     let row = inp.bonds.row(i);
     let start = row.start;
     for (k, &j) in inp.bonds.neighbour[row].iter().enumerate() {
         let j = j as usize;
-        let layer_j = inp.layer[j];
+        assert!(j < n, "bond {} of particle {i} to {j} of {n}", start + k);
+        let layer_j = layer[j];
         let slot = slots.slot(k);
-        let bonded_interface = inp.material_of[j] != material_i
+        let bonded_interface = material_of[j] != material_i
             && !inp.planes.crosses_cut(layer_i, layer_j)
             && !slot.is_some_and(|s| s.cut);
         // Failed bonds of the seed's literal bond damage leave the stencil (`damage::bond`).
         if detached && inp.pair_damage[inp.bonds.pair[start + k] as usize] >= 1.0 {
             continue;
         }
-        let mut xi_j = inp.x[j];
+        let mut xi_j = x[j];
         xi_j[0] -= inp.offsets[layer_j as usize];
         if let Some(s) = slot {
             xi_j -= s.jump;
         }
-        let bond = lookup.bond(start + k, inp.x0, i, j);
         if bonded_interface {
+            let x0_ij = lookup.bond(start + k, inp.x0, i, j).x0_ij;
             let t = own_share(
                 &inp.x0[i],
-                &bond.x0_ij,
+                &x0_ij,
                 &inp.bodies[inp.body_of[i] as usize],
                 &inp.bodies[inp.body_of[j] as usize],
             );
-            xi_j += (f_old_i - inp.f_old[j]) * bond.x0_ij * (1.0 - t);
+            xi_j += (f_old_i - inp.f_old[j]) * x0_ij * (1.0 - t);
         }
-        sum += (xi_j - xi_i) * bond.grad_w0.transpose() * inp.volume0[j];
+        let grad_w0 = lookup.grad_w0(start + k, inp.x0, i, j);
+        sum += (xi_j - xi_i) * grad_w0.transpose() * volume0[j];
     }
     sum * inp.correction[i]
 }

@@ -86,6 +86,13 @@ impl<const D: usize> Default for BondKernels<D> {
 pub trait BondLookup<const D: usize>: Sync {
     /// Kernel data of bond `k`.
     fn bond(&self, k: usize, x0: &[Vector<D>], i: usize, j: usize) -> BondKernel<D>;
+
+    /// The reference kernel gradient of bond `k` alone (the `F` loop reads nothing else): read
+    /// from the table without copying the rest of the bond's entry.
+    #[inline(always)]
+    fn grad_w0(&self, k: usize, x0: &[Vector<D>], i: usize, j: usize) -> Vector<D> {
+        self.bond(k, x0, i, j).grad_w0
+    }
 }
 
 /// [`BondLookup`] from the offset table.
@@ -98,6 +105,11 @@ impl<const D: usize> BondLookup<D> for TableLookup<'_, D> {
     #[inline(always)]
     fn bond(&self, k: usize, _: &[Vector<D>], _: usize, _: usize) -> BondKernel<D> {
         self.table[self.id[k] as usize]
+    }
+
+    #[inline(always)]
+    fn grad_w0(&self, k: usize, _: &[Vector<D>], _: usize, _: usize) -> Vector<D> {
+        self.table[self.id[k] as usize].grad_w0
     }
 }
 
