@@ -124,28 +124,50 @@ fn inverse_root<const D: usize>(d: f64) -> f64 {
 /// (Frobenius norm), the error left is of the order of its square, below the round-off of
 /// the `1e-14` to which the iteration is taken, so it stops there.
 pub fn polar_rotation<const D: usize>(f: &Tensor<D>) -> Tensor<D> {
+    let [r] = polar_rotations([f]);
+    r
+}
+
+/// The rotations of the polar decompositions of `N` matrices ([`polar_rotation`] of each), the
+/// iterations run side by side. Each matrix follows its own iteration and stops at its own
+/// test, so every result is the one [`polar_rotation`] gives to the bit; side by side, the
+/// long dependent chains of one iteration (the inverse root, the division, the norm) overlap
+/// with the other's on the core, where one after the other they wait on their latencies.
+#[inline]
+pub fn polar_rotations<const D: usize, const N: usize>(f: [&Tensor<D>; N]) -> [Tensor<D>; N] {
     if D == 1 {
         // `F = R U` with `U = |F|`: the iteration's first step lands on the sign exactly.
-        let f = f[(0, 0)];
-        return if f != 0.0 && f.is_finite() {
-            Tensor::<D>::identity() * f.signum()
-        } else {
-            Tensor::<D>::identity()
-        };
+        return f.map(|f| {
+            let f = f[(0, 0)];
+            if f != 0.0 && f.is_finite() {
+                Tensor::<D>::identity() * f.signum()
+            } else {
+                Tensor::<D>::identity()
+            }
+        });
     }
-    let mut r = *f;
+    let mut r = f.map(|f| *f);
+    let mut done = [false; N];
     for _ in 0..30 {
-        let cof = cofactor(&r);
-        let det_r = (0..D).map(|c| r[(0, c)] * cof[(0, c)]).sum::<f64>();
-        let d = det_r.abs();
-        if !(d > 0.0 && d.is_finite()) {
-            return Tensor::<D>::identity();
+        for k in 0..N {
+            if done[k] {
+                continue;
+            }
+            let cof = cofactor(&r[k]);
+            let det_r = (0..D).map(|c| r[k][(0, c)] * cof[(0, c)]).sum::<f64>();
+            let d = det_r.abs();
+            if !(d > 0.0 && d.is_finite()) {
+                r[k] = Tensor::<D>::identity();
+                done[k] = true;
+                continue;
+            }
+            let g = inverse_root::<D>(d);
+            let next = (r[k] * g + cof * (1.0 / (det_r * g))) * 0.5;
+            let change = (next - r[k]).norm();
+            r[k] = next;
+            done[k] = change < 1e-8;
         }
-        let g = inverse_root::<D>(d);
-        let next = (r * g + cof * (1.0 / (det_r * g))) * 0.5;
-        let change = (next - r).norm();
-        r = next;
-        if change < 1e-8 {
+        if done.iter().all(|&d| d) {
             break;
         }
     }

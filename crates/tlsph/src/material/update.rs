@@ -25,7 +25,7 @@
 
 use super::strength::Conditions;
 use super::Material;
-use crate::dim::{det, embed, polar_rotation, project, Tensor, Tensor3};
+use crate::dim::{det, embed, polar_rotations, project, Tensor, Tensor3};
 
 /// State of a material point that the update carries from step to step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,6 +137,7 @@ impl<const D: usize> StepKinematics<D> {
     /// The kinematics of a step from `F_n` to `F_n+1`.
     pub fn new(f_old: Tensor<D>, f_new: Tensor<D>) -> Self {
         let inverse = |f: &Tensor<D>| f.try_inverse().unwrap_or_else(Tensor::<D>::zeros);
+        let [r_mid, r_new] = polar_rotations([&((f_old + f_new) * 0.5), &f_new]);
         StepKinematics {
             f_old,
             f_new,
@@ -144,8 +145,8 @@ impl<const D: usize> StepKinematics<D> {
             f_new_inv: inverse(&f_new),
             j_old: det(&f_old),
             j_new: det(&f_new),
-            r_mid: polar_rotation(&((f_old + f_new) * 0.5)),
-            r_new: polar_rotation(&f_new),
+            r_mid,
+            r_new,
         }
     }
 }
