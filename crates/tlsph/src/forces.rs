@@ -290,13 +290,13 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
     let xi_i = xi[i];
     let v_i = v[i];
     let row = inp.bonds.row(i);
+    let neighbours = &inp.bonds.neighbour[row.clone()];
+    // A row is sorted by index (`bonds`): the pairs with `j < i` come first and are computed
+    // from `j`'s row.
+    let first = neighbours.partition_point(|&j| (j as usize) < i);
     let start = row.start;
-    for (k, &j) in inp.bonds.neighbour[row].iter().enumerate() {
+    for (k, &j) in (first..).zip(&neighbours[first..]) {
         let j = j as usize;
-        if j < i {
-            // Computed from `j`'s row.
-            continue;
-        }
         assert!(j < n, "bond {} of particle {i} to {j} of {n}", start + k);
         let slot = slots.slot(k);
         let damage = if DAMAGE {
