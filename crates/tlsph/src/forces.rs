@@ -283,7 +283,7 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
     let volume0_i = volume0[i];
     let pk_i = pk[i];
     let material_i = material[i];
-    let layer_i = layer[i];
+    let uncut = inp.planes.uncut_span(layer[i]);
     let z_i = impedance[i];
     let f_dot_i = f_dot[i];
     let xi_dot_i = xi_dot[i];
@@ -320,7 +320,7 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
         let same_material = material_i == material[j];
         // The gap control across a material interface is part of the coupling, not an option.
         if (same_material && inp.hourglass <= 0.0)
-            || inp.planes.crosses_cut(layer_i, layer[j])
+            || uncut.crosses(layer[j])
             || slot.is_some_and(|s| s.cut)
         {
             out.add(i, j, f, Vector::<D>::zeros(), heat);

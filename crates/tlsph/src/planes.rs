@@ -54,6 +54,24 @@ pub struct Planes {
     /// Number of cut planes before each layer (`len = planes + 1`), so that whether a bond
     /// crosses a cut plane is one comparison.
     cuts_before: Vec<u32>,
+    /// For each layer, the layers that no cut plane separates from it ([`Planes::uncut_span`]).
+    spans: Vec<UncutSpan>,
+}
+
+/// The layers `lo..=lo + width` that no cut plane separates from a given layer: a bond from
+/// that layer crosses a cut plane exactly when its other end lies outside ([`Planes::uncut_span`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UncutSpan {
+    lo: u32,
+    width: u32,
+}
+
+impl UncutSpan {
+    /// Whether a bond to layer `b` crosses a cut plane.
+    #[inline(always)]
+    pub fn crosses(&self, b: u32) -> bool {
+        b.wrapping_sub(self.lo) > self.width
+    }
 }
 
 impl Planes {
@@ -72,6 +90,7 @@ impl Planes {
             cut_time: vec![f64::NAN; n],
             active,
             cuts_before: Vec::new(),
+            spans: Vec::new(),
         };
         planes.count_cuts();
         planes
@@ -92,6 +111,21 @@ impl Planes {
         for k in 0..self.kind.len() {
             n += u32::from(self.is_cut(k));
             self.cuts_before.push(n);
+        }
+        // The runs of equal counts: each layer's span is the run it lies in.
+        self.spans.clear();
+        let mut lo = 0;
+        for l in 0..self.cuts_before.len() {
+            let last =
+                l + 1 == self.cuts_before.len() || self.cuts_before[l + 1] != self.cuts_before[l];
+            if last {
+                let span = UncutSpan {
+                    lo: lo as u32,
+                    width: (l - lo) as u32,
+                };
+                self.spans.extend(std::iter::repeat_n(span, l + 1 - lo));
+                lo = l + 1;
+            }
         }
     }
 
@@ -169,5 +203,57 @@ impl Planes {
     pub fn crosses_cut(&self, a: u32, b: u32) -> bool {
         // Planes lo..hi lie between the layers; without planes (`Default`) nothing is cut.
         self.cuts_before.get(a as usize) != self.cuts_before.get(b as usize)
+    }
+
+    /// The layers that no cut plane separates from layer `a`, for a loop over the bonds of one
+    /// particle: `uncut_span(a).crosses(b) == crosses_cut(a, b)` for every layer `b`.
+    #[inline]
+    pub fn uncut_span(&self, a: u32) -> UncutSpan {
+        match self.spans.get(a as usize) {
+            Some(&span) => span,
+            // Beyond the layers (or without planes): the span of all layers beyond them.
+            None => UncutSpan {
+                lo: self.spans.len() as u32,
+                width: u32::MAX - self.spans.len() as u32,
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The span of a layer answers every bond from it as the counts of cut planes do, for
+    /// layers inside and beyond the planes, before and after a cut, and without planes.
+    #[test]
+    fn uncut_span_crosses_exactly_where_a_cut_plane_lies_between() {
+        let cohesive = PlaneKind::Cohesive {
+            spall_strength: 1e9,
+            critical_opening: 1e-6,
+        };
+        let kinds = vec![
+            PlaneKind::Solid,
+            PlaneKind::Contact,
+            cohesive,
+            PlaneKind::Solid,
+            cohesive,
+            PlaneKind::Solid,
+        ];
+        let mut planes = Planes::new(kinds.clone(), vec![1.0; kinds.len()]);
+        let check = |planes: &Planes| {
+            for a in 0..10 {
+                let span = planes.uncut_span(a);
+                for b in (0..10).chain([u32::MAX - 1, u32::MAX]) {
+                    assert_eq!(span.crosses(b), planes.crosses_cut(a, b), "{a} -> {b}");
+                }
+            }
+        };
+        check(&planes);
+        assert!(planes.crosses_cut(1, 2) && !planes.crosses_cut(2, 5));
+        planes.mark_cut(4, 1e-6);
+        assert!(planes.crosses_cut(2, 5));
+        check(&planes);
+        check(&Planes::default());
     }
 }
