@@ -330,10 +330,8 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
         let weight = volumes * bond.w * hg_scale * intact;
         let z = 0.5 * (z_i + impedance[j]);
         let mut xi_dot_ij = xi_dot[j] - xi_dot_i;
-        let mut xi_ij = xi[j] - xi_i;
         if let Some(s) = slot {
             xi_dot_ij -= s.rate;
-            xi_ij -= s.jump;
         }
         let now = if same_material {
             hourglass::pair_force(
@@ -346,6 +344,11 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
                 &xi_dot_ij,
             )
         } else {
+            // The solid separation only for the gap control.
+            let mut xi_ij = xi[j] - xi_i;
+            if let Some(s) = slot {
+                xi_ij -= s.jump;
+            }
             let modulus = inp.modulus[i].min(inp.modulus[j]);
             hourglass::interface_pair_force(
                 inp.interface_damping,
