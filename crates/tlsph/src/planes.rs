@@ -51,10 +51,8 @@ pub struct Planes {
     pub cut_time: Vec<f64>,
     /// Planes that can open (kind other than Solid), in increasing order.
     pub active: Vec<usize>,
-    /// Number of cut planes before each layer (`len = planes + 1`), so that whether a bond
-    /// crosses a cut plane is one comparison.
-    cuts_before: Vec<u32>,
-    /// For each layer, the layers that no cut plane separates from it ([`Planes::uncut_span`]).
+    /// For each layer (`len = planes + 1`), the layers that no cut plane separates from it
+    /// ([`Planes::uncut_span`]), so that whether a bond crosses a cut plane is one comparison.
     spans: Vec<UncutSpan>,
 }
 
@@ -89,7 +87,6 @@ impl Planes {
             cut: vec![false; n],
             cut_time: vec![f64::NAN; n],
             active,
-            cuts_before: Vec::new(),
             spans: Vec::new(),
         };
         planes.count_cuts();
@@ -103,22 +100,15 @@ impl Planes {
         self.count_cuts();
     }
 
-    /// Recounts the cut planes before each layer (after the cuts were set, or restored).
+    /// Finds the runs of layers between the cut planes, each layer's span the run it lies in
+    /// (after the cuts were set, or restored).
     pub(crate) fn count_cuts(&mut self) {
-        self.cuts_before.clear();
-        self.cuts_before.push(0);
-        let mut n = 0;
-        for k in 0..self.kind.len() {
-            n += u32::from(self.is_cut(k));
-            self.cuts_before.push(n);
-        }
-        // The runs of equal counts: each layer's span is the run it lies in.
         self.spans.clear();
+        let layers = self.kind.len() + 1;
         let mut lo = 0;
-        for l in 0..self.cuts_before.len() {
-            let last =
-                l + 1 == self.cuts_before.len() || self.cuts_before[l + 1] != self.cuts_before[l];
-            if last {
+        for l in 0..layers {
+            // Plane `l` lies between layers `l` and `l + 1`: a run ends before a cut plane.
+            if l + 1 == layers || self.is_cut(l) {
                 let span = UncutSpan {
                     lo: lo as u32,
                     width: (l - lo) as u32,
@@ -201,17 +191,17 @@ impl Planes {
     /// Whether any plane between layers `a` and `b` (in either order) is cut.
     #[inline]
     pub fn crosses_cut(&self, a: u32, b: u32) -> bool {
-        // Planes lo..hi lie between the layers; without planes (`Default`) nothing is cut.
-        self.cuts_before.get(a as usize) != self.cuts_before.get(b as usize)
+        self.uncut_span(a).crosses(b)
     }
 
     /// The layers that no cut plane separates from layer `a`, for a loop over the bonds of one
-    /// particle: `uncut_span(a).crosses(b) == crosses_cut(a, b)` for every layer `b`.
+    /// particle (`crosses_cut(a, b)` is `uncut_span(a).crosses(b)`).
     #[inline]
     pub fn uncut_span(&self, a: u32) -> UncutSpan {
         match self.spans.get(a as usize) {
             Some(&span) => span,
-            // Beyond the layers (or without planes): the span of all layers beyond them.
+            // Beyond the layers, or without planes (`Default`, where nothing is cut): the span
+            // of all layers beyond them.
             None => UncutSpan {
                 lo: self.spans.len() as u32,
                 width: u32::MAX - self.spans.len() as u32,
@@ -224,10 +214,11 @@ impl Planes {
 mod tests {
     use super::*;
 
-    /// The span of a layer answers every bond from it as the counts of cut planes do, for
-    /// layers inside and beyond the planes, before and after a cut, and without planes.
+    /// Whether a bond crosses a cut plane, against a search of the planes between its layers,
+    /// for layers inside and beyond the planes (a layer beyond them lies across from every
+    /// layer inside), before and after a cut, and without planes.
     #[test]
-    fn uncut_span_crosses_exactly_where_a_cut_plane_lies_between() {
+    fn a_bond_crosses_exactly_where_a_cut_plane_lies_between() {
         let cohesive = PlaneKind::Cohesive {
             spall_strength: 1e9,
             critical_opening: 1e-6,
@@ -242,15 +233,28 @@ mod tests {
         ];
         let mut planes = Planes::new(kinds.clone(), vec![1.0; kinds.len()]);
         let check = |planes: &Planes| {
-            for a in 0..10 {
-                let span = planes.uncut_span(a);
+            let layers = if planes.kind.is_empty() {
+                0
+            } else {
+                planes.kind.len() as u32 + 1
+            };
+            let searched = |a: u32, b: u32| {
+                if layers == 0 {
+                    return false;
+                }
+                if (a < layers) != (b < layers) {
+                    return true;
+                }
+                (a.min(b)..a.max(b)).any(|k| k < layers - 1 && planes.is_cut(k as usize))
+            };
+            for a in (0..10).chain([u32::MAX]) {
                 for b in (0..10).chain([u32::MAX - 1, u32::MAX]) {
-                    assert_eq!(span.crosses(b), planes.crosses_cut(a, b), "{a} -> {b}");
+                    assert_eq!(planes.crosses_cut(a, b), searched(a, b), "{a} -> {b}");
                 }
             }
         };
         check(&planes);
-        assert!(planes.crosses_cut(1, 2) && !planes.crosses_cut(2, 5));
+        assert!(planes.crosses_cut(1, 2) && planes.crosses_cut(2, 1) && !planes.crosses_cut(2, 5));
         planes.mark_cut(4, 1e-6);
         assert!(planes.crosses_cut(2, 5));
         check(&planes);
