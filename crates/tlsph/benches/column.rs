@@ -219,6 +219,7 @@ fn time_stages(sim: &Simulation<3>) -> Split {
         pair_damage: &sim.pairs.damage,
         kernels: &sim.bond_kernels,
         jumps: &sim.cracks.jumps,
+        layer_reach: sim.layer_reach,
         dt,
         viscosity: sim.viscosity(),
     };

@@ -372,12 +372,9 @@ impl<const D: usize> Simulation<D> {
             pair_damage: &self.pairs.damage,
             kernels: &self.bond_kernels,
             jumps,
+            layer_reach: self.layer_reach,
             dt,
             viscosity,
-        };
-        let row = |i: usize, old: &PointState, stress_old: &Tensor3| {
-            let (f_new, f_dot, update, pk) = update_particle(&inp, i, old, stress_old);
-            (f_new, f_dot, pk, update, update.volumetric_rate)
         };
         let d = &mut p.deformation;
         let t = &mut p.thermo;
@@ -396,7 +393,8 @@ impl<const D: usize> Simulation<D> {
             for &i in list {
                 let i = i as usize;
                 let k = i - from;
-                let (f_new, f_dot, pk_new, u, rate) = row(i, &s.state_start[k], &s.stress_start[k]);
+                let (f_new, f_dot, u, pk_new) =
+                    update_particle(&inp, i, &s.state_start[k], &s.stress_start[k]);
                 d.f[i] = f_new;
                 d.f_dot[i] = f_dot;
                 d.pk[i] = pk_new;
@@ -405,7 +403,7 @@ impl<const D: usize> Simulation<D> {
                 t.viscous_pressure[i] = u.viscous_pressure;
                 t.sound_speed[i] = u.sound_speed;
                 t.tangent[i] = u.tangent;
-                volumetric_rate[i] = rate;
+                volumetric_rate[i] = u.volumetric_rate;
             }
         } else {
             // The owned particles; the halo's state comes from its owners (`exchange_trial`).
@@ -427,7 +425,8 @@ impl<const D: usize> Simulation<D> {
                 .with_max_len(PARALLEL_GRAIN)
                 .enumerate()
                 .for_each(|(k, (f, fd, pk, state, stress, q, c, tangent, tr))| {
-                    let (f_new, f_dot, pk_new, u, rate) = row(start + k, state, stress);
+                    // Inlined (`update_particle`), so that the update is written in place.
+                    let (f_new, f_dot, u, pk_new) = update_particle(&inp, start + k, state, stress);
                     *f = f_new;
                     *fd = f_dot;
                     *pk = pk_new;
@@ -436,7 +435,7 @@ impl<const D: usize> Simulation<D> {
                     *q = u.viscous_pressure;
                     *c = u.sound_speed;
                     *tangent = u.tangent;
-                    *tr = rate;
+                    *tr = u.volumetric_rate;
                 });
         }
         self.scratch.offsets = offsets;
@@ -617,9 +616,7 @@ impl<const D: usize> Simulation<D> {
                 st.energy += dt * heating[i];
                 *v += a * (0.5 * dt);
                 let bad = !(det(&f[i]) > 0.0)
-                    || !x[i].iter().all(|c| c.is_finite())
-                    || !v.iter().all(|c| c.is_finite())
-                    || !stress[i].iter().all(|c| c.is_finite())
+                    || !all_finite(x[i].iter().chain(v.iter()).chain(stress[i].iter()))
                     || !st.energy.is_finite();
                 if bad && owned.contains(&i) {
                     i
@@ -717,6 +714,14 @@ impl<const D: usize> Simulation<D> {
             .map(|s: &Tensor3| s[(0, 0)])
             .collect()
     }
+}
+
+/// Whether every value is finite, without a branch per value: `c * 0` is 0 for a finite `c`
+/// and NaN for an infinite or NaN one, so the sum is 0 exactly when all are finite (the
+/// stability scan of every particle and step).
+#[inline]
+fn all_finite<'a>(values: impl Iterator<Item = &'a f64>) -> bool {
+    values.fold(0.0, |sum, c| sum + c * 0.0) == 0.0
 }
 
 /// The step as the crack return map sees it (`cracks::CrackHost`).

@@ -49,6 +49,8 @@ pub struct StressInputs<'a, const D: usize> {
     pub kernels: &'a BondKernels<D>,
     /// Crack jumps of the bonds (`cracks`).
     pub jumps: &'a Jumps<D>,
+    /// The longest span of a bond in lattice layers (`Simulation::layer_reach`).
+    pub layer_reach: usize,
     /// Step.
     pub dt: f64,
     /// Bulk viscosity.
@@ -121,6 +123,10 @@ fn pk_of<const D: usize>(
 /// was held only by the gap control (`hourglass::interface_pair_force`), a Kelvin-Voigt element
 /// of stiffness ~0.16 M_PMMA/dx and damping ~0.19 (Z_Cu + Z_PMMA)/2: the transmitted stress rose
 /// with the time constant `(c + Z_series)/k` ~ 28 ns at dx = 5 um (docs/interfaces.md).
+///
+/// The plain rows (most of a run's: [`plain_gradient_row`]) are inlined into the point update;
+/// the others are a call.
+#[inline(always)]
 pub fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
     match inp.kernels.lookup() {
         Lookup::Table(lookup) => gradient_row(inp, &lookup, i),
@@ -128,8 +134,22 @@ pub fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usiz
     }
 }
 
-#[inline]
+#[inline(always)]
 fn gradient_row<const D: usize>(
+    inp: &StressInputs<D>,
+    lookup: &impl BondLookup<D>,
+    i: usize,
+) -> Tensor<D> {
+    if !inp.jumps.has(i) {
+        if let Some(f) = plain_gradient_row(inp, lookup, i) {
+            return f;
+        }
+    }
+    general_gradient_row(inp, lookup, i)
+}
+
+#[inline(never)]
+fn general_gradient_row<const D: usize>(
     inp: &StressInputs<D>,
     lookup: &impl BondLookup<D>,
     i: usize,
@@ -138,6 +158,53 @@ fn gradient_row<const D: usize>(
         None => gradient_row_with(inp, lookup, i, ()),
         Some(slots) => gradient_row_with(inp, lookup, i, slots),
     }
+}
+
+/// The row of [`gradient_row_with`] where nothing but the bonds themselves enters: no crack
+/// jump on any bond (the caller checks), no failed bond in the stencil, one layer offset
+/// `o` over all the layers a bond of `i` can reach, and every neighbour of `i`'s material;
+/// `None` where one of these fails (then the general row). It sums the same terms in the same
+/// order, `((x_j - o) - (x_i - o)) grad_w0^T V_j`, so the result is the same to the bit; it
+/// only loads less per bond (most rows of a run are plain).
+#[inline(always)]
+fn plain_gradient_row<const D: usize>(
+    inp: &StressInputs<D>,
+    lookup: &impl BondLookup<D>,
+    i: usize,
+) -> Option<Tensor<D>> {
+    if inp.stencil.get(i).is_some_and(|&s| s != Stencil::Full) {
+        return None;
+    }
+    let layer_i = inp.layer[i] as usize;
+    let reach = layer_i.saturating_sub(inp.layer_reach)
+        ..(layer_i + inp.layer_reach + 1).min(inp.offsets.len());
+    let o = inp.offsets[layer_i];
+    if !inp.offsets[reach]
+        .iter()
+        .all(|p| p.to_bits() == o.to_bits())
+    {
+        return None;
+    }
+    let n = inp.x.len();
+    let (x, material_of, volume0) = (&inp.x[..n], &inp.material_of[..n], &inp.volume0[..n]);
+    let material_i = material_of[i];
+    let mut xi_i = x[i];
+    xi_i[0] -= o;
+    let mut sum = Tensor::<D>::zeros();
+    let row = inp.bonds.row(i);
+    let start = row.start;
+    for (k, &j) in inp.bonds.neighbour[row].iter().enumerate() {
+        let j = j as usize;
+        assert!(j < n, "bond {} of particle {i} to {j} of {n}", start + k);
+        if material_of[j] != material_i {
+            return None;
+        }
+        let mut xi_j = x[j];
+        xi_j[0] -= o;
+        let grad_w0 = lookup.grad_w0(start + k, inp.x0, i, j);
+        sum += (xi_j - xi_i) * grad_w0.transpose() * volume0[j];
+    }
+    Some(sum * inp.correction[i])
 }
 
 #[inline(always)]

@@ -142,6 +142,8 @@ fn drive<const D: usize>(
                 h: l.h,
             },
             jumps: &tlsph::cracks::Jumps::default(),
+            // One layer: every bond stays in it.
+            layer_reach: 0,
             dt: 1e-9,
             viscosity,
         };
