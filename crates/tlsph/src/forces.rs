@@ -190,8 +190,9 @@ fn rows<const D: usize, const DAMAGE: bool>(
                     lo,
                     n,
                 };
+                let arrays = RowArrays::new(inp);
                 for i in rows {
-                    row_pairs::<D, DAMAGE>(inp, lookup, i, &mut out);
+                    row_pairs::<D, DAMAGE>(inp, &arrays, lookup, i, &mut out);
                 }
             });
     }
@@ -247,39 +248,77 @@ impl<const D: usize> Block<'_, D> {
 /// particle (`rows`) makes the total exactly the time-centred one, and needs only the
 /// particle's hourglass force of the step before, not a second evaluation of every pair
 /// force from the rates of the step before.
-#[inline]
+/// The per-particle arrays the pair loop reads at a neighbour `j`, every one cut to the same
+/// length `n` once per block of rows: after the one test `j < n` of a bond, the compiler drops
+/// the bounds checks of the reads.
+struct RowArrays<'a, const D: usize> {
+    n: usize,
+    volume0: &'a [f64],
+    pk: &'a [Tensor<D>],
+    material: &'a [u16],
+    layer: &'a [u32],
+    impedance: &'a [f64],
+    f_dot: &'a [Tensor<D>],
+    xi_dot: &'a [Vector<D>],
+    xi: &'a [Vector<D>],
+    v: &'a [Vector<D>],
+}
+
+impl<'a, const D: usize> RowArrays<'a, D> {
+    #[inline(always)]
+    fn new(inp: &ForceInputs<'a, D>) -> Self {
+        let n = inp.pk.len();
+        RowArrays {
+            n,
+            volume0: &inp.volume0[..n],
+            pk: &inp.pk[..n],
+            material: &inp.material[..n],
+            layer: &inp.layer[..n],
+            impedance: &inp.impedance[..n],
+            f_dot: &inp.f_dot[..n],
+            xi_dot: &inp.xi_dot[..n],
+            xi: &inp.xi[..n],
+            v: &inp.v[..n],
+        }
+    }
+}
+
+#[inline(always)]
 fn row_pairs<const D: usize, const DAMAGE: bool>(
     inp: &ForceInputs<D>,
+    arrays: &RowArrays<D>,
     lookup: &impl BondLookup<D>,
     i: usize,
     out: &mut Block<D>,
 ) {
     match inp.jumps.row(i, inp.bonds.row(i).len()) {
-        None => row_pairs_with::<D, DAMAGE>(inp, lookup, i, (), out),
-        Some(slots) => row_pairs_with::<D, DAMAGE>(inp, lookup, i, slots, out),
+        None => row_pairs_with::<D, DAMAGE>(inp, arrays, lookup, i, (), out),
+        Some(slots) => row_pairs_with::<D, DAMAGE>(inp, arrays, lookup, i, slots, out),
     }
 }
 
 #[inline(always)]
 fn row_pairs_with<const D: usize, const DAMAGE: bool>(
     inp: &ForceInputs<D>,
+    arrays: &RowArrays<D>,
     lookup: &impl BondLookup<D>,
     i: usize,
     slots: impl RowJumps<D>,
     out: &mut Block<D>,
 ) {
     let hg_scale = 1.0 / inp.h;
-    // Every array read at a neighbour `j` cut to one length: after the one test of `j`
-    // below, the compiler drops the bounds checks of the reads.
-    let n = inp.pk.len();
-    let (volume0, pk, material, layer, impedance) = (
-        &inp.volume0[..n],
-        &inp.pk[..n],
-        &inp.material[..n],
-        &inp.layer[..n],
-        &inp.impedance[..n],
-    );
-    let (f_dot, xi_dot, xi, v) = (&inp.f_dot[..n], &inp.xi_dot[..n], &inp.xi[..n], &inp.v[..n]);
+    let &RowArrays {
+        n,
+        volume0,
+        pk,
+        material,
+        layer,
+        impedance,
+        f_dot,
+        xi_dot,
+        xi,
+        v,
+    } = arrays;
     let volume0_i = volume0[i];
     let pk_i = pk[i];
     let material_i = material[i];

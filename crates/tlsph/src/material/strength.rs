@@ -228,7 +228,9 @@ impl Strength {
 
     /// Advances the unrotated deviator `s` over `dt` with the unrotated rate of deformation
     /// `d_hat`, then returns it radially to the yield surface; the shear modulus and yield
-    /// stress are those of the state `at`.
+    /// stress are those of the state `at`. Inlined into the point update (the deviator is built
+    /// in place there, not returned through memory).
+    #[inline(always)]
     pub fn update(
         &self,
         s: &Tensor3,

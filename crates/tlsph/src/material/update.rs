@@ -167,6 +167,7 @@ impl<const D: usize> StepKinematics<D> {
 }
 
 /// `R s R^T` for the embedded rotation `diag(R, I)`; the identity leaves `s` as it is.
+#[inline(always)]
 fn rotate<const D: usize>(r: &Tensor<D>, s: &Tensor3) -> Tensor3 {
     if *r == Tensor::<D>::identity() {
         return *s;
