@@ -22,14 +22,18 @@ pub fn stable_dt(
     sound_speed: &[f64],
     volumetric_rate: &[f64],
 ) -> f64 {
-    sound_speed
+    // `min_i a / d_i = a / max_i d_i` exactly (a correctly rounded division is monotonic in its
+    // divisor; `d_i >= 0`, and NaN is skipped either way): one division per step, not per
+    // particle.
+    let largest = sound_speed
         .par_iter()
         .zip(volumetric_rate.par_iter())
         .map(|(&c, &tr)| {
             let q = quadratic * length * tr.abs() + linear * c;
-            cfl * h / (q + (q * q + c * c).sqrt())
+            q + (q * q + c * c).sqrt()
         })
-        .reduce(|| f64::INFINITY, f64::min)
+        .reduce(|| 0.0, f64::max);
+    cfl * h / largest
 }
 
 /// Half kick and drift in one pass: `v += dt/2 a`, then `x += dt v`.

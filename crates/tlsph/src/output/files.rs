@@ -33,6 +33,8 @@ pub fn write_atomic_with(
 pub struct CsvTable {
     path: PathBuf,
     out: BufWriter<File>,
+    /// The line buffer of [`CsvTable::row`].
+    line: String,
 }
 
 impl CsvTable {
@@ -42,6 +44,7 @@ impl CsvTable {
         let mut t = CsvTable {
             path: path.to_path_buf(),
             out: BufWriter::new(file),
+            line: String::new(),
         };
         t.write_line(&header.join(","))?;
         Ok(t)
@@ -71,17 +74,26 @@ impl CsvTable {
         Ok(CsvTable {
             path: path.to_path_buf(),
             out: BufWriter::new(file),
+            line: String::new(),
         })
     }
 
-    /// Appends one row of numbers (full precision).
+    /// Appends one row of numbers (full precision), formatted into one line buffer kept from
+    /// row to row (the x-t tables write hundreds of numbers a row, hundreds of rows a run).
     pub fn row(&mut self, values: &[f64]) -> Result<()> {
-        let line = values
-            .iter()
-            .map(|v| format!("{v:e}"))
-            .collect::<Vec<_>>()
-            .join(",");
-        self.write_line(&line)
+        use std::fmt::Write as _;
+        let mut line = std::mem::take(&mut self.line);
+        line.clear();
+        for (k, v) in values.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            // Writing into a `String` cannot fail.
+            let _ = write!(line, "{v:e}");
+        }
+        let written = self.write_line(&line);
+        self.line = line;
+        written
     }
 
     fn write_line(&mut self, line: &str) -> Result<()> {
