@@ -236,18 +236,6 @@ impl<const D: usize> Block<'_, D> {
     }
 }
 
-/// The pairs of particle `i` it computes ([`rows`]): its bonds to real particles `j > i` and to
-/// ghosts. Each is added into `out` ([`Block::add`]): the total force of `j` on `i`, its
-/// hourglass part, and the pair's heat (W) for each of the two particles.
-///
-/// The heat books the work of the hourglass forces over the two half kicks they act in,
-/// time-centred: in total `-1/2 sum_i (f_i^n + f_i^(n+1)) . v_i^(n+1/2)` (`f_i` the hourglass
-/// force on particle `i`), so total energy is conserved. Each particle of a pair books
-/// `1/2 f_ij^(n+1) . v_ji`, the dissipation where it happens; since
-/// `sum_ij f_ij . v_ji = -2 sum_i f_i . v_i`, adding `1/2 (f_i^(n+1) - f_i^n) . v_i` per
-/// particle (`rows`) makes the total exactly the time-centred one, and needs only the
-/// particle's hourglass force of the step before, not a second evaluation of every pair
-/// force from the rates of the step before.
 /// The per-particle arrays the pair loop reads at a neighbour `j`, every one cut to the same
 /// length `n` once per block of rows: after the one test `j < n` of a bond, the compiler drops
 /// the bounds checks of the reads.
@@ -283,6 +271,18 @@ impl<'a, const D: usize> RowArrays<'a, D> {
     }
 }
 
+/// The pairs of particle `i` it computes ([`rows`]): its bonds to real particles `j > i` and to
+/// ghosts. Each is added into `out` ([`Block::add`]): the total force of `j` on `i`, its
+/// hourglass part, and the pair's heat (W) for each of the two particles.
+///
+/// The heat books the work of the hourglass forces over the two half kicks they act in,
+/// time-centred: in total `-1/2 sum_i (f_i^n + f_i^(n+1)) . v_i^(n+1/2)` (`f_i` the hourglass
+/// force on particle `i`), so total energy is conserved. Each particle of a pair books
+/// `1/2 f_ij^(n+1) . v_ji`, the dissipation where it happens; since
+/// `sum_ij f_ij . v_ji = -2 sum_i f_i . v_i`, adding `1/2 (f_i^(n+1) - f_i^n) . v_i` per
+/// particle (`rows`) makes the total exactly the time-centred one, and needs only the
+/// particle's hourglass force of the step before, not a second evaluation of every pair
+/// force from the rates of the step before.
 #[inline(always)]
 fn row_pairs<const D: usize, const DAMAGE: bool>(
     inp: &ForceInputs<D>,

@@ -124,7 +124,7 @@ fn pk_of<const D: usize>(
 /// of stiffness ~0.16 M_PMMA/dx and damping ~0.19 (Z_Cu + Z_PMMA)/2: the transmitted stress rose
 /// with the time constant `(c + Z_series)/k` ~ 28 ns at dx = 5 um (docs/interfaces.md).
 ///
-/// The plain rows (most of a run's: [`plain_gradient_row`]) are inlined into the point update;
+/// The plain rows (most of a run's: `plain_gradient_row`) are inlined into the point update;
 /// the others are a call.
 #[inline(always)]
 pub fn deformation_gradient_solid<const D: usize>(inp: &StressInputs<D>, i: usize) -> Tensor<D> {
