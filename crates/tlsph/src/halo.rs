@@ -190,8 +190,6 @@ impl<const D: usize> Ghosts<D> {
     pub fn state(&self, g: usize, u: &PointState) -> PointState {
         let mut out = *u;
         out.deviator = self.tensor3(g, &u.deviator);
-        let s = |k: usize| if k < D { self.sign[g][k] } else { 1.0 };
-        out.rotation = u.rotation.mirrored([s(0), s(1), s(2)]);
         out
     }
 

@@ -92,7 +92,6 @@ pub mod numerics;
 pub mod output;
 pub mod particles;
 pub mod planes;
-pub mod rotation;
 pub mod setup;
 pub mod simulation;
 pub mod spall;

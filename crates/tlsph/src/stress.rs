@@ -81,12 +81,7 @@ pub fn update_particle<const D: usize>(
     old: &PointState,
     stress_old: &Tensor3,
 ) -> (Tensor<D>, Tensor<D>, PointUpdate, Tensor<D>) {
-    let kin = StepKinematics::new(
-        inp.f_old[i],
-        deformation_gradient_solid(inp, i),
-        inp.dt,
-        &old.rotation,
-    );
+    let kin = StepKinematics::new(inp.f_old[i], deformation_gradient_solid(inp, i), inp.dt);
     let material = &inp.materials[inp.material_of[i] as usize];
     let out = material.update(old, stress_old, &kin, &inp.viscosity);
     // The forces use the kinematic correction (recomputed for a particle with failed bonds,

@@ -18,7 +18,6 @@ use crate::cracks::Slot;
 use crate::damage::bond::Stencil;
 use crate::error::{Error, Result};
 use crate::material::PointState;
-use crate::rotation::Rotation;
 use crate::simulation::Simulation;
 use nalgebra::SMatrix;
 use std::path::Path;
@@ -35,7 +34,7 @@ pub fn path_of<const D: usize>(dir: &Path, sim: &Simulation<D>) -> std::path::Pa
     }
 }
 const MAGIC: &[u8; 8] = b"TLSPHCKP";
-const VERSION: u32 = 8;
+const VERSION: u32 = 7;
 const SNAPSHOT_TIMES: &str = "driver.snapshot_times";
 /// See `state_arrays`.
 const LAYOUT: &str = "domain.layout";
@@ -93,16 +92,13 @@ impl<const R: usize, const C: usize> Field for SMatrix<f64, R, C> {
 }
 
 impl Field for PointState {
-    const WORDS: usize = 16;
+    const WORDS: usize = 13;
     fn put(&self, out: &mut Vec<u64>) {
         self.deviator.put(out);
         for v in [self.pressure, self.energy, self.plastic_strain] {
             v.put(out);
         }
         self.failed.put(out);
-        for v in self.rotation.0 {
-            v.put(out);
-        }
     }
     fn get(w: &[u64]) -> Self {
         PointState {
@@ -111,7 +107,6 @@ impl Field for PointState {
             energy: f64::get(&w[10..]),
             plastic_strain: f64::get(&w[11..]),
             failed: bool::get(&w[12..]),
-            rotation: Rotation(std::array::from_fn(|k| f64::get(&w[13 + k..]))),
         }
     }
 }

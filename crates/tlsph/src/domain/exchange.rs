@@ -27,9 +27,6 @@ trait Fields<const D: usize> {
         self.scalar(&mut u.energy);
         self.scalar(&mut u.plastic_strain);
         self.flag(&mut u.failed);
-        for c in &mut u.rotation.0 {
-            self.scalar(c);
-        }
     }
 }
 

@@ -26,7 +26,6 @@
 use super::strength::Conditions;
 use super::Material;
 use crate::dim::{det_and_inverse, embed, polar_rotations, project, Tensor, Tensor3};
-use crate::rotation::{Quaternion, Rotation};
 
 /// State of a material point that the update carries from step to step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,9 +41,6 @@ pub struct PointState {
     /// Failed by particle-level failure (`damage = { model = "particle_failure" }`): carries
     /// compression only.
     pub failed: bool,
-    /// The rotation `R` of the polar decomposition of the point's `F` at the end of its last
-    /// step (`rotation`; not known before the first step, and never kept in 1D, where `R = 1`).
-    pub rotation: Rotation,
 }
 
 impl Default for PointState {
@@ -55,7 +51,6 @@ impl Default for PointState {
             energy: 0.0,
             plastic_strain: 0.0,
             failed: false,
-            rotation: Rotation::UNKNOWN,
         }
     }
 }
@@ -110,13 +105,8 @@ pub struct PointUpdate {
 }
 
 /// The kinematics of one step at a material point, in `D x D`: `F` at the start and the end of
-/// the step, their inverses and Jacobians, the rotation `R_n+1` of the polar decomposition of
-/// `F_n+1`, and the mid-step rotation.
-///
-/// The mid-step rotation is the half rotation between `R_n` (carried in the point state) and
-/// `R_n+1` (`rotation`), so one polar decomposition is done per step; where `R_n` is not known
-/// (the first step), it is the rotation of the polar decomposition of `(F_n + F_n+1)/2`. In 1D
-/// `R = sign(F)` is taken directly and nothing is carried.
+/// the step, their inverses and Jacobians, and the rotations `R` of the polar decompositions of
+/// the mid-step `(F_n + F_n+1)/2` and of `F_n+1`.
 ///
 /// The deformation gradient of a `D`-dimensional run embeds into 3 x 3 as
 /// `diag(F, I)` (`dim::embed`), so its inverse, Jacobian and rotation are those of the `D x D`
@@ -145,54 +135,17 @@ pub struct StepKinematics<const D: usize> {
     pub dt: f64,
     /// `F_dot = (F_n+1 - F_n) / dt`.
     pub f_dot: Tensor<D>,
-    /// The mid-step rotation: the half rotation between `R_n` and `R_n+1`.
+    /// Rotation of the polar decomposition of `(F_n + F_n+1)/2`.
     pub r_mid: Tensor<D>,
     /// Rotation of the polar decomposition of `F_n+1`.
     pub r_new: Tensor<D>,
-    /// `R_n+1`, for the next step (not known in 1D).
-    pub rotation: Rotation,
 }
 
 impl<const D: usize> StepKinematics<D> {
-    /// The kinematics of a step of `dt` from `F_n` (whose polar rotation is `rotation_old`) to
-    /// `F_n+1`.
-    #[inline(always)]
-    pub fn new(f_old: Tensor<D>, f_new: Tensor<D>, dt: f64, rotation_old: &Rotation) -> Self {
+    /// The kinematics of a step of `dt` from `F_n` to `F_n+1`.
+    pub fn new(f_old: Tensor<D>, f_new: Tensor<D>, dt: f64) -> Self {
         let f_mid = (f_old + f_new) * 0.5;
-        let (r_mid, r_new, rotation) = if D > 1 && rotation_old.is_known() {
-            let [r_new] = polar_rotations([&f_new]);
-            let q_new = Quaternion::of_rotation(&r_new);
-            let r_mid = match &q_new {
-                Some(q) => rotation_old.quaternion().half_rotation_to(q),
-                None => {
-                    let [r_mid] = polar_rotations([&f_mid]);
-                    r_mid
-                }
-            };
-            (r_mid, r_new, Rotation::of_quaternion(&q_new))
-        } else {
-            let [r_mid, r_new] = polar_rotations([&f_mid, &f_new]);
-            let rotation = if D > 1 {
-                Rotation::of_quaternion(&Quaternion::of_rotation(&r_new))
-            } else {
-                Rotation::UNKNOWN
-            };
-            (r_mid, r_new, rotation)
-        };
-        Self::with_rotations(f_old, f_new, f_mid, dt, r_mid, r_new, rotation)
-    }
-
-    /// The rest of the kinematics, once the rotations are known.
-    #[inline(always)]
-    fn with_rotations(
-        f_old: Tensor<D>,
-        f_new: Tensor<D>,
-        f_mid: Tensor<D>,
-        dt: f64,
-        r_mid: Tensor<D>,
-        r_new: Tensor<D>,
-        rotation: Rotation,
-    ) -> Self {
+        let [r_mid, r_new] = polar_rotations([&f_mid, &f_new]);
         let (j_old, f_old_inv) = det_and_inverse(&f_old);
         let (j_new, f_new_inv) = det_and_inverse(&f_new);
         let (j_mid, f_mid_inv) = det_and_inverse(&f_mid);
@@ -209,7 +162,6 @@ impl<const D: usize> StepKinematics<D> {
             f_dot: (f_new - f_old) / dt,
             r_mid,
             r_new,
-            rotation,
         }
     }
 }
@@ -327,7 +279,6 @@ impl Material {
                 energy,
                 plastic_strain: old.plastic_strain + dev.plastic_increment,
                 failed,
-                rotation: kin.rotation,
             },
             stress,
             viscous_pressure: q,
@@ -398,10 +349,7 @@ mod tests {
         let rot = Tensor::<2>::new(th.cos(), -th.sin(), th.sin(), th.cos());
         let f_old = rot * Tensor::<2>::new(0.982, 0.004, 0.004, 1.003);
         let f_new = rot * Tensor::<2>::new(0.975, 0.005, 0.005, 1.004);
-        let [r_old] = polar_rotations([&f_old]);
-        let rotation_old = Rotation::of_quaternion(&Quaternion::of_rotation(&r_old));
-        let k2 = StepKinematics::new(f_old, f_new, 2e-9, &rotation_old);
-        assert!(k2.rotation.is_known() && k2.r_mid != Tensor::<2>::identity());
+        let k2 = StepKinematics::new(f_old, f_new, 2e-9);
         let inverse = |f: Tensor3| det_and_inverse(&f).1;
         let (f3_old, f3_new) = (embed(&f_old, 1.0), embed(&f_new, 1.0));
         let f3_mid = (f3_old + f3_new) * 0.5;
@@ -418,7 +366,6 @@ mod tests {
             f_dot: embed(&k2.f_dot, 0.0),
             r_mid: embed(&k2.r_mid, 1.0),
             r_new: embed(&k2.r_new, 1.0),
-            rotation: k2.rotation,
         };
         assert_eq!(k2.j_old, k3.j_old);
         assert_eq!(embed(&k2.f_new_inv, 1.0), k3.f_new_inv);
@@ -429,7 +376,6 @@ mod tests {
             energy: 2.0e3,
             plastic_strain: 0.01,
             failed: false,
-            rotation: rotation_old,
         };
         let stress_old = deviator - Tensor3::identity() * 1.2e9;
         let a = m.update(&old, &stress_old, &k2, &visc);
@@ -457,12 +403,7 @@ mod tests {
         for _ in 0..n {
             let mut f1 = f;
             f1[(0, 0)] -= 0.0362 / n as f64;
-            let out = m.update(
-                &state,
-                &stress,
-                &StepKinematics::new(f, f1, dt, &state.rotation),
-                &visc,
-            );
+            let out = m.update(&state, &stress, &StepKinematics::new(f, f1, dt), &visc);
             work += 0.5 * (stress[(0, 0)] + out.stress[(0, 0)]) * (f1[(0, 0)] - f[(0, 0)]);
             state = out.state;
             stress = out.stress;
@@ -512,12 +453,7 @@ mod tests {
         for _ in 0..n {
             let mut f1 = f;
             f1[(0, 0)] -= 0.0362 / n as f64;
-            let out = m.update(
-                &state,
-                &stress,
-                &StepKinematics::new(f, f1, 1e-9, &state.rotation),
-                &visc,
-            );
+            let out = m.update(&state, &stress, &StepKinematics::new(f, f1, 1e-9), &visc);
             work += 0.5 * (stress[(0, 0)] + out.stress[(0, 0)]) * (f1[(0, 0)] - f[(0, 0)]);
             state = out.state;
             stress = out.stress;
