@@ -150,13 +150,25 @@ fn inverse_root<const D: usize>(d: f64) -> f64 {
 /// (Frobenius norm; its square is compared with `1e-16`, which spares a square root on the
 /// iteration's chain), the error left is of the order of its square, below the round-off of
 /// the `1e-14` to which the iteration is taken, so it stops there.
+///
+/// In 2D the rotation has a closed form and no iteration is run. With `F = R U`,
+/// `cof(F) = det(F) F^-T = det(F) R U^-1`, and by Cayley-Hamilton `U + det(U) U^-1 = tr(U) I`
+/// for a 2 x 2 `U`. So, with `s` the sign of `det F`,
+///
+/// ```text
+/// F + s cof(F) = tr(U) R,    R = (F + s cof(F)) / sqrt(|det(F + s cof(F))|)
+/// ```
+///
+/// (`|det(tr(U) R)| = tr(U)^2`): one square root and one division. The closed form gives the
+/// iteration's limit; the iteration stopped within its round-off of it, so 2D rotations
+/// differ from the iterated ones in the last bits.
 pub fn polar_rotation<const D: usize>(f: &Tensor<D>) -> Tensor<D> {
     let [r] = polar_rotations([f]);
     r
 }
 
-/// The rotations of the polar decompositions of `N` matrices ([`polar_rotation`] of each), the
-/// iterations run side by side. Each matrix follows its own iteration and stops at its own
+/// The rotations of the polar decompositions of `N` matrices ([`polar_rotation`] of each; in
+/// 2D each in closed form), the 3D iterations run side by side. Each matrix follows its own iteration and stops at its own
 /// test, so every result is the one [`polar_rotation`] gives to the bit; side by side, the
 /// long dependent chains of one iteration (the inverse root, the division, the norm) overlap
 /// with the other's on the core, where one after the other they wait on their latencies.
@@ -171,6 +183,17 @@ pub fn polar_rotations<const D: usize, const N: usize>(f: [&Tensor<D>; N]) -> [T
             } else {
                 Tensor::<D>::identity()
             }
+        });
+    }
+    if D == 2 {
+        return f.map(|f| {
+            let cof = cofactor(f);
+            let det_f = det_from_cofactors(f, &cof);
+            if !(det_f != 0.0 && det_f.is_finite()) {
+                return Tensor::<D>::identity();
+            }
+            let m = f + cof * det_f.signum();
+            m * (1.0 / det(&m).abs().sqrt())
         });
     }
     let mut r = f.map(|f| *f);
@@ -244,6 +267,38 @@ mod tests {
             let got = polar_rotation(&(r3.matrix() * u3 * s));
             assert!((got - r3.matrix()).norm() < 1e-14, "scale {s}: {got}");
         }
+    }
+
+    /// The 2D closed form against the iteration (run on the 3 x 3 embedding, whose `D x D`
+    /// block is the 2D iteration): rotations and reflections (`det F < 0`), near and far from
+    /// unit volume, to the iteration's round-off; singular and non-finite `F` give the
+    /// identity, as the iteration does.
+    #[test]
+    fn the_2d_closed_form_is_the_limit_of_the_iteration() {
+        for (th, u, flip) in [
+            (0.7f64, [1.1, 0.05, 0.95], 1.0),
+            (-2.9, [0.98, 0.002, 1.003], 1.0),
+            (0.0, [1.0, 0.0, 1.0], 1.0),
+            (1.3, [0.4, 0.3, 2.2], 1.0),
+            (0.4, [1.02, -0.01, 0.97], -1.0),
+        ] {
+            let r = Tensor::<2>::new(th.cos(), -th.sin(), th.sin(), th.cos())
+                * Tensor::<2>::new(flip, 0.0, 0.0, 1.0);
+            let f = r * Tensor::<2>::new(u[0], u[1], u[1], u[2]);
+            let closed = polar_rotation(&f);
+            let iterated = project::<2>(&polar_rotation(&embed(&f, 1.0)));
+            assert!((closed - r).norm() < 1e-15, "{th}: {closed}");
+            assert!(
+                (closed - iterated).norm() < 1e-15,
+                "{th}: {closed} {iterated}"
+            );
+        }
+        assert_eq!(
+            polar_rotation(&Tensor::<2>::zeros()),
+            Tensor::<2>::identity()
+        );
+        let nan = Tensor::<2>::new(f64::NAN, 0.0, 0.0, 1.0);
+        assert_eq!(polar_rotation(&nan), Tensor::<2>::identity());
     }
 
     #[test]
