@@ -168,10 +168,11 @@ pub fn polar_rotation<const D: usize>(f: &Tensor<D>) -> Tensor<D> {
 }
 
 /// The rotations of the polar decompositions of `N` matrices ([`polar_rotation`] of each; in
-/// 2D each in closed form), the 3D iterations run side by side. Each matrix follows its own iteration and stops at its own
-/// test, so every result is the one [`polar_rotation`] gives to the bit; side by side, the
-/// long dependent chains of one iteration (the inverse root, the division, the norm) overlap
-/// with the other's on the core, where one after the other they wait on their latencies.
+/// 2D each in closed form), the 3D iterations run side by side. Each matrix follows its own
+/// iteration and stops at its own test, so every result is the one [`polar_rotation`] gives to
+/// the bit; side by side, the long dependent chains of one iteration (the inverse root, the
+/// division, the norm) overlap with the other's on the core, where one after the other they
+/// wait on their latencies.
 #[inline]
 pub fn polar_rotations<const D: usize, const N: usize>(f: [&Tensor<D>; N]) -> [Tensor<D>; N] {
     if D == 1 {
