@@ -115,30 +115,27 @@ fn det_from_cofactors<const D: usize>(a: &Tensor<D>, cof: &Tensor<D>) -> f64 {
     (0..D).map(|c| a[(0, c)] * cof[(0, c)]).sum::<f64>()
 }
 
-/// `d^(-1/D)` for `d > 0`, without `powf`: `1/d`, `1/sqrt(d)`, and in 3D the inverse cube
-/// root by Newton's iteration `y <- y (4 - d y^3) / 3` from the exponent-halving start
-/// `bits(y0) = 0x553e_f0ff_289d_d796 - bits(d)/3` (within 3.5 % of the root), four steps to
-/// within 1e-15 (relative) for `d` in \[1e-12, 1e12\], `cbrt` outside.
+/// `d^(-1/3)` for `d > 0`, without `powf`: Newton's iteration `y <- y (4 - d y^3) / 3` from
+/// the exponent-halving start `bits(y0) = 0x553e_f0ff_289d_d796 - bits(d)/3` (within 3.5 % of
+/// the root), four steps to within 1e-15 (relative) for `d` in \[1e-12, 1e12\], `cbrt`
+/// outside.
 #[inline]
-fn inverse_root<const D: usize>(d: f64) -> f64 {
-    match D {
-        1 => 1.0 / d,
-        2 => 1.0 / d.sqrt(),
-        _ if (1e-12..=1e12).contains(&d) => {
-            let mut y = f64::from_bits(0x553e_f0ff_289d_d796 - d.to_bits() / 3);
-            for _ in 0..4 {
-                y *= (4.0 - d * y * y * y) * (1.0 / 3.0);
-            }
-            y
+fn inverse_cube_root(d: f64) -> f64 {
+    if (1e-12..=1e12).contains(&d) {
+        let mut y = f64::from_bits(0x553e_f0ff_289d_d796 - d.to_bits() / 3);
+        for _ in 0..4 {
+            y *= (4.0 - d * y * y * y) * (1.0 / 3.0);
         }
-        _ => 1.0 / d.cbrt(),
+        y
+    } else {
+        1.0 / d.cbrt()
     }
 }
 
-/// Rotation `R` of the polar decomposition `F = R U` (scaled Newton iteration,
-/// `R <- (g R + R^-T / g) / 2` with `g = |det R|^(-1/D)`, Higham 1986), in `D` dimensions,
-/// `R^-T = cof(R) / det R`. Returns the identity when `F` is singular (the caller's stability
-/// check catches `J <= 0`).
+/// Rotation `R` of the polar decomposition `F = R U`: in 3D by the scaled Newton iteration
+/// `R <- (g R + R^-T / g) / 2` with `g = |det R|^(-1/3)` (Higham 1986),
+/// `R^-T = cof(R) / det R`; in 2D in closed form (below); in 1D the sign of `F`. Returns the
+/// identity when `F` is singular (the caller's stability check catches `J <= 0`).
 ///
 /// The scaling (`g`, an inverse cube root in 3D) only accelerates: any `g > 0` that tends to 1
 /// as `R` becomes orthogonal leaves the fixed point. It gains much only for a matrix far from
@@ -215,7 +212,7 @@ pub fn polar_rotations<const D: usize, const N: usize>(f: [&Tensor<D>; N]) -> [T
             let g = if (d - 1.0).abs() <= 0.05 {
                 1.0
             } else {
-                inverse_root::<D>(d)
+                inverse_cube_root(d)
             };
             let next = (r[k] * g + cof * (1.0 / (det_r * g))) * 0.5;
             let change = (next - r[k]).norm_squared();
@@ -323,7 +320,7 @@ mod tests {
     fn inverse_cube_root_to_round_off() {
         for k in -120..=120 {
             let d = 10f64.powf(k as f64 / 10.0) * 1.2345;
-            let y = inverse_root::<3>(d);
+            let y = inverse_cube_root(d);
             assert!((y * y * y * d - 1.0).abs() < 4e-15, "d = {d}: {y}");
         }
     }
