@@ -420,7 +420,7 @@ fn execute(cli: Cli, ranks: &Ranks) -> Result<Outcome> {
             };
             match restart {
                 Some(dir) => run(
-                    dir.join(tlsph::output::run::CASE_COPY),
+                    dir.join(tlsph::output::files::CASE_COPY),
                     Some(dir),
                     set,
                     &how,

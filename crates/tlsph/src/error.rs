@@ -31,8 +31,8 @@ pub enum Error {
     #[error(
         "`{key}`: the case needs about {} of memory at its peak ({counts}), more than the {} \
          it may have ({origin}); {hint}",
-        crate::memory::format_bytes(*.needed),
-        crate::memory::format_bytes(*.available as f64)
+        format_bytes(*.needed),
+        format_bytes(*.available as f64)
     )]
     Memory {
         /// The key to change (the spacing).
@@ -134,3 +134,41 @@ impl Error {
 
 /// Result with the library's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// A size in bytes for people: `812 kB`, `2.1 GB`, `1.6 TB` (SI units, powers of 1000).
+pub fn format_bytes(bytes: f64) -> String {
+    if !bytes.is_finite() {
+        return String::from("more than can be counted");
+    }
+    const UNITS: [&str; 7] = ["B", "kB", "MB", "GB", "TB", "PB", "EB"];
+    let mut value = bytes.max(0.0);
+    let mut unit = 0;
+    while value >= 1000.0 && unit + 1 < UNITS.len() {
+        value /= 1000.0;
+        unit += 1;
+    }
+    if unit + 1 == UNITS.len() && value >= 1000.0 {
+        return format!("{bytes:.1e} B");
+    }
+    if value < 10.0 && unit > 0 {
+        format!("{value:.2} {}", UNITS[unit])
+    } else if value < 100.0 && unit > 0 {
+        format!("{value:.1} {}", UNITS[unit])
+    } else {
+        format!("{value:.0} {}", UNITS[unit])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_read_as_si_units() {
+        assert_eq!(format_bytes(812.0), "812 B");
+        assert_eq!(format_bytes(2.14e9), "2.14 GB");
+        assert_eq!(format_bytes(1.6e12), "1.60 TB");
+        assert_eq!(format_bytes(45.3e6), "45.3 MB");
+        assert_eq!(format_bytes(f64::INFINITY), "more than can be counted");
+    }
+}

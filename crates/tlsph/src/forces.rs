@@ -75,12 +75,12 @@ pub struct ForceInputs<'a, const D: usize> {
 }
 
 /// The fewest particles in a block of the pair loop: blocks are the loop's parallel tasks.
-const MIN_BLOCK: usize = crate::simulation::PARALLEL_GRAIN;
+const MIN_BLOCK: usize = crate::numerics::PARALLEL_GRAIN;
 
 /// The block length of the pair loop for `bonds` among `real` particles: the longest index
 /// span `j - i` of a bond between two real particles (the particles are sorted by lattice
 /// layer, so it is about the particles of the layers a bond spans), and at least 256
-/// (`simulation::PARALLEL_GRAIN`). A pair computed in block `b` then writes only into blocks
+/// (`numerics::PARALLEL_GRAIN`). A pair computed in block `b` then writes only into blocks
 /// `b` and `b + 1`. It depends on the bonds alone, never on the thread count, so the sums are
 /// the same on any number of threads.
 pub fn pair_block(bonds: &Bonds, real: usize) -> usize {
@@ -145,7 +145,7 @@ fn rows<const D: usize, const DAMAGE: bool>(
     acc.par_iter_mut()
         .zip(heating.par_iter_mut())
         .zip(hourglass_force.par_iter_mut())
-        .with_max_len(crate::simulation::PARALLEL_GRAIN)
+        .with_max_len(crate::numerics::PARALLEL_GRAIN)
         .enumerate()
         .for_each(|(i, ((a, q), hg))| {
             *q = -0.5 * hg.dot(&inp.v[i]);
@@ -200,7 +200,7 @@ fn rows<const D: usize, const DAMAGE: bool>(
     acc.par_iter_mut()
         .zip(heating.par_iter_mut())
         .zip(hourglass_force.par_iter())
-        .with_max_len(crate::simulation::PARALLEL_GRAIN)
+        .with_max_len(crate::numerics::PARALLEL_GRAIN)
         .enumerate()
         .for_each(|(i, ((a, q), hg))| {
             *q = (*q + 0.5 * hg.dot(&inp.v[i])) / inp.mass[i];

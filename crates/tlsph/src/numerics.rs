@@ -3,6 +3,13 @@
 use crate::kernel::Kernel;
 use serde::{Deserialize, Serialize};
 
+/// Most particles in one rayon task of the stress and force loops. Without a bound rayon
+/// splits a loop into a few large pieces (it splits further only when a piece is stolen), and
+/// when the machine takes a core away from a thread in the middle of one, the other thread has
+/// nothing left to steal and waits at the end of the loop. Pieces of 256 particles (about
+/// 14,000 bonds in 3D, a few tenths of a millisecond) leave it the rest of the work instead.
+pub const PARALLEL_GRAIN: usize = 256;
+
 /// Numerical parameters of a simulation. `Default` gives the values the validation cases use.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -5,13 +5,13 @@
 use crate::bonds;
 use crate::cracks::{CrackGeometry, Cracks, FaceKind};
 use crate::damage::bond::BondDamage;
-use crate::damage::DamageModel;
 use crate::dim::{det, Tensor, Tensor3, Vector};
 use crate::domain::{Communicator, Slab};
 use crate::error::{Error, Result};
 use crate::halo::{Ghosts, Period, SymmetryPlane};
 use crate::kernel::Kernel;
 use crate::kinematics::compute_correction_with;
+use crate::material::DamageModel;
 use crate::material::{Material, PointState};
 use crate::numerics::Numerics;
 use crate::particles::{fill_box, fill_box_turned, Lattice, Particles};

@@ -24,18 +24,11 @@ use crate::forces::{compute_forces, ForceInputs};
 use crate::halo::Ghosts;
 use crate::integrate::{kick_drift, stable_dt};
 use crate::material::{BulkViscosity, Material, PointState};
-use crate::numerics::Numerics;
+use crate::numerics::{Numerics, PARALLEL_GRAIN};
 use crate::particles::{Lattice, Particles};
 use crate::planes::Planes;
 use crate::stress::{update_particle, StressInputs};
 use rayon::prelude::*;
-
-/// Most particles in one rayon task of the stress and force loops. Without a bound rayon
-/// splits a loop into a few large pieces (it splits further only when a piece is stolen), and
-/// when the machine takes a core away from a thread in the middle of one, the other thread has
-/// nothing left to steal and waits at the end of the loop. Pieces of 256 particles (about
-/// 14,000 bonds in 3D, a few tenths of a millisecond) leave it the rest of the work instead.
-pub(crate) const PARALLEL_GRAIN: usize = 256;
 
 /// A body of the simulation.
 #[derive(Debug, Clone, PartialEq)]

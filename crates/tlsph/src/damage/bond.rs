@@ -43,9 +43,9 @@
 //! only on bonds that failed by their own damage, never on bonds that a rule removed, so `either`
 //! cannot chain through the body. Every pair loop writes only its own pair.
 
-use super::{BondLaw, NeighbourCriterion};
 use crate::bonds::{Bonds, Pairs};
 use crate::dim::{det, inverse_or_pseudo, Tensor, Vector};
+use crate::material::{BondLaw, NeighbourCriterion};
 use crate::simulation::Simulation;
 use nalgebra::Vector3;
 use rayon::prelude::*;

@@ -6,11 +6,13 @@
 //! ([`Material::update`]) is a pure function of the old point state and the old and new
 //! deformation gradients, in 3 x 3, so it is written once for 1D, 2D and 3D.
 
+pub mod damage;
 mod eos;
 pub mod library;
 mod strength;
 mod update;
 
+pub use damage::{BondLaw, CochranBannerVariant, DamageModel, NeighbourCriterion};
 pub use eos::Eos;
 pub use library::Preset;
 pub use strength::{Conditions, DeviatorUpdate, Strength};
@@ -34,7 +36,7 @@ pub struct Material {
     pub strength: Strength,
     /// Damage model; none = never damaged.
     #[serde(default)]
-    pub damage: Option<crate::damage::DamageModel>,
+    pub damage: Option<DamageModel>,
 }
 
 impl Material {

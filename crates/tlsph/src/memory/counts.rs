@@ -39,8 +39,8 @@
 //! before the run").
 
 use crate::cracks::{crossed_faces, CrossedFace};
-use crate::damage::DamageModel;
 use crate::kernel::Kernel;
+use crate::material::DamageModel;
 use crate::particles::integer_points;
 use crate::setup::{touching, Setup};
 

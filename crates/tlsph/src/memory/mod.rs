@@ -37,6 +37,8 @@ use crate::dim::{Tensor, Tensor3, Vector};
 use crate::material::PointState;
 use crate::planes::PlaneKind;
 use crate::setup::Setup;
+
+pub use crate::error::format_bytes;
 use std::mem::size_of;
 
 /// Resident memory of a run besides its case (the program, its libraries, the allocator's
@@ -250,30 +252,6 @@ pub fn budget<const D: usize>(setup: &Setup<D>, limit: Limit) -> crate::Result<B
     limit::check(estimate(setup), limit, &resolution)
 }
 
-/// A size in bytes for people: `812 kB`, `2.1 GB`, `1.6 TB` (SI units, powers of 1000).
-pub fn format_bytes(bytes: f64) -> String {
-    if !bytes.is_finite() {
-        return String::from("more than can be counted");
-    }
-    const UNITS: [&str; 7] = ["B", "kB", "MB", "GB", "TB", "PB", "EB"];
-    let mut value = bytes.max(0.0);
-    let mut unit = 0;
-    while value >= 1000.0 && unit + 1 < UNITS.len() {
-        value /= 1000.0;
-        unit += 1;
-    }
-    if unit + 1 == UNITS.len() && value >= 1000.0 {
-        return format!("{bytes:.1e} B");
-    }
-    if value < 10.0 && unit > 0 {
-        format!("{value:.2} {}", UNITS[unit])
-    } else if value < 100.0 && unit > 0 {
-        format!("{value:.1} {}", UNITS[unit])
-    } else {
-        format!("{value:.0} {}", UNITS[unit])
-    }
-}
-
 impl Estimate {
     /// The estimate and what it counts: `about 2.1 GB (162610 particles, ...)`.
     pub fn describe(&self) -> String {
@@ -315,15 +293,6 @@ fn count_text(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn sizes_read_as_si_units() {
-        assert_eq!(format_bytes(812.0), "812 B");
-        assert_eq!(format_bytes(2.14e9), "2.14 GB");
-        assert_eq!(format_bytes(1.6e12), "1.60 TB");
-        assert_eq!(format_bytes(45.3e6), "45.3 MB");
-        assert_eq!(format_bytes(f64::INFINITY), "more than can be counted");
-    }
 
     /// The 3D column at a spacing of 1 nm (3.1e16 particles) is refused under 16 GB, with the
     /// estimate and the finest spacing that fits: the estimate at that spacing fits, and at a

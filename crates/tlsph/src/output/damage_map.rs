@@ -64,7 +64,7 @@ struct CaseInfo {
 }
 
 fn case_info(run: &Path) -> Option<CaseInfo> {
-    let text = std::fs::read_to_string(run.join(super::run::CASE_COPY)).ok()?;
+    let text = std::fs::read_to_string(run.join(super::files::CASE_COPY)).ok()?;
     let table: toml::Table = text.parse().ok()?;
     let float = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
     let disc = table.get("discretisation")?;

@@ -36,7 +36,7 @@ fn plot_err(path: &Path) -> impl Fn(super::plot::PlotError) -> Error + '_ {
 /// Quantity of each gauge, read from the copy of the case in the run directory
 /// (`case.toml`); a gauge not found there is taken as `stress_xx`.
 fn gauge_quantities(run: &Path) -> Vec<(String, String)> {
-    let text = std::fs::read_to_string(run.join(super::run::CASE_COPY)).unwrap_or_default();
+    let text = std::fs::read_to_string(run.join(super::files::CASE_COPY)).unwrap_or_default();
     let table: toml::Table = text.parse().unwrap_or_default();
     table
         .get("gauge")
@@ -58,7 +58,7 @@ fn gauge_quantities(run: &Path) -> Vec<(String, String)> {
 /// The `--set` overrides recorded at the top of the run's `case.toml`, as a suffix for the
 /// figure titles (`""` without overrides; long lists are cut at 80 characters).
 fn overrides_suffix(run: &Path) -> String {
-    let text = std::fs::read_to_string(run.join(super::run::CASE_COPY)).unwrap_or_default();
+    let text = std::fs::read_to_string(run.join(super::files::CASE_COPY)).unwrap_or_default();
     let list = crate::case::recorded_overrides(&text);
     if list.is_empty() {
         return String::new();
@@ -129,7 +129,7 @@ pub fn default_overlay_dir(first_run: &Path) -> PathBuf {
 
 /// The unit of the energies of `energy.csv`, from the dimension of the case copy in `run`.
 fn energy_unit(run: &Path) -> &'static str {
-    let text = std::fs::read_to_string(run.join(super::run::CASE_COPY)).unwrap_or_default();
+    let text = std::fs::read_to_string(run.join(super::files::CASE_COPY)).unwrap_or_default();
     let table: toml::Table = text.parse().unwrap_or_default();
     match table.get("dimension").and_then(toml::Value::as_integer) {
         Some(1) => "energy [J/m^2, per unit area]",

@@ -5,6 +5,10 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// The copy of the case as run (overrides applied) in the output directory, which the
+/// figures and a restart read back.
+pub const CASE_COPY: &str = "case.toml";
+
 /// Writes `contents` to `path` atomically: to `path.tmp`, then a rename, so a reader (or a
 /// crash) never sees half a file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {

@@ -12,7 +12,7 @@
 use super::analysis::spall_of_run;
 use super::crack_surface::{has_crack_surface, write_crack_surface, CRACKS_DIR, CRACKS_PVD};
 use super::figures::draw_run;
-use super::files::{peak_memory_bytes, write_atomic, CsvTable};
+use super::files::{peak_memory_bytes, write_atomic, CsvTable, CASE_COPY};
 use super::snapshot::{
     write_cracks, write_faces, write_final, write_snapshot, write_snapshot_piece, SNAPSHOT_FIELDS,
 };
@@ -26,8 +26,6 @@ use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// File name of the copy of the case as run.
-pub const CASE_COPY: &str = "case.toml";
 /// The particle snapshots' collection and the folder of their files.
 const SNAPSHOTS_PVD: &str = "particles.pvd";
 /// See [`SNAPSHOTS_PVD`].

@@ -10,8 +10,8 @@
 //!   default plane model with `D_c = 0` (an instant cut).
 
 use crate::support::{body1, copper_elastic, setup1};
-use tlsph::damage::{CochranBannerVariant, DamageModel, NeighbourCriterion};
 use tlsph::dim::Vector;
+use tlsph::material::{CochranBannerVariant, DamageModel, NeighbourCriterion};
 use tlsph::{Eos, Material, Numerics, Simulation};
 
 const DX: f64 = 1.0e-5;
