@@ -731,7 +731,7 @@ fn run_prepared(
         }
         !stop.load(Ordering::SeqCst)
     };
-    let result = prepared.run(&opts, &mut observer);
+    let result = tlsph::output::run_prepared(&mut prepared, &opts, &mut observer);
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }

@@ -43,6 +43,7 @@ use std::process::Command;
 use std::time::Instant;
 use tlsph::bonds::BondKernels;
 use tlsph::case::{self, Prepared};
+use tlsph::damage::bond::BondDamage;
 use tlsph::forces::{compute_forces, ForceInputs};
 use tlsph::stress::{deformation_gradient_solid, update_particle, StressInputs};
 use tlsph::Simulation;
@@ -196,33 +197,19 @@ struct Split {
 /// stage without hourglass control, on the current state (the inputs of the step before are
 /// approximated by the current ones: same arithmetic, same memory traffic).
 fn time_stages(sim: &Simulation<3>) -> Split {
-    let p = &sim.particles;
+    let p = sim.particles();
     let n = sim.len();
-    let dt = sim.last_dt.max(1e-12);
-    let mut offsets = Vec::new();
-    sim.planes.layer_offsets(&mut offsets);
-    let sinp = StressInputs {
-        x: &p.motion.x,
-        offsets: &offsets,
-        layer: &p.reference.layer,
-        x0: &p.reference.x0,
-        volume0: &p.reference.volume0,
-        correction: &p.reference.correction,
-        material_of: &p.reference.material,
-        body_of: &p.reference.body,
-        bodies: &sim.bodies,
-        materials: &sim.materials,
-        f_old: &p.deformation.f,
-        bonds: &sim.bonds,
-        planes: &sim.planes,
-        stencil: &sim.bond_damage.stencil,
-        pair_damage: &sim.pairs.damage,
-        kernels: &sim.bond_kernels,
-        jumps: &sim.cracks.jumps,
-        layer_reach: sim.layer_reach,
+    let dt = sim.last_dt().max(1e-12);
+    let view = sim.damage().view();
+    let sinp = StressInputs::new(
+        &p.reference,
+        &p.motion,
+        sim.topology(),
+        sim.model(),
+        view,
+        &p.deformation.f,
         dt,
-        viscosity: sim.viscosity(),
-    };
+    );
     let state = &p.thermo.state;
     let stress = &p.thermo.stress;
     let mut out = vec![update_particle(&sinp, 0, &state[0], &stress[0]); n];
@@ -245,36 +232,11 @@ fn time_stages(sim: &Simulation<3>) -> Split {
     let xi: Vec<_> = (0..n)
         .map(|i| {
             let mut w = p.motion.x[i];
-            w[0] -= offsets[p.reference.layer[i] as usize];
+            w[0] -= view.offsets[p.reference.layer[i] as usize];
             w
         })
         .collect();
-    let finp = ForceInputs {
-        x0: &p.reference.x0,
-        volume0: &p.reference.volume0,
-        mass: &p.reference.mass,
-        layer: &p.reference.layer,
-        material: &p.reference.material,
-        pk: &p.deformation.pk,
-        f_dot: &p.deformation.f_dot,
-        f: &p.deformation.f,
-        xi: &xi,
-        v: &p.motion.v,
-        xi_dot: &p.motion.v,
-        impedance: &sim.impedance,
-        modulus: &sim.modulus,
-        damage: &sim.pairs.damage,
-        bonds: &sim.bonds,
-        planes: &sim.planes,
-        kernels: &sim.bond_kernels,
-        jumps: &sim.cracks.jumps,
-        h: sim.h,
-        hourglass: sim.numerics.hourglass,
-        interface_stiffness: sim.numerics.interface_stiffness,
-        interface_damping: sim.numerics.interface_damping,
-        pair_block: sim.pair_block,
-        block_origin: 0,
-    };
+    let finp = ForceInputs::new(p, sim.topology(), sim.model(), view, &xi, &p.motion.v, 0);
     let mut acc = vec![p.motion.acc[0]; n];
     let mut heating = vec![0.0; n];
     let t0 = Instant::now();
@@ -375,13 +337,18 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
             }
         }
         let med_of = |f: fn(&Split) -> f64| median(splits.iter().map(f).collect());
+        let no_pairs = Vec::new();
+        let pair_damage = sim
+            .damage()
+            .model::<BondDamage>()
+            .map_or(&no_pairs, |b| &b.pair_damage);
         println!(
             "RESULT particles={} bonds={} threads={} steps={} build_s={:.6} wall_s={:.6} \
              cpu_s={:.3} step_p10={:.6} step_med={:.6} split_step={:.6} split_stress={:.6} \
              split_fgrad={:.6} split_forces={:.6} split_forces_no_hg={:.6} hwm_build_kb={} \
              hwm_kb={} rss_kb={} bonds_cap={} bonds_len={} pairs_cap={} pairs_len={}",
             sim.len(),
-            sim.bonds.len(),
+            sim.topology().bonds().len(),
             threads,
             steps,
             build_s,
@@ -397,22 +364,22 @@ fn child(col: Column, threads: usize, warmup: usize, steps: usize, stages: bool)
             hwm_build,
             status_kb("VmHWM:"),
             status_kb("VmRSS:"),
-            bytes(&sim.bonds.offsets, true)
-                + bytes(&sim.bonds.neighbour, true)
-                + bytes(&sim.bonds.pair, true)
-                + kernel_ids(&sim.bond_kernels, true),
-            bytes(&sim.bonds.offsets, false)
-                + bytes(&sim.bonds.neighbour, false)
-                + bytes(&sim.bonds.pair, false)
-                + kernel_ids(&sim.bond_kernels, false),
-            bytes(&sim.pairs.i, true)
-                + bytes(&sim.pairs.j, true)
-                + bytes(&sim.pairs.area, true)
-                + bytes(&sim.pairs.damage, true),
-            bytes(&sim.pairs.i, false)
-                + bytes(&sim.pairs.j, false)
-                + bytes(&sim.pairs.area, false)
-                + bytes(&sim.pairs.damage, false),
+            bytes(&sim.topology().bonds().offsets, true)
+                + bytes(&sim.topology().bonds().neighbour, true)
+                + bytes(&sim.topology().bonds().pair, true)
+                + kernel_ids(sim.topology().kernels(), true),
+            bytes(&sim.topology().bonds().offsets, false)
+                + bytes(&sim.topology().bonds().neighbour, false)
+                + bytes(&sim.topology().bonds().pair, false)
+                + kernel_ids(sim.topology().kernels(), false),
+            bytes(&sim.topology().pairs().i, true)
+                + bytes(&sim.topology().pairs().j, true)
+                + bytes(&sim.topology().pairs().area, true)
+                + bytes(pair_damage, true),
+            bytes(&sim.topology().pairs().i, false)
+                + bytes(&sim.topology().pairs().j, false)
+                + bytes(&sim.topology().pairs().area, false)
+                + bytes(pair_damage, false),
         );
     });
 }

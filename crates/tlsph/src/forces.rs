@@ -11,12 +11,14 @@
 //! `(1 - D_ij)` multiplies the whole pair term, both halves. Each row writes only its own
 //! particle.
 
+use crate::bond_state::{RowJumps, RowView};
 use crate::bonds::{grad_w0, BondKernels, BondLookup, Bonds, Lookup};
-use crate::cracks::{Jumps, RowJumps};
 use crate::dim::{Tensor, Vector};
 use crate::hourglass;
 use crate::kernel::Kernel;
-use crate::planes::Planes;
+use crate::model::Model;
+use crate::particles::Particles;
+use crate::topology::Topology;
 use rayon::prelude::*;
 
 /// Read-only inputs of the force stage.
@@ -47,17 +49,13 @@ pub struct ForceInputs<'a, const D: usize> {
     pub xi_dot: &'a [Vector<D>],
     /// Hourglass impedance `Z` of each particle (kg/(m^2 s)).
     pub impedance: &'a [f64],
-    /// Bond damage of each pair, 0 = intact; empty where there are no pairs (no bond damage
-    /// model).
-    pub damage: &'a [f64],
     /// Bonds.
     pub bonds: &'a Bonds,
-    /// Openable planes.
-    pub planes: &'a Planes,
     /// Kernel data of the bonds.
     pub kernels: &'a BondKernels<D>,
-    /// Crack jumps of the bonds and their rates (`cracks`).
-    pub jumps: &'a Jumps<D>,
+    /// The state of the bonds: cut planes, pair damage (0 = intact; empty where there are no
+    /// pairs), crack jumps and their rates.
+    pub view: RowView<'a, D>,
     /// Smoothing length (m).
     pub h: f64,
     /// Hourglass coefficient `alpha` (-).
@@ -72,6 +70,48 @@ pub struct ForceInputs<'a, const D: usize> {
     /// rank's part of a decomposed simulation (`domain`) sums every pair in the order one
     /// process does; 0 in one process.
     pub block_origin: usize,
+}
+
+impl<'a, const D: usize> ForceInputs<'a, D> {
+    /// The inputs of the force stage: the particles' state, the solid positions `xi` and
+    /// velocities `xi_dot` (the plane openings and their rates removed), and `block_origin`,
+    /// the global index of particle 0 (0 in one process).
+    pub fn new(
+        particles: &'a Particles<D>,
+        topology: &'a Topology<D>,
+        model: &'a Model,
+        view: RowView<'a, D>,
+        xi: &'a [Vector<D>],
+        xi_dot: &'a [Vector<D>],
+        block_origin: usize,
+    ) -> Self {
+        let p = particles;
+        let numerics = model.numerics();
+        ForceInputs {
+            x0: &p.reference.x0,
+            volume0: &p.reference.volume0,
+            mass: &p.reference.mass,
+            layer: &p.reference.layer,
+            material: &p.reference.material,
+            pk: &p.deformation.pk,
+            f_dot: &p.deformation.f_dot,
+            f: &p.deformation.f,
+            xi,
+            v: &p.motion.v,
+            xi_dot,
+            impedance: model.impedance(),
+            modulus: model.modulus(),
+            bonds: topology.bonds(),
+            kernels: topology.kernels(),
+            view,
+            h: topology.h(),
+            hourglass: numerics.hourglass,
+            interface_stiffness: numerics.interface_stiffness,
+            interface_damping: numerics.interface_damping,
+            pair_block: topology.pair_block(),
+            block_origin,
+        }
+    }
 }
 
 /// The fewest particles in a block of the pair loop: blocks are the loop's parallel tasks.
@@ -112,7 +152,7 @@ pub fn compute_forces<const D: usize>(
     // Without pair damage (no bond damage model) the loop reads neither the pair index nor
     // the damage of a bond.
     let out = (acc, heating, hourglass_force);
-    match (inp.kernels.lookup(), inp.damage.is_empty()) {
+    match (inp.kernels.lookup(), inp.view.pair_damage.is_empty()) {
         (Lookup::Table(lookup), true) => rows::<D, false>(inp, &lookup, out),
         (Lookup::Table(lookup), false) => rows::<D, true>(inp, &lookup, out),
         (Lookup::Computed(lookup), true) => rows::<D, false>(inp, &lookup, out),
@@ -291,7 +331,7 @@ fn row_pairs<const D: usize, const DAMAGE: bool>(
     i: usize,
     out: &mut Block<D>,
 ) {
-    match inp.jumps.row(i, inp.bonds.row(i).len()) {
+    match inp.view.jumps.row(i, inp.bonds.row(i).len()) {
         None => row_pairs_with::<D, DAMAGE>(inp, arrays, lookup, i, (), out),
         Some(slots) => row_pairs_with::<D, DAMAGE>(inp, arrays, lookup, i, slots, out),
     }
@@ -322,7 +362,7 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
     let volume0_i = volume0[i];
     let pk_i = pk[i];
     let material_i = material[i];
-    let uncut = inp.planes.uncut_span(layer[i]);
+    let uncut = inp.view.cuts.uncut_span(layer[i]);
     let z_i = impedance[i];
     let f_dot_i = f_dot[i];
     let xi_dot_i = xi_dot[i];
@@ -339,7 +379,7 @@ fn row_pairs_with<const D: usize, const DAMAGE: bool>(
         assert!(j < n, "bond {} of particle {i} to {j} of {n}", start + k);
         let slot = slots.slot(k);
         let damage = if DAMAGE {
-            inp.damage[inp.bonds.pair[start + k] as usize]
+            inp.view.pair_damage[inp.bonds.pair[start + k] as usize]
         } else {
             0.0
         };

@@ -33,9 +33,10 @@
 //! disc `(y - y_g)^2 + (z - z_g)^2 <= r^2`), the central spot of a plate that a probe or a
 //! small gauge sees.
 
+use crate::diagnostics::Probe;
 use crate::dim::Vector;
 use crate::kernel::Kernel;
-use crate::simulation::Simulation;
+use crate::model::Body;
 use serde::{Deserialize, Serialize};
 
 /// What a gauge records.
@@ -126,271 +127,271 @@ impl<const D: usize> Gauge<D> {
     }
 }
 
-impl<const D: usize> Simulation<D> {
-    /// The layer whose particles a gauge reads (over several ranks its owner reads it): the
-    /// layer of the gauge point, or of its face for velocimetry.
-    fn gauge_layer(&self, g: &Gauge<D>) -> usize {
-        let x = if g.quantity.on_face() {
-            self.gauge_face(g).0
-        } else {
-            g.position[0]
-        };
-        self.lattice.layer_of(x)
-    }
+/// The layer whose particles a gauge reads (over several ranks its owner reads it): the
+/// layer of the gauge point, or of its face for velocimetry.
+fn gauge_layer<const D: usize>(p: &Probe<D>, g: &Gauge<D>) -> usize {
+    let x = if g.quantity.on_face() {
+        face(p.model.bodies(), g).0
+    } else {
+        g.position[0]
+    };
+    p.topology.lattice().layer_of(x)
+}
 
-    /// `value` of the rank that owns the layer gauge `g` reads, on every rank (collective);
-    /// `value` itself in one process.
-    fn read_by_gauge_owner(&self, g: &Gauge<D>, value: impl FnOnce() -> f64) -> f64 {
-        match &self.domain {
-            None => value(),
-            Some(d) => {
-                let mine = d.owns_layer(self.gauge_layer(g));
-                let v = if mine { value() } else { f64::NAN };
-                d.pick(&[v], &[mine])[0]
+/// `value` of the rank that owns the layer gauge `g` reads, on every rank (collective);
+/// `value` itself in one process.
+fn read_by_gauge_owner<const D: usize>(
+    p: &Probe<D>,
+    g: &Gauge<D>,
+    value: impl FnOnce() -> f64,
+) -> f64 {
+    match p.halo.domain() {
+        None => value(),
+        Some(d) => {
+            let mine = d.owns_layer(gauge_layer(p, g));
+            let v = if mine { value() } else { f64::NAN };
+            d.pick(&[v], &[mine])[0]
+        }
+    }
+}
+
+/// Current readings of the gauges (SI units), collective over ranks.
+pub fn values<const D: usize>(p: &Probe<D>, gauges: &[Gauge<D>]) -> Vec<f64> {
+    match p.halo.domain() {
+        None => gauges.iter().map(|g| value(p, g)).collect(),
+        Some(d) => {
+            let mine: Vec<bool> = gauges
+                .iter()
+                .map(|g| d.owns_layer(gauge_layer(p, g)))
+                .collect();
+            let values: Vec<f64> = gauges
+                .iter()
+                .zip(&mine)
+                .map(|(g, &m)| if m { value(p, g) } else { f64::NAN })
+                .collect();
+            d.pick(&values, &mine)
+        }
+    }
+}
+
+/// Current reading of a gauge (SI units), of this process's particles (see
+/// [`values`] for a decomposed simulation).
+pub fn value<const D: usize>(p: &Probe<D>, g: &Gauge<D>) -> f64 {
+    let lattice = p.topology.lattice();
+    let dx = lattice.spacing;
+    let u = (g.position[0] - lattice.origin[0]) / dx;
+    match g.quantity {
+        Quantity::StressXx if lattice.is_turned() || g.region.is_some() => traction_across(p, g),
+        Quantity::FreeSurfaceVelocity | Quantity::InterfaceVelocity => face_velocity(p, g).0,
+        Quantity::StressXx => {
+            // Plane k lies at u = k + 1.
+            let planes = p.topology.planes();
+            if planes == 0 {
+                return 0.0;
+            }
+            let at = (u - 1.0).clamp(0.0, (planes - 1) as f64);
+            let k0 = at.floor() as usize;
+            let frac = at - k0 as f64;
+            let t0 = plane_traction(p, k0, g.body);
+            if frac < 1e-9 || k0 + 1 >= planes {
+                t0
+            } else {
+                (1.0 - frac) * t0 + frac * plane_traction(p, k0 + 1, g.body)
+            }
+        }
+        q => {
+            let Some((first, last)) = body_layers(p, g.body) else {
+                return f64::NAN;
+            };
+            let c = (u - 0.5).clamp(first as f64, last as f64);
+            let l0 = c.floor() as usize;
+            let frac = c - l0 as f64;
+            let v0 = layer_mean(p, l0, g.body, q);
+            if frac < 1e-9 || l0 + 1 > last {
+                v0
+            } else {
+                (1.0 - frac) * v0 + frac * layer_mean(p, l0 + 1, g.body, q)
             }
         }
     }
+}
 
-    /// Current readings of the gauges (SI units), collective over ranks.
-    pub fn gauge_values(&self, gauges: &[Gauge<D>]) -> Vec<f64> {
-        match &self.domain {
-            None => gauges.iter().map(|g| self.gauge_value(g)).collect(),
-            Some(d) => {
-                let mine: Vec<bool> = gauges
-                    .iter()
-                    .map(|g| d.owns_layer(self.gauge_layer(g)))
-                    .collect();
-                let values: Vec<f64> = gauges
-                    .iter()
-                    .zip(&mine)
-                    .map(|(g, &m)| if m { self.gauge_value(g) } else { f64::NAN })
-                    .collect();
-                d.pick(&values, &mine)
-            }
-        }
+/// Normal traction across plane `k` through bonds with an end in `body`, per unit area of
+/// the body's cross-section there.
+fn plane_traction<const D: usize>(p: &Probe<D>, k: usize, body: usize) -> f64 {
+    let b = body as u16;
+    let r = &p.particles.reference;
+    let count = |l: usize| p.topology.layer(l).filter(|&i| r.body[i] == b).count();
+    let n = count(k).max(count(k + 1));
+    if n == 0 {
+        return 0.0;
     }
+    let area = n as f64 * p.topology.spacing().powi(D as i32 - 1);
+    p.topology
+        .plane_traction(r, k, &p.particles.deformation.pk, Some(b), area)
+}
 
-    /// Current reading of a gauge (SI units), of this process's particles (see
-    /// [`Simulation::gauge_values`] for a decomposed simulation).
-    pub fn gauge_value(&self, g: &Gauge<D>) -> f64 {
-        let dx = self.lattice.spacing;
-        let u = (g.position[0] - self.lattice.origin[0]) / dx;
-        match g.quantity {
-            Quantity::StressXx if self.lattice.is_turned() || g.region.is_some() => {
-                self.traction_across(g)
-            }
-            Quantity::FreeSurfaceVelocity | Quantity::InterfaceVelocity => self.face_velocity(g).0,
-            Quantity::StressXx => {
-                // Plane k lies at u = k + 1.
-                let planes = self.planes.kind.len();
-                if planes == 0 {
-                    return 0.0;
-                }
-                let p = (u - 1.0).clamp(0.0, (planes - 1) as f64);
-                let k0 = p.floor() as usize;
-                let frac = p - k0 as f64;
-                let t0 = self.plane_traction(k0, g.body);
-                if frac < 1e-9 || k0 + 1 >= planes {
-                    t0
-                } else {
-                    (1.0 - frac) * t0 + frac * self.plane_traction(k0 + 1, g.body)
-                }
-            }
-            q => {
-                let Some((first, last)) = self.body_layers(g.body) else {
-                    return f64::NAN;
-                };
-                let c = (u - 0.5).clamp(first as f64, last as f64);
-                let l0 = c.floor() as usize;
-                let frac = c - l0 as f64;
-                let v0 = self.layer_mean(l0, g.body, q);
-                if frac < 1e-9 || l0 + 1 > last {
-                    v0
-                } else {
-                    (1.0 - frac) * v0 + frac * self.layer_mean(l0 + 1, g.body, q)
-                }
-            }
+/// Normal traction across the plane `X = x` of the case's frame through the gauge (Pa,
+/// tension positive): the x component of the pair stress forces of the pairs whose
+/// reference segment crosses it (`X_i < x <= X_j`, each pair once, an end in the gauge's
+/// body), over the body's lateral cross-section. On a turned lattice no lattice plane lies
+/// along the gauge plane, and this is the traction a foil gauge across the column reads.
+///
+/// With a `region`, only the pairs whose crossing point `X_i + t (X_j - X_i)`,
+/// `t = (x - X_i)/(X_j - X_i)`, lies in the spot count, over the area of the spot within
+/// the body's cross-section ([`spot_area`]). The crossing point may lie beyond a symmetry
+/// plane (a pair to a ghost): it then stands for its mirror pair, which starts at a ghost
+/// and is not summed, so a spot centred on a symmetry plane is exact.
+fn traction_across<const D: usize>(p: &Probe<D>, g: &Gauge<D>) -> f64 {
+    let x = g.position[0];
+    let r = &p.particles.reference;
+    let pk = &p.particles.deformation.pk;
+    let b = g.body as u16;
+    let t = p.topology;
+    let (bonds, kernels, lattice) = (t.bonds(), t.kernels(), t.lattice());
+    let reach = Kernel::SUPPORT * t.h();
+    let lo = lattice.layer_of(x - reach);
+    let hi = lattice.layer_of(x);
+    let mut sum = 0.0;
+    for i in t.layers_range(lo, hi) {
+        if r.x0[i][0] >= x {
+            continue;
         }
-    }
-
-    /// Normal traction across plane `k` through bonds with an end in `body`, per unit area of
-    /// the body's cross-section there.
-    fn plane_traction(&self, k: usize, body: usize) -> f64 {
-        let b = body as u16;
-        let r = &self.particles.reference;
-        let count = |l: usize| {
-            (self.layer_start[l]..self.layer_start[l + 1])
-                .filter(|&i| r.body[i] == b)
-                .count()
-        };
-        let n = count(k).max(count(k + 1));
-        if n == 0 {
-            return 0.0;
-        }
-        let area = n as f64 * self.lattice.spacing.powi(D as i32 - 1);
-        self.traction_from(k, &self.particles.deformation.pk, Some(b), area)
-    }
-
-    /// Normal traction across the plane `X = x` of the case's frame through the gauge (Pa,
-    /// tension positive): the x component of the pair stress forces of the pairs whose
-    /// reference segment crosses it (`X_i < x <= X_j`, each pair once, an end in the gauge's
-    /// body), over the body's lateral cross-section. On a turned lattice no lattice plane lies
-    /// along the gauge plane, and this is the traction a foil gauge across the column reads.
-    ///
-    /// With a `region`, only the pairs whose crossing point `X_i + t (X_j - X_i)`,
-    /// `t = (x - X_i)/(X_j - X_i)`, lies in the spot count, over the area of the spot within
-    /// the body's cross-section ([`spot_area`]). The crossing point may lie beyond a symmetry
-    /// plane (a pair to a ghost): it then stands for its mirror pair, which starts at a ghost
-    /// and is not summed, so a spot centred on a symmetry plane is exact.
-    fn traction_across(&self, g: &Gauge<D>) -> f64 {
-        let x = g.position[0];
-        let r = &self.particles.reference;
-        let pk = &self.particles.deformation.pk;
-        let b = g.body as u16;
-        let reach = Kernel::SUPPORT * self.h;
-        let lo = self.lattice.layer_of(x - reach);
-        let hi = self.lattice.layer_of(x);
-        let mut sum = 0.0;
-        for i in self.layer_start[lo]..self.layer_start[hi + 1] {
-            if r.x0[i][0] >= x {
+        for k in bonds.row(i) {
+            let j = bonds.neighbour[k] as usize;
+            if r.x0[j][0] < x || (r.body[i] != b && r.body[j] != b) {
                 continue;
             }
-            for k in self.bonds.row(i) {
-                let j = self.bonds.neighbour[k] as usize;
-                if r.x0[j][0] < x || (r.body[i] != b && r.body[j] != b) {
+            if g.region.is_some() {
+                let t = (x - r.x0[i][0]) / (r.x0[j][0] - r.x0[i][0]);
+                if !g.in_spot(&(r.x0[i] + (r.x0[j] - r.x0[i]) * t)) {
                     continue;
                 }
-                if g.region.is_some() {
-                    let t = (x - r.x0[i][0]) / (r.x0[j][0] - r.x0[i][0]);
-                    if !g.in_spot(&(r.x0[i] + (r.x0[j] - r.x0[i]) * t)) {
-                        continue;
-                    }
-                }
-                let gw = self.bond_kernels.bond(k, &r.x0, i, j).grad_w0;
-                let f: Vector<D> = (pk[i] + pk[j]) * gw * (r.volume0[i] * r.volume0[j]);
-                sum += f[0];
             }
+            let gw = kernels.bond(k, &r.x0, i, j).grad_w0;
+            let f: Vector<D> = (pk[i] + pk[j]) * gw * (r.volume0[i] * r.volume0[j]);
+            sum += f[0];
         }
-        let body = &self.bodies[g.body];
-        let area = match g.region {
-            None => (1..D).map(|a| body.hi[a] - body.lo[a]).product(),
-            Some(radius) => spot_area::<D>(&g.position, radius, &body.lo, &body.hi),
+    }
+    let body = &p.model.bodies()[g.body];
+    let area = match g.region {
+        None => (1..D).map(|a| body.hi[a] - body.lo[a]).product(),
+        Some(radius) => spot_area::<D>(&g.position, radius, &body.lo, &body.hi),
+    };
+    sum / area
+}
+
+/// The face of the gauge's body normal to x nearest the gauge point: its x (m) and the x
+/// component of its outward normal (`-1` at the body's smallest x, `+1` at its largest).
+pub fn face<const D: usize>(bodies: &[Body], g: &Gauge<D>) -> (f64, f64) {
+    let body = &bodies[g.body];
+    let (lo, hi) = (body.lo[0], body.hi[0]);
+    if (g.position[0] - lo).abs() <= (g.position[0] - hi).abs() {
+        (lo, -1.0)
+    } else {
+        (hi, 1.0)
+    }
+}
+
+/// Velocimetry: the mean of `n . v` over the surface particles of the gauge's face (module
+/// documentation), and how many particles that mean is over. `interface_velocity` averages
+/// the sample's band and the window's band, each with weight 1/2. NaN without particles.
+fn face_velocity<const D: usize>(p: &Probe<D>, g: &Gauge<D>) -> (f64, usize) {
+    let (face, normal) = face(p.model.bodies(), g);
+    let lattice = p.topology.lattice();
+    let dx = lattice.spacing;
+    let r = &p.particles.reference;
+    let v = &p.particles.motion.v;
+    let b = g.body as u16;
+    let lo = lattice.layer_of(face - dx);
+    let hi = lattice.layer_of(face + dx);
+    // (sum, count) of the sample's band and of the band across the face.
+    let (mut inner, mut outer) = ((0.0, 0usize), (0.0, 0usize));
+    for i in p.topology.layers_range(lo, hi) {
+        let d = (r.x0[i][0] - face) * normal;
+        if d.abs() >= dx * (1.0 - 1e-9) || !g.in_spot(&r.x0[i]) {
+            continue;
+        }
+        let side = if r.body[i] == b && d < 0.0 {
+            &mut inner
+        } else if r.body[i] != b && d > 0.0 {
+            &mut outer
+        } else {
+            continue;
         };
-        sum / area
+        side.0 += normal * v[i][0];
+        side.1 += 1;
     }
+    let mean = |(s, n): (f64, usize)| if n == 0 { f64::NAN } else { s / n as f64 };
+    match g.quantity {
+        Quantity::InterfaceVelocity => (0.5 * (mean(inner) + mean(outer)), inner.1.min(outer.1)),
+        _ => (mean(inner), inner.1),
+    }
+}
 
-    /// The face of the gauge's body normal to x nearest the gauge point: its x (m) and the x
-    /// component of its outward normal (`-1` at the body's smallest x, `+1` at its largest).
-    pub fn gauge_face(&self, g: &Gauge<D>) -> (f64, f64) {
-        let body = &self.bodies[g.body];
-        let (lo, hi) = (body.lo[0], body.hi[0]);
-        if (g.position[0] - lo).abs() <= (g.position[0] - hi).abs() {
-            (lo, -1.0)
-        } else {
-            (hi, 1.0)
+/// How many particles a velocimetry gauge averages over (0 means the gauge reads nothing:
+/// its spot holds no surface particle, or an interface gauge has no window across its
+/// face); `None` for the other quantities.
+pub fn particles<const D: usize>(p: &Probe<D>, g: &Gauge<D>) -> Option<usize> {
+    g.quantity
+        .on_face()
+        .then(|| read_by_gauge_owner(p, g, || face_velocity(p, g).1 as f64) as usize)
+}
+
+/// First and last layer that hold particles of `body`.
+fn body_layers<const D: usize>(p: &Probe<D>, body: usize) -> Option<(usize, usize)> {
+    if let Some(d) = p.halo.domain() {
+        return d.body_layers.get(body).copied().flatten();
+    }
+    let r = &p.particles.reference;
+    let b = body as u16;
+    let real = p.halo.real();
+    let first = (0..real).find(|&i| r.body[i] == b)?;
+    let last = (0..real).rev().find(|&i| r.body[i] == b)?;
+    Some((r.layer[first] as usize, r.layer[last] as usize))
+}
+
+fn layer_mean<const D: usize>(probe: &Probe<D>, l: usize, body: usize, q: Quantity) -> f64 {
+    let p = probe.particles;
+    let mut sum = 0.0;
+    let mut n = 0usize;
+    for i in probe.topology.layer(l) {
+        if p.reference.body[i] as usize != body {
+            continue;
         }
-    }
-
-    /// Velocimetry: the mean of `n . v` over the surface particles of the gauge's face (module
-    /// documentation), and how many particles that mean is over. `interface_velocity` averages
-    /// the sample's band and the window's band, each with weight 1/2. NaN without particles.
-    fn face_velocity(&self, g: &Gauge<D>) -> (f64, usize) {
-        let (face, normal) = self.gauge_face(g);
-        let dx = self.lattice.spacing;
-        let r = &self.particles.reference;
-        let v = &self.particles.motion.v;
-        let b = g.body as u16;
-        let lo = self.lattice.layer_of(face - dx);
-        let hi = self.lattice.layer_of(face + dx);
-        // (sum, count) of the sample's band and of the band across the face.
-        let (mut inner, mut outer) = ((0.0, 0usize), (0.0, 0usize));
-        for i in self.layer_start[lo]..self.layer_start[hi + 1] {
-            let d = (r.x0[i][0] - face) * normal;
-            if d.abs() >= dx * (1.0 - 1e-9) || !g.in_spot(&r.x0[i]) {
-                continue;
-            }
-            let side = if r.body[i] == b && d < 0.0 {
-                &mut inner
-            } else if r.body[i] != b && d > 0.0 {
-                &mut outer
-            } else {
-                continue;
-            };
-            side.0 += normal * v[i][0];
-            side.1 += 1;
-        }
-        let mean = |(s, n): (f64, usize)| if n == 0 { f64::NAN } else { s / n as f64 };
-        match g.quantity {
-            Quantity::InterfaceVelocity => {
-                (0.5 * (mean(inner) + mean(outer)), inner.1.min(outer.1))
-            }
-            _ => (mean(inner), inner.1),
-        }
-    }
-
-    /// How many particles a velocimetry gauge averages over (0 means the gauge reads nothing:
-    /// its spot holds no surface particle, or an interface gauge has no window across its
-    /// face); `None` for the other quantities.
-    pub fn gauge_particles(&self, g: &Gauge<D>) -> Option<usize> {
-        g.quantity
-            .on_face()
-            .then(|| self.read_by_gauge_owner(g, || self.face_velocity(g).1 as f64) as usize)
-    }
-
-    /// First and last layer that hold particles of `body`.
-    fn body_layers(&self, body: usize) -> Option<(usize, usize)> {
-        if let Some(d) = &self.domain {
-            return d.body_layers.get(body).copied().flatten();
-        }
-        let r = &self.particles.reference;
-        let b = body as u16;
-        let first = (0..self.len()).find(|&i| r.body[i] == b)?;
-        let last = (0..self.len()).rev().find(|&i| r.body[i] == b)?;
-        Some((r.layer[first] as usize, r.layer[last] as usize))
-    }
-
-    fn layer_mean(&self, l: usize, body: usize, q: Quantity) -> f64 {
-        let p = &self.particles;
-        let mut sum = 0.0;
-        let mut n = 0usize;
-        for i in self.layer_start[l]..self.layer_start[l + 1] {
-            if p.reference.body[i] as usize != body {
-                continue;
-            }
-            let v = &p.motion.v[i];
-            sum += match q {
-                Quantity::VelocityX => v[0],
-                Quantity::VelocityY => {
-                    if D > 1 {
-                        v[1]
-                    } else {
-                        0.0
-                    }
+        let v = &p.motion.v[i];
+        sum += match q {
+            Quantity::VelocityX => v[0],
+            Quantity::VelocityY => {
+                if D > 1 {
+                    v[1]
+                } else {
+                    0.0
                 }
-                Quantity::VelocityZ => {
-                    if D > 2 {
-                        v[2]
-                    } else {
-                        0.0
-                    }
+            }
+            Quantity::VelocityZ => {
+                if D > 2 {
+                    v[2]
+                } else {
+                    0.0
                 }
-                Quantity::Pressure => p.thermo.state[i].pressure,
-                Quantity::Density => {
-                    let rho0 = self.materials[p.reference.material[i] as usize].density;
-                    rho0 / crate::dim::det(&p.deformation.f[i])
-                }
-                Quantity::PlasticStrain => p.thermo.state[i].plastic_strain,
-                Quantity::StressXx
-                | Quantity::FreeSurfaceVelocity
-                | Quantity::InterfaceVelocity => p.thermo.stress[i][(0, 0)],
-            };
-            n += 1;
-        }
-        if n == 0 {
-            f64::NAN
-        } else {
-            sum / n as f64
-        }
+            }
+            Quantity::Pressure => p.thermo.state[i].pressure,
+            Quantity::Density => {
+                let rho0 = probe.model.materials()[p.reference.material[i] as usize].density;
+                rho0 / crate::dim::det(&p.deformation.f[i])
+            }
+            Quantity::PlasticStrain => p.thermo.state[i].plastic_strain,
+            Quantity::StressXx | Quantity::FreeSurfaceVelocity | Quantity::InterfaceVelocity => {
+                p.thermo.stress[i][(0, 0)]
+            }
+        };
+        n += 1;
+    }
+    if n == 0 {
+        f64::NAN
+    } else {
+        sum / n as f64
     }
 }
 

@@ -6,7 +6,9 @@
 //!
 //! The order of the stages of a step is documented in [`simulation`]; the physics of each
 //! stage in its module: [`kernel`], [`kinematics`], [`material`], [`forces`], [`hourglass`],
-//! [`contact`], [`integrate`], [`gauge`].
+//! [`integrate`], [`gauge`]; what opens between particles (damage and contact) behind its one
+//! interface in [`opening`] and [`damage`], with the models [`planes`], [`cracks`] and
+//! [`damage::bond`].
 //!
 //! Most users run case files with the `tlsph` command (README.md, docs/case-format.md); from
 //! Rust, a case file is loaded with [`case::load`] and built with [`case::build`], or a
@@ -58,7 +60,7 @@
 //!     region: None,
 //! };
 //! let energy0 = sim.kinetic_energy() + sim.internal_energy();
-//! while sim.time < 0.3e-6 {
+//! while sim.time() < 0.3e-6 {
 //!     sim.step()?; // one stable time step (CFL 0.3)
 //! }
 //! let up = 304.0 / 2.0;
@@ -70,32 +72,39 @@
 //! # Ok::<(), tlsph::Error>(())
 //! ```
 
+pub mod bond_state;
 pub mod bonds;
 pub mod case;
-pub mod checkpoint;
-pub mod contact;
 pub mod cracks;
 pub mod damage;
+pub mod diagnostics;
 pub mod dim;
 pub mod domain;
 pub mod error;
 pub mod forces;
 pub mod gauge;
 pub mod halo;
+pub mod host;
 pub mod hourglass;
 pub mod integrate;
+pub mod interface_work;
 pub mod kernel;
 pub mod kinematics;
 pub mod material;
 pub mod memory;
+pub mod model;
 pub mod numerics;
+pub mod opening;
 pub mod output;
 pub mod particles;
 pub mod planes;
 pub mod setup;
 pub mod simulation;
 pub mod spall;
+pub mod state;
 pub mod stress;
+pub mod suggest;
+pub mod topology;
 pub mod validation;
 
 pub use error::{Error, Result};

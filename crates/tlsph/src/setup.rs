@@ -5,18 +5,23 @@
 use crate::bonds;
 use crate::cracks::{CrackGeometry, Cracks, FaceKind};
 use crate::damage::bond::BondDamage;
+use crate::damage::particle_failure::ParticleFailure;
+use crate::damage::Damage;
 use crate::dim::{det, Tensor, Tensor3, Vector};
 use crate::domain::{Communicator, Slab};
 use crate::error::{Error, Result};
-use crate::halo::{Ghosts, Period, SymmetryPlane};
+use crate::halo::{Ghosts, Halo, Period, SymmetryPlane};
+use crate::interface_work::InterfaceWork;
 use crate::kernel::Kernel;
 use crate::kinematics::compute_correction_with;
-use crate::material::DamageModel;
-use crate::material::{Material, PointState};
+use crate::material::{DamageModel, Material, PointState};
+use crate::model::{Body, Model};
 use crate::numerics::Numerics;
+use crate::opening::OpeningModel;
 use crate::particles::{fill_box, fill_box_turned, Lattice, Particles};
 use crate::planes::{PlaneKind, Planes};
-use crate::simulation::{Body, Scratch, Simulation};
+use crate::simulation::{Components, Simulation};
+use crate::topology::{Topology, TopologyParts};
 use std::sync::Arc;
 
 /// A body to fill with particles.
@@ -806,24 +811,6 @@ impl<const D: usize> Simulation<D> {
         t.tangent = (0..n)
             .map(|i| mat(i).density * mat(i).longitudinal_speed0().powi(2))
             .collect();
-        let impedance = (0..n).map(|i| mat(i).impedance0()).collect();
-
-        let modulus = (0..n)
-            .map(|i| mat(i).density * mat(i).longitudinal_speed0().powi(2))
-            .collect();
-        let scratch = Scratch {
-            offsets: Vec::new(),
-            saved: 0..0,
-            state_start: Vec::new(),
-            stress_start: Vec::new(),
-            interface_stress_old: Vec::new(),
-            volumetric_rate: vec![0.0; n],
-            xi_dot: Vec::new(),
-            xi: Vec::new(),
-            f_old: Vec::new(),
-            hourglass_force: Vec::new(),
-            heating: Vec::new(),
-        };
         let bodies = setup
             .bodies
             .iter()
@@ -855,38 +842,53 @@ impl<const D: usize> Simulation<D> {
                 cracks.distribute(d.comm.clone(), d.first, d.owned.clone(), shared, faces);
             }
         }
-        let mut sim = Simulation {
-            particles,
-            bonds,
-            bond_kernels,
-            pairs,
-            planes,
-            cracks,
-            bond_damage,
-            lattice,
-            layer_start,
-            materials: setup.materials,
-            material_names: setup.material_names,
+        let layers = lattice.layers;
+        let model = Model::new(
+            setup.materials,
+            setup.material_names,
             bodies,
             numerics,
-            h,
+            dx,
+            &material_of,
+        );
+        // The models of what opens between particles, in the order the step runs them
+        // (`damage`): a model without anything to do in this run is left out.
+        let mut models: Vec<Box<dyn OpeningModel<D>>> = Vec::new();
+        if !planes.active.is_empty() {
+            models.push(Box::new(planes));
+        }
+        if !cracks.is_empty() {
+            models.push(Box::new(cracks));
+        }
+        if !pairs.i.is_empty() {
+            models.push(Box::new(bond_damage));
+        }
+        if model.materials().iter().any(|m| {
+            m.damage
+                .as_ref()
+                .and_then(DamageModel::particle_failure)
+                .is_some()
+        }) {
+            models.push(Box::new(ParticleFailure));
+        }
+        let topology = Topology::new(TopologyParts {
+            bonds,
+            kernels: bond_kernels,
+            pairs,
+            lattice,
+            layer_start,
             layer_reach,
             pair_block,
-            impedance,
-            modulus,
-            interface_f: vec![Tensor::<D>::identity(); interface_particles.len()],
-            interface_particles,
-            real,
-            ghosts,
-            time: 0.0,
-            steps: 0,
-            last_dt: 0.0,
-            scratch,
-            domain,
-        };
-        sim.exchange_correction();
-        sim.initial_forces();
-        Ok(sim)
+            h,
+        });
+        Ok(Simulation::assemble(Components {
+            particles,
+            topology,
+            model,
+            damage: Damage::new(models, layers),
+            halo: Halo::new(real, ghosts, domain),
+            interface: InterfaceWork::new(interface_particles),
+        }))
     }
 }
 

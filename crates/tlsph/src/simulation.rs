@@ -1,236 +1,276 @@
-//! `Simulation<D>` owns the state and advances it; `step()` reads like the algorithm.
+//! `Simulation<D>` holds the components of a simulation and advances them; `step_by()` reads
+//! like the algorithm.
+//!
+//! The components, each in its own module with private state: the particles (`particles`),
+//! the reference topology (`topology`: bonds, kernels, pairs, lattice, layers), the model
+//! (`model`: materials, bodies, numerics), what opens between particles (`damage`: the damage
+//! and contact models behind one interface, `opening`), the halo (`halo`: symmetry and periodic
+//! ghosts, the rank exchange) and the bonded interfaces' work booking (`interface_work`); the
+//! diagnostics read them through a [`Probe`] (`diagnostics`, `gauge`).
 //!
 //! Stage order of one step (velocity Verlet, docs/physics.md 1.9):
 //! 1. `dt` from the CFL condition;
-//! 2. half kick `v += dt/2 a`, drift `x += dt v`; ghosts (symmetry planes) follow their
-//!    sources;
-//! 3. `compute_stress`: new `F` of every particle from solid positions, constitutive update;
-//! 4. `resolve_openings`: the return map of the openable lattice planes (contact: no tension
-//!    across a cut plane, closure first under compression), which re-updates the particles
-//!    around a plane whose opening changed;
-//! 5. commit the new state, energy of the opening work to heat; bond damage of the seed's
-//!    literal variant (`damage::bond`);
-//! 6. `compute_forces`: pair stress forces and hourglass control; hourglass power to heat;
-//! 7. half kick; stability check (non-finite state or `J <= 0` stops the run with the particle,
+//! 2. half kick `v += dt/2 a`, drift `x += dt v`; the halo follows (rank exchange, ghosts);
+//! 3. the damage models' start of step;
+//! 4. the stress stage: new `F` of every particle from solid positions (the bonds' state as the
+//!    damage models give it, [`Damage::view`]), constitutive update;
+//! 5. the damage models' return maps (the lattice planes, the cell faces: no tension across a
+//!    cut plane or face, closure first under compression, the Cochran-Banner law across a
+//!    cohesive one), which update the particles around an opening that changed again;
+//! 6. the damage models' commit: the opening work to heat, the seed's bond damage; the work
+//!    mismatch of the bonded interfaces to heat (`interface_work`);
+//! 7. the force stage: pair stress forces and hourglass control; hourglass power to heat;
+//! 8. half kick; stability check (non-finite state or `J <= 0` stops the run with the particle,
 //!    its body and the step).
 
-use crate::bonds::{BondKernels, Bonds, Pairs};
-use crate::cracks::{CrackHost, Cracks, Jumps};
-use crate::damage::bond::BondDamage;
+use crate::bond_state::RowView;
+use crate::damage::Damage;
+use crate::diagnostics::Probe;
 use crate::dim::{det, Tensor, Tensor3, Vector};
-use crate::domain::Domain;
 use crate::error::{Error, Result};
 use crate::forces::{compute_forces, ForceInputs};
-use crate::halo::Ghosts;
+use crate::gauge::{self, Gauge};
+use crate::halo::Halo;
+use crate::host::StepHost;
 use crate::integrate::{kick_drift, stable_dt};
-use crate::material::{BulkViscosity, Material, PointState};
-use crate::numerics::{Numerics, PARALLEL_GRAIN};
-use crate::particles::{Lattice, Particles};
-use crate::planes::Planes;
-use crate::stress::{update_particle, StressInputs};
+use crate::interface_work::InterfaceWork;
+use crate::model::Model;
+use crate::numerics::Numerics;
+use crate::particles::Particles;
+use crate::state::{StateVisitor, INTERFACE_IDS, LAYOUT};
+use crate::stress::{update_rows, StartState, StressInputs, StressScratch};
+use crate::topology::Topology;
 use rayon::prelude::*;
 
-/// A body of the simulation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Body {
-    /// Name from the case file.
-    pub name: String,
-    /// Index into [`Simulation::materials`].
-    pub material: usize,
-    /// Reference box, lower corner (m).
-    pub lo: Vec<f64>,
-    /// Reference box, upper corner (m).
-    pub hi: Vec<f64>,
-}
-
-/// Per-step work arrays, kept to avoid allocation in the loop.
-///
-/// The stress stage writes the new state in place (`Deformation`, `Thermo`); the start-of-step
-/// `F` is kept by swapping it into `f_old` first, the
-/// start-of-step point state and stress only where they are read again: for the particles
-/// that the return map of the openable planes may update again (`saved`) and, the stress, for
-/// the interface particles (`interface_stress_old`).
+/// The force stage's work arrays, kept to avoid allocation in the loop.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct Scratch<const D: usize> {
-    pub offsets: Vec<f64>,
-    /// The particles whose start-of-step point state and stress `state_start` and
-    /// `stress_start` hold: the hull of the stencils of the openable planes.
-    pub saved: std::ops::Range<usize>,
-    pub state_start: Vec<PointState>,
-    pub stress_start: Vec<Tensor3>,
-    /// Start-of-step stress of each of `Simulation::interface_particles`.
-    pub interface_stress_old: Vec<Tensor3>,
-    pub volumetric_rate: Vec<f64>,
-    pub xi_dot: Vec<Vector<D>>,
-    pub xi: Vec<Vector<D>>,
-    pub f_old: Vec<Tensor<D>>,
+struct Scratch<const D: usize> {
+    /// Solid velocities (the planes' opening rates removed).
+    xi_dot: Vec<Vector<D>>,
+    /// Solid positions (the planes' openings removed).
+    xi: Vec<Vector<D>>,
     /// Hourglass part of the force on each particle at the last force evaluation (N), for
     /// the time-centred heat booking of `forces::compute_forces`.
-    pub hourglass_force: Vec<Vector<D>>,
-    pub heating: Vec<f64>,
+    hourglass_force: Vec<Vector<D>>,
+    /// Heating rate of the force stage (W/kg); between stages a buffer of the damage models'
+    /// heat (`host::StepHost::book_heat`).
+    heating: Vec<f64>,
 }
 
 /// A TLSPH simulation in `D` dimensions.
 #[derive(Debug, Clone)]
 pub struct Simulation<const D: usize> {
-    /// Particle state.
+    particles: Particles<D>,
+    topology: Topology<D>,
+    model: Model,
+    damage: Damage<D>,
+    halo: Halo<D>,
+    interface: InterfaceWork<D>,
+    stress: StressScratch<D>,
+    scratch: Scratch<D>,
+    time: f64,
+    steps: u64,
+    last_dt: f64,
+}
+
+/// The components a builder (`setup`) assembles into a simulation.
+pub(crate) struct Components<const D: usize> {
     pub particles: Particles<D>,
-    /// Directed reference bonds.
-    pub bonds: Bonds,
-    /// Kernel data of the bonds (a table by lattice offset).
-    pub bond_kernels: BondKernels<D>,
-    /// Undirected pairs with their state (empty, and `bonds.pair` too, where no material has a
-    /// bond damage law).
-    pub pairs: Pairs,
-    /// Openable lattice planes normal to x.
-    pub planes: Planes,
-    /// Openable faces of the lattice's cells (cracks in any direction, contact on a turned
-    /// lattice).
-    pub cracks: Cracks<D>,
-    /// Bond damage of the seed's literal Cochran-Banner variant (inactive otherwise).
-    pub bond_damage: BondDamage,
-    /// The reference lattice.
-    pub lattice: Lattice<D>,
-    /// Particles of layer `k` are `layer_start(k)..layer_start(k + 1)`.
-    pub layer_start: Vec<usize>,
-    /// Materials.
-    pub materials: Vec<Material>,
-    /// Material names.
-    pub material_names: Vec<String>,
-    /// Bodies.
-    pub bodies: Vec<Body>,
-    /// Numerical parameters.
-    pub numerics: Numerics,
-    /// Smoothing length `h` (m).
-    pub h: f64,
-    /// Longest bond span in layers.
-    pub layer_reach: usize,
-    /// Particles per block of the force stage's pair loop (`forces::pair_block`): at least
-    /// the longest index span of a bond between two real particles.
-    pub pair_block: usize,
-    /// Hourglass impedance of each particle (kg/(m^2 s)).
-    pub impedance: Vec<f64>,
-    /// Ambient longitudinal modulus `rho0 c_L0^2` of each particle (Pa).
-    pub modulus: Vec<f64>,
-    /// Particles with bonds into another material (mapped across the bonded interface in `F`,
-    /// `stress::deformation_gradient_solid`).
-    pub interface_particles: Vec<usize>,
-    /// Their all-bond deformation gradient at the end of the last step.
-    pub interface_f: Vec<Tensor<D>>,
-    /// Number of real particles (indices `0..real`); the ghosts follow.
-    pub real: usize,
-    /// Mirror particles across the symmetry planes (indices `real..`).
-    pub ghosts: Ghosts<D>,
-    /// Simulated time (s).
-    pub time: f64,
-    /// Steps taken.
-    pub steps: u64,
-    /// Last time step (s).
-    pub last_dt: f64,
-    pub(crate) scratch: Scratch<D>,
-    /// This rank's slab where the simulation is decomposed over several processes
-    /// (`domain`, docs/parallel.md); `None` in one process.
-    pub domain: Option<Domain>,
+    pub topology: Topology<D>,
+    pub model: Model,
+    pub damage: Damage<D>,
+    pub halo: Halo<D>,
+    pub interface: InterfaceWork<D>,
 }
 
 impl<const D: usize> Simulation<D> {
+    /// The simulation of the given components at t = 0: the halo's corrections from their
+    /// owners, and the forces of the initial state.
+    pub(crate) fn assemble(c: Components<D>) -> Self {
+        let n = c.particles.len();
+        let start = StartState::new(c.damage.restressed(&c.topology));
+        let mut sim = Simulation {
+            stress: StressScratch {
+                f_old: vec![Tensor::<D>::identity(); n],
+                start,
+                volumetric_rate: vec![0.0; n],
+            },
+            scratch: Scratch {
+                xi_dot: vec![Vector::<D>::zeros(); n],
+                xi: c.particles.reference.x0.clone(),
+                hourglass_force: vec![Vector::<D>::zeros(); n],
+                heating: vec![0.0; n],
+            },
+            particles: c.particles,
+            topology: c.topology,
+            model: c.model,
+            damage: c.damage,
+            halo: c.halo,
+            interface: c.interface,
+            time: 0.0,
+            steps: 0,
+            last_dt: 0.0,
+        };
+        sim.halo.exchange_correction(&mut sim.particles);
+        sim.compute_forces();
+        let heating = &sim.scratch.heating;
+        for (st, q) in sim.particles.thermo.state.iter_mut().zip(heating) {
+            st.energy += q;
+        }
+        sim
+    }
+
     /// Number of (real) particles; the ghosts of the symmetry planes are not counted.
     pub fn len(&self) -> usize {
-        self.real
+        self.halo.real()
     }
 
     /// Whether the simulation has no particles.
     pub fn is_empty(&self) -> bool {
-        self.real == 0
+        self.halo.real() == 0
     }
 
-    /// Bulk-viscosity parameters.
-    pub fn viscosity(&self) -> BulkViscosity {
-        BulkViscosity {
-            quadratic: self.numerics.viscosity_quadratic,
-            linear: self.numerics.viscosity_linear,
-            length: self.lattice.spacing,
-        }
+    /// The particles (real ones `0..len()`, then the halo's ghosts).
+    pub fn particles(&self) -> &Particles<D> {
+        &self.particles
     }
 
-    /// The particles this process owns: all real ones in one process, the slab's over
-    /// several.
-    pub fn owned(&self) -> std::ops::Range<usize> {
-        self.domain
-            .as_ref()
-            .map_or(0..self.real, |d| d.owned.clone())
+    /// The particles, to set an initial state (a test's motion): the ghosts follow their
+    /// sources from the next step's drift on.
+    pub fn particles_mut(&mut self) -> &mut Particles<D> {
+        &mut self.particles
     }
 
-    /// Number of real particles over all ranks (`len` in one process).
-    pub fn global_len(&self) -> usize {
-        self.domain.as_ref().map_or(self.real, |d| d.global_real)
+    /// The reference topology.
+    pub fn topology(&self) -> &Topology<D> {
+        &self.topology
     }
 
-    /// Global index of local particle `i`.
-    pub fn global_index(&self, i: usize) -> usize {
-        self.domain.as_ref().map_or(i, |d| d.first + i)
+    /// Materials, bodies and numerics.
+    pub fn model(&self) -> &Model {
+        &self.model
     }
 
-    /// `init` with the owned particles folded in by `fold`, in global particle order over all
-    /// ranks (`Domain::fold`): collective over several ranks, the same to the bit as one
-    /// process's loop.
-    pub fn fold_owned(&self, init: &[f64], fold: impl Fn(&mut [f64], usize)) -> Vec<f64> {
-        let owned = self.owned();
-        let local = |carry: &mut [f64]| owned.clone().for_each(|i| fold(carry, i));
-        match &self.domain {
-            None => {
-                let mut carry = init.to_vec();
-                local(&mut carry);
-                carry
-            }
-            Some(d) => d.fold(init, local),
+    /// Changes the numerical parameters from the next step on.
+    pub fn set_numerics(&mut self, numerics: Numerics) {
+        self.model.set_numerics(numerics);
+    }
+
+    /// What opens between particles: the damage and contact models.
+    pub fn damage(&self) -> &Damage<D> {
+        &self.damage
+    }
+
+    /// The damage and contact models, to change (a test that fails a bond by hand).
+    pub fn damage_mut(&mut self) -> &mut Damage<D> {
+        &mut self.damage
+    }
+
+    /// The ghosts and the rank halo.
+    pub fn halo(&self) -> &Halo<D> {
+        &self.halo
+    }
+
+    /// The particles with bonds into another material (their work booking,
+    /// `interface_work`).
+    pub fn interface_particles(&self) -> &[usize] {
+        self.interface.particles()
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Last time step (s).
+    pub fn last_dt(&self) -> f64 {
+        self.last_dt
+    }
+
+    /// The components, to read (energies, gauges, the damage models' outputs).
+    pub fn probe(&self) -> Probe<'_, D> {
+        Probe {
+            particles: &self.particles,
+            topology: &self.topology,
+            model: &self.model,
+            damage: &self.damage,
+            halo: &self.halo,
         }
     }
 
     /// Kinetic energy (J, per unit area in 1D, per unit length in 2D). Collective over ranks.
     pub fn kinetic_energy(&self) -> f64 {
-        let r = &self.particles.reference;
-        let m = &self.particles.motion;
-        self.fold_owned(&[0.0], |e, i| {
-            e[0] += 0.5 * r.mass[i] * m.v[i].norm_squared()
-        })[0]
+        self.probe().kinetic_energy()
     }
 
     /// Internal energy (elastic, plastic and viscous heat, opening work) (J). Collective over
     /// ranks.
     pub fn internal_energy(&self) -> f64 {
-        let r = &self.particles.reference;
-        let t = &self.particles.thermo;
-        self.fold_owned(&[0.0], |e, i| e[0] += r.mass[i] * t.state[i].energy)[0]
+        self.probe().internal_energy()
     }
 
     /// Total linear momentum. Collective over ranks.
     pub fn momentum(&self) -> Vector<D> {
-        let r = &self.particles.reference;
-        let m = &self.particles.motion;
-        let p = self.fold_owned(&[0.0; D], |p, i| {
-            let mv = m.v[i] * r.mass[i];
-            p.iter_mut().zip(mv.iter()).for_each(|(a, b)| *a += b);
-        });
-        Vector::<D>::from_fn(|k, _| p[k])
+        self.probe().momentum()
+    }
+
+    /// Current readings of the gauges (SI units), collective over ranks (`gauge`).
+    pub fn gauge_values(&self, gauges: &[Gauge<D>]) -> Vec<f64> {
+        gauge::values(&self.probe(), gauges)
+    }
+
+    /// Current reading of a gauge (SI units), of this process's particles (see
+    /// [`Simulation::gauge_values`] for a decomposed simulation).
+    pub fn gauge_value(&self, g: &Gauge<D>) -> f64 {
+        gauge::value(&self.probe(), g)
+    }
+
+    /// Damage of every real particle in \[0, 1\]: the largest of what the damage models give
+    /// it (`damage`).
+    pub fn particle_damage(&self) -> Vec<f64> {
+        self.damage.particle_damage(&self.probe().outputs())
+    }
+
+    /// Undirected bonds between real particles fully broken by damage. Collective over ranks.
+    pub fn broken_bonds(&self) -> usize {
+        self.probe().broken_bonds()
+    }
+
+    /// The planes normal to x cut by damage, whichever model cut them: (reference position X
+    /// (m), time of its first cut (s)), in the order of X. Collective over ranks where there are
+    /// cell faces.
+    pub fn cut_x_planes(&self) -> Vec<(f64, f64)> {
+        self.damage.cut_x_planes(&self.probe().outputs())
+    }
+
+    /// Longitudinal Cauchy stress `sigma_xx` of every particle (Pa, tension positive).
+    pub fn stress_xx(&self) -> Vec<f64> {
+        self.particles
+            .thermo
+            .stress
+            .iter()
+            .map(|s: &Tensor3| s[(0, 0)])
+            .collect()
     }
 
     /// Stable time step of the current state (s): the smallest over all ranks.
     pub fn stable_dt(&self) -> f64 {
-        let dt = self.local_stable_dt();
-        self.domain.as_ref().map_or(dt, |d| d.comm.min_f64(dt))
-    }
-
-    fn local_stable_dt(&self) -> f64 {
-        stable_dt(
-            self.numerics.cfl,
-            self.h,
-            self.lattice.spacing,
-            self.numerics.viscosity_quadratic,
-            self.numerics.viscosity_linear,
+        let n = self.model.numerics();
+        let dt = stable_dt(
+            n.cfl,
+            self.topology.h(),
+            self.topology.spacing(),
+            n.viscosity_quadratic,
+            n.viscosity_linear,
             &self.particles.thermo.sound_speed,
-            &self.scratch.volumetric_rate,
-        )
+            &self.stress.volumetric_rate,
+        );
+        self.halo.min_f64(dt)
     }
 
     /// Advances the simulation by one stable time step.
@@ -245,19 +285,36 @@ impl<const D: usize> Simulation<D> {
             let m = &mut self.particles.motion;
             kick_drift(&mut m.v, &mut m.x, &m.acc, dt);
         }
-        self.exchange_motion();
-        self.refresh_ghost_motion();
-        self.planes.opening_old.clone_from(&self.planes.opening);
-        self.cracks.begin_step();
-        self.begin_stress();
-        self.compute_stress(dt, None);
-        self.resolve_openings(dt);
-        self.resolve_cracks(dt);
-        self.commit(dt);
-        self.update_bond_damage(dt);
-        self.compute_forces(dt);
+        self.halo.exchange_motion(&mut self.particles);
+        self.halo.refresh_motion(&mut self.particles.motion);
+        self.damage.begin_step();
+        self.stress
+            .begin(&mut self.particles.deformation, &self.particles.thermo);
+        self.interface.begin(&self.particles.thermo);
+        self.compute_stress(dt);
+        {
+            let mut host = StepHost::new(
+                &mut self.particles,
+                &self.topology,
+                &self.model,
+                &self.halo,
+                &mut self.stress,
+                &mut self.scratch.heating,
+                dt,
+                self.time,
+            );
+            self.damage.return_map(&mut host);
+            self.damage.commit(&mut host);
+        }
+        self.interface.book(
+            &mut self.particles,
+            &self.topology,
+            &self.damage.view(),
+            &self.stress.f_old,
+        );
+        self.compute_forces();
         let unstable = self.finish_step(dt);
-        self.refresh_ghost_energy();
+        self.halo.refresh_energy(&mut self.particles.thermo);
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
@@ -277,270 +334,49 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 
-    /// The particles whose start-of-step point state the return map needs: the hull of the
-    /// stencils of the openable planes (empty without such planes).
-    pub(crate) fn saved_range(&self) -> std::ops::Range<usize> {
-        let cracks = self.cracks.particle_hull();
-        let (lo, hi) = if cracks.is_empty() {
-            (usize::MAX, 0)
-        } else {
-            (cracks.start, cracks.end)
-        };
-        let (lo, hi) = self.planes.active.iter().fold((lo, hi), |(lo, hi), &k| {
-            let r = self.plane_stencil(k);
-            (lo.min(r.start), hi.max(r.end))
-        });
-        if lo < hi {
-            lo..hi
-        } else {
-            0..0
-        }
-    }
-
-    /// Keeps the start-of-step state for the stress stage, which writes the new one in place:
-    /// `F` by swapping buffers (`F_dot` and the buffer swapped out are rewritten in full by
-    /// the stress stage before they are read), the point state and the stress by a copy for
-    /// the particles of the plane stencils (`Scratch::saved`), the stress also for the
-    /// interface particles (`add_interface_work`).
-    fn begin_stress(&mut self) {
-        let s = &mut self.scratch;
-        let d = &mut self.particles.deformation;
-        let t = &mut self.particles.thermo;
-        std::mem::swap(&mut s.f_old, &mut d.f);
-        s.state_start.copy_from_slice(&t.state[s.saved.clone()]);
-        s.stress_start.copy_from_slice(&t.stress[s.saved.clone()]);
-        for (old, &i) in s
-            .interface_stress_old
-            .iter_mut()
-            .zip(&self.interface_particles)
-        {
-            *old = t.stress[i];
-        }
-    }
-
-    /// Stress update of all particles (`only = None`) or again of the given particle range
-    /// from the start of the step (the return map of a plane): new `F`, `F_dot`, `P K^T`, point
-    /// state, stress, viscous pressure, sound speed, tangent and volumetric rate, written in
-    /// place.
-    pub(crate) fn compute_stress(&mut self, dt: f64, only: Option<std::ops::Range<usize>>) {
-        let mut offsets = std::mem::take(&mut self.scratch.offsets);
-        self.planes.layer_offsets(&mut offsets);
-        self.scratch.offsets = offsets;
-        let cracks = std::mem::take(&mut self.cracks);
-        match only {
-            None => self.stress_rows(dt, &cracks.jumps, None),
-            Some(r) => {
-                let list: Vec<u32> = r.map(|i| i as u32).collect();
-                self.stress_rows(dt, &cracks.jumps, Some(&list));
-            }
-        }
-        self.cracks = cracks;
-    }
-
-    /// [`Simulation::compute_stress`] with the crack jumps `jumps`, of all particles or again of
-    /// the listed ones (ascending, within `Scratch::saved`), with the layer offsets of the
-    /// planes as `Scratch::offsets` holds them (the faces' return map, which moves no plane,
-    /// restresses a few particles many times a step: the offsets, one per layer, stay).
-    fn stress_rows(&mut self, dt: f64, jumps: &Jumps<D>, only: Option<&[u32]>) {
-        let offsets = std::mem::take(&mut self.scratch.offsets);
-        let viscosity = self.viscosity();
-        let owned = self.owned();
+    /// The stress stage of the owned particles, written in place; then the halo's state from
+    /// its owners and the ghosts from their sources.
+    fn compute_stress(&mut self, dt: f64) {
+        let view = self.damage.view();
         let p = &mut self.particles;
-        let s = &mut self.scratch;
-        let inp = StressInputs {
-            x: &p.motion.x,
-            offsets: &offsets,
-            layer: &p.reference.layer,
-            x0: &p.reference.x0,
-            volume0: &p.reference.volume0,
-            correction: &p.reference.correction,
-            material_of: &p.reference.material,
-            body_of: &p.reference.body,
-            bodies: &self.bodies,
-            materials: &self.materials,
-            f_old: &s.f_old,
-            bonds: &self.bonds,
-            planes: &self.planes,
-            stencil: &self.bond_damage.stencil,
-            pair_damage: &self.pairs.damage,
-            kernels: &self.bond_kernels,
-            jumps,
-            layer_reach: self.layer_reach,
+        let s = &mut self.stress;
+        let inp = StressInputs::new(
+            &p.reference,
+            &p.motion,
+            &self.topology,
+            &self.model,
+            view,
+            &s.f_old,
             dt,
-            viscosity,
-        };
-        let d = &mut p.deformation;
-        let t = &mut p.thermo;
-        let volumetric_rate = &mut s.volumetric_rate;
-        let sources = match only {
-            None => 0..self.real,
-            Some(list) => match (list.first(), list.last()) {
-                (Some(&a), Some(&b)) => a as usize..b as usize + 1,
-                _ => 0..0,
-            },
-        };
-        if let Some(list) = only {
-            // A stencil of a plane or a face is a handful of particles: not worth a parallel
-            // dispatch.
-            let from = s.saved.start;
-            for &i in list {
-                let i = i as usize;
-                let k = i - from;
-                let (f_new, f_dot, u, pk_new) =
-                    update_particle(&inp, i, &s.state_start[k], &s.stress_start[k]);
-                d.f[i] = f_new;
-                d.f_dot[i] = f_dot;
-                d.pk[i] = pk_new;
-                t.state[i] = u.state;
-                t.stress[i] = u.stress;
-                t.viscous_pressure[i] = u.viscous_pressure;
-                t.sound_speed[i] = u.sound_speed;
-                t.tangent[i] = u.tangent;
-                volumetric_rate[i] = u.volumetric_rate;
-            }
-        } else {
-            // The owned particles; the halo's state comes from its owners (`exchange_trial`).
-            let range = owned.clone();
-            let start = range.start;
-            let r = || range.clone();
-            (
-                d.f[r()].par_iter_mut(),
-                d.f_dot[r()].par_iter_mut(),
-                d.pk[r()].par_iter_mut(),
-                t.state[r()].par_iter_mut(),
-                t.stress[r()].par_iter_mut(),
-                t.viscous_pressure[r()].par_iter_mut(),
-                t.sound_speed[r()].par_iter_mut(),
-                t.tangent[r()].par_iter_mut(),
-                volumetric_rate[r()].par_iter_mut(),
-            )
-                .into_par_iter()
-                .with_max_len(PARALLEL_GRAIN)
-                .enumerate()
-                .for_each(|(k, (f, fd, pk, state, stress, q, c, tangent, tr))| {
-                    // Inlined (`update_particle`), so that the update is written in place.
-                    let (f_new, f_dot, u, pk_new) = update_particle(&inp, start + k, state, stress);
-                    *f = f_new;
-                    *fd = f_dot;
-                    *pk = pk_new;
-                    *state = u.state;
-                    *stress = u.stress;
-                    *q = u.viscous_pressure;
-                    *c = u.sound_speed;
-                    *tangent = u.tangent;
-                    *tr = u.volumetric_rate;
-                });
-        }
-        self.scratch.offsets = offsets;
-        if only.is_none() {
-            self.exchange_trial();
-        }
-        self.refresh_ghost_trial(&sources);
+        );
+        update_rows(
+            &inp,
+            &mut p.deformation,
+            &mut p.thermo,
+            &mut s.volumetric_rate,
+            &s.start,
+            self.halo.owned(),
+            None,
+        );
+        self.halo.exchange_trial(p, &mut s.volumetric_rate);
+        self.halo.refresh_trial(
+            &mut p.deformation,
+            &mut p.thermo,
+            &mut s.volumetric_rate,
+            &(0..self.halo.real()),
+        );
     }
 
-    /// The return map of the faces (`cracks`) for this step.
-    fn resolve_cracks(&mut self, dt: f64) {
-        if self.cracks.is_empty() {
-            return;
-        }
-        let mut cracks = std::mem::take(&mut self.cracks);
-        let sweeps = self.numerics.opening_iterations;
-        // Openings converged to 1e-9 dx (D_c is a fraction of dx): far below anything a face's
-        // law or a gauge can see, and the same solution whatever the order of the faces.
-        let tol = 1e-9 * self.lattice.spacing;
-        let time = self.time + dt;
-        cracks.resolve(dt, time, sweeps, tol, &mut StepHost { sim: self, dt });
-        self.cracks = cracks;
-    }
-
-    /// The work of the openings and of the bonded interfaces of the step, to heat.
-    fn commit(&mut self, dt: f64) {
-        self.add_opening_work(dt);
-        if !self.cracks.is_empty() {
-            let mut cracks = std::mem::take(&mut self.cracks);
-            let mut heat = std::mem::take(&mut self.scratch.heating);
-            heat.iter_mut().for_each(|q| *q = 0.0);
-            cracks.opening_work(&StepHost { sim: self, dt }, &mut heat);
-            let p = &mut self.particles;
-            for (i, q) in heat.iter().enumerate().take(self.real) {
-                if *q != 0.0 {
-                    p.thermo.state[i].energy += q / p.reference.mass[i];
-                }
-            }
-            self.scratch.heating = heat;
-            self.cracks = cracks;
-        }
-        self.add_interface_work();
-    }
-
-    /// All-bond deformation gradient of particle `i` from solid positions (the bonds across a
-    /// bonded interface not mapped).
-    fn all_bond_gradient(&self, i: usize) -> Tensor<D> {
-        let r = &self.particles.reference;
-        let xi = |j| {
-            crate::stress::solid_position(
-                &self.particles.motion.x,
-                &r.layer,
-                &self.scratch.offsets,
-                j,
-            )
-        };
-        let xi_i = xi(i);
-        let mut sum = Tensor::<D>::zeros();
-        let row = self.bonds.row(i);
-        let slots = self.cracks.jumps.row(i, row.len());
-        for (n, k) in row.enumerate() {
-            let j = self.bonds.neighbour[k] as usize;
-            let g = self.bond_kernels.bond(k, &r.x0, i, j).grad_w0;
-            let jump = slots.map_or_else(Vector::<D>::zeros, |s| s[n].jump);
-            sum += (xi(j) - xi_i - jump) * g.transpose() * r.volume0[j];
-        }
-        sum * r.correction[i]
-    }
-
-    /// At a bonded material interface the pair forces (all bonds) and the mapped `F` of the
-    /// energy equation (`stress`, the mapped neighbour) see slightly different rates; the difference of their work,
-    /// `V0 (P_n + P_(n+1))/2 : (dF_all - dF_own)`, is booked into the particle's internal energy
-    /// so that total energy stays conserved.
-    fn add_interface_work(&mut self) {
-        for idx in 0..self.interface_particles.len() {
-            let i = self.interface_particles[idx];
-            let f_all = self.all_bond_gradient(i);
-            let p = &self.particles;
-            let f_old = self.scratch.f_old[i];
-            let f_new = p.deformation.f[i];
-            let p_of = |stress: &Tensor3, f: &Tensor<D>| {
-                crate::dim::project::<D>(stress)
-                    * f.try_inverse()
-                        .map(|m| m.transpose())
-                        .unwrap_or_else(Tensor::<D>::zeros)
-                    * det(f)
-            };
-            let p_mid = (p_of(&self.scratch.interface_stress_old[idx], &f_old)
-                + p_of(&p.thermo.stress[i], &f_new))
-                * 0.5;
-            let mismatch = (f_all - self.interface_f[idx]) - (f_new - f_old);
-            let work = p.reference.volume0[i] * p_mid.dot(&mismatch);
-            let m = p.reference.mass[i];
-            self.particles.thermo.state[i].energy += work / m;
-            self.interface_f[idx] = f_all;
-        }
-    }
-
-    fn compute_forces(&mut self, dt: f64) {
+    /// The force stage of the real particles: the solid positions and velocities (the planes'
+    /// openings and their rates removed), then pair stress forces and hourglass control.
+    fn compute_forces(&mut self) {
+        let view: RowView<'_, D> = self.damage.view();
         let p = &mut self.particles;
         let s = &mut self.scratch;
-        // Solid velocities: the opening rate of every plane before a layer is removed.
-        let mut rate_offsets = Vec::new();
-        let planes = &self.planes;
-        planes.sums_before_layers(
-            |k| (planes.opening[k] - planes.opening_old[k]) / dt,
-            &mut rate_offsets,
-        );
         let layer = &p.reference.layer;
         let v = &p.motion.v;
         let x = &p.motion.x;
-        let offsets = &s.offsets;
+        let (offsets, rate_offsets) = (view.offsets, view.rate_offsets);
         s.xi_dot
             .par_iter_mut()
             .zip(s.xi.par_iter_mut())
@@ -552,47 +388,33 @@ impl<const D: usize> Simulation<D> {
                 *xi = x[i];
                 xi[0] -= offsets[l];
             });
-        let inp = ForceInputs {
-            x0: &p.reference.x0,
-            volume0: &p.reference.volume0,
-            mass: &p.reference.mass,
-            layer: &p.reference.layer,
-            material: &p.reference.material,
-            pk: &p.deformation.pk,
-            f_dot: &p.deformation.f_dot,
-            f: &p.deformation.f,
-            xi: &s.xi,
-            v: &p.motion.v,
-            xi_dot: &s.xi_dot,
-            impedance: &self.impedance,
-            modulus: &self.modulus,
-            damage: &self.pairs.damage,
-            bonds: &self.bonds,
-            planes: &self.planes,
-            kernels: &self.bond_kernels,
-            jumps: &self.cracks.jumps,
-            h: self.h,
-            hourglass: self.numerics.hourglass,
-            interface_stiffness: self.numerics.interface_stiffness,
-            interface_damping: self.numerics.interface_damping,
-            pair_block: self.pair_block,
-            block_origin: self.domain.as_ref().map_or(0, |d| d.first),
-        };
+        let origin = self.halo.domain().map_or(0, |d| d.first);
+        let mut acc = std::mem::take(&mut p.motion.acc);
+        let inp = ForceInputs::new(
+            p,
+            &self.topology,
+            &self.model,
+            view,
+            &s.xi,
+            &s.xi_dot,
+            origin,
+        );
         // Row loops over the real particles only: ghosts are never integrated.
-        let real = self.real;
+        let real = self.halo.real();
         compute_forces(
             &inp,
-            &mut p.motion.acc[..real],
+            &mut acc[..real],
             &mut s.heating[..real],
             &mut s.hourglass_force[..real],
         );
+        p.motion.acc = acc;
     }
 
     /// End of a step in one pass: hourglass heat, half kick, and the stability scan of the
     /// real particles; returns the first unstable one.
     fn finish_step(&mut self, dt: f64) -> Option<usize> {
-        let real = self.real;
-        let owned = self.owned();
+        let real = self.halo.real();
+        let owned = self.halo.owned();
         let heating = &self.scratch.heating;
         let p = &mut self.particles;
         let f = &p.deformation.f;
@@ -621,32 +443,10 @@ impl<const D: usize> Simulation<D> {
         (first < real).then_some(first)
     }
 
-    /// Forces of the initial state (called once by the builder).
-    pub(crate) fn initial_forces(&mut self) {
-        let n = self.particles.len();
-        let x0 = self.particles.reference.x0.clone();
-        let s = &mut self.scratch;
-        s.xi_dot = vec![Vector::<D>::zeros(); n];
-        s.xi = x0;
-        s.f_old = vec![Tensor::<D>::identity(); n];
-        s.hourglass_force = vec![Vector::<D>::zeros(); n];
-        s.heating = vec![0.0; n];
-        self.scratch.saved = self.saved_range();
-        self.scratch.state_start = vec![PointState::default(); self.scratch.saved.len()];
-        self.scratch.stress_start = vec![Tensor3::zeros(); self.scratch.saved.len()];
-        self.scratch.interface_stress_old = vec![Tensor3::zeros(); self.interface_particles.len()];
-        self.planes.layer_offsets(&mut self.scratch.offsets);
-        self.compute_forces(1.0);
-        let heating = &self.scratch.heating;
-        for (st, q) in self.particles.thermo.state.iter_mut().zip(heating) {
-            st.energy += q;
-        }
-    }
-
     /// The error of the first unstable particle (`finish_step`), if any: over several ranks
     /// the smallest global index of any rank, the same error on every rank.
     fn check_stability(&self, unstable: Option<usize>) -> Result<()> {
-        let Some(d) = &self.domain else {
+        let Some(d) = self.halo.domain() else {
             return self.unstable_error(unstable);
         };
         let first = unstable.map_or(u64::MAX, |i| (d.first + i) as u64);
@@ -691,21 +491,84 @@ impl<const D: usize> Simulation<D> {
                     step: self.steps,
                     time: self.time,
                     particle: i,
-                    body: self.bodies[p.reference.body[i] as usize].name.clone(),
+                    body: self.model.bodies()[p.reference.body[i] as usize]
+                        .name
+                        .clone(),
                     reason,
                 })
             }
         }
     }
 
-    /// Longitudinal Cauchy stress `sigma_xx` of every particle (Pa, tension positive).
-    pub fn stress_xx(&self) -> Vec<f64> {
-        self.particles
-            .thermo
-            .stress
+    /// Visits every array of the simulation that a step reads from the step before (`state`),
+    /// in the order of a checkpoint: the clock, where this process's particles sit in the
+    /// global order, the particles' evolving state, the step's carried buffers, the damage
+    /// models' state, the interfaces' work booking. After a read, the damage models rebuild
+    /// what follows from their state.
+    pub fn visit_state(&mut self, v: &mut dyn StateVisitor) -> Result<()> {
+        let mut clock = vec![self.time, self.last_dt];
+        v.array("time, last_dt", &mut clock)?;
+        let mut steps = vec![self.steps];
+        v.array("steps", &mut steps)?;
+        // Where this file's particles sit in the global order (a restart on another number of
+        // ranks, `checkpoint`): the global index of local particle 0, the owned local range,
+        // the global indices of the interface particles (`interface_f`).
+        let owned = self.halo.owned();
+        let mut layout = vec![
+            self.halo.global_index(0) as u64,
+            owned.start as u64,
+            owned.end as u64,
+        ];
+        v.array(LAYOUT, &mut layout)?;
+        let mut interface_ids: Vec<u64> = self
+            .interface
+            .particles()
             .iter()
-            .map(|s: &Tensor3| s[(0, 0)])
-            .collect()
+            .map(|&i| self.halo.global_index(i) as u64)
+            .collect();
+        v.array(INTERFACE_IDS, &mut interface_ids)?;
+        let m = &mut self.particles.motion;
+        v.array("motion.x", &mut m.x)?;
+        v.array("motion.v", &mut m.v)?;
+        v.array("motion.acc", &mut m.acc)?;
+        let f = &mut self.particles.deformation;
+        v.array("deformation.f", &mut f.f)?;
+        v.array("deformation.f_dot", &mut f.f_dot)?;
+        v.array("deformation.pk", &mut f.pk)?;
+        let t = &mut self.particles.thermo;
+        v.array("thermo.state", &mut t.state)?;
+        v.array("thermo.stress", &mut t.stress)?;
+        v.array("thermo.viscous_pressure", &mut t.viscous_pressure)?;
+        v.array("thermo.sound_speed", &mut t.sound_speed)?;
+        v.array("thermo.tangent", &mut t.tangent)?;
+        v.array("scratch.volumetric_rate", &mut self.stress.volumetric_rate)?;
+        let c = &mut self.scratch;
+        v.array("scratch.xi_dot", &mut c.xi_dot)?;
+        v.array("scratch.xi", &mut c.xi)?;
+        v.array("scratch.f_old", &mut self.stress.f_old)?;
+        v.array("scratch.hourglass_force", &mut c.hourglass_force)?;
+        v.array("scratch.heating", &mut c.heating)?;
+        self.damage.visit_state(v)?;
+        self.interface.visit_state(v)?;
+        self.time = clock[0];
+        self.last_dt = clock[1];
+        self.steps = steps[0];
+        self.damage.restored(&self.topology);
+        Ok(())
+    }
+
+    /// The ghosts' state from their sources, after the real particles' state was set (a
+    /// restart on another number of ranks).
+    pub fn refresh_ghosts(&mut self) {
+        let p = &mut self.particles;
+        self.halo.refresh_motion(&mut p.motion);
+        self.halo.refresh_trial(
+            &mut p.deformation,
+            &mut p.thermo,
+            &mut self.stress.volumetric_rate,
+            &(0..self.halo.real()),
+        );
+        self.halo.refresh_energy(&mut p.thermo);
     }
 }
 
@@ -715,72 +578,4 @@ impl<const D: usize> Simulation<D> {
 #[inline]
 fn all_finite<'a>(values: impl Iterator<Item = &'a f64>) -> bool {
     values.fold(0.0, |sum, c| sum + c * 0.0) == 0.0
-}
-
-/// The step as the crack return map sees it (`cracks::CrackHost`).
-struct StepHost<'a, const D: usize> {
-    sim: &'a mut Simulation<D>,
-    dt: f64,
-}
-
-impl<const D: usize> CrackHost<D> for StepHost<'_, D> {
-    fn pair_force(&self, k: usize, i: usize) -> Vector<D> {
-        let r = &self.sim.particles.reference;
-        let pk = &self.sim.particles.deformation.pk;
-        let j = self.sim.bonds.neighbour[k] as usize;
-        let g = self.sim.bond_kernels.bond(k, &r.x0, i, j).grad_w0;
-        (pk[i] + pk[j]) * g * (r.volume0[i] * r.volume0[j])
-    }
-
-    fn bond_area(&self, k: usize, i: usize) -> Vector<D> {
-        let r = &self.sim.particles.reference;
-        let j = self.sim.bonds.neighbour[k] as usize;
-        let g = self.sim.bond_kernels.bond(k, &r.x0, i, j).grad_w0;
-        r.correction[i].transpose() * g * (r.volume0[i] * r.volume0[j])
-    }
-
-    fn volume0(&self, i: usize) -> f64 {
-        self.sim.particles.reference.volume0[i]
-    }
-
-    fn tangent(&self, i: usize) -> f64 {
-        // An opening unloads its stencil elastically: a plastic tangent (the bulk modulus alone)
-        // would underestimate the face's stiffness, and the Newton step of a face would
-        // overshoot and set coupled faces oscillating. A particle under compression adds the
-        // stiffness of its bulk viscosity within the step: a face that closes onto a fragment
-        // meets several times the elastic stiffness, and a Newton step from the elastic one
-        // alone overshoots by that factor and diverges.
-        let p = &self.sim.particles;
-        let elastic = p.thermo.tangent[i].max(self.sim.modulus[i]);
-        let q = p.thermo.viscous_pressure[i];
-        if !(q > 0.0) {
-            return elastic;
-        }
-        let r = &p.reference;
-        let density = r.mass[i] / (r.volume0[i] * crate::dim::det(&p.deformation.f[i]));
-        elastic
-            + self
-                .sim
-                .viscosity()
-                .stiffness(density, p.thermo.sound_speed[i], q, self.dt)
-    }
-
-    fn stress(&self, i: usize) -> Tensor3 {
-        self.sim.particles.thermo.stress[i]
-    }
-
-    fn restress(&mut self, jumps: &Jumps<D>, particles: &[u32]) {
-        self.sim.stress_rows(self.dt, jumps, Some(particles));
-    }
-
-    fn exchange_restressed(&mut self) {
-        if self.sim.domain.is_some() {
-            self.sim.exchange_trial();
-            self.sim.refresh_ghost_trial(&(0..self.sim.real));
-        }
-    }
-
-    fn bonds(&self) -> &Bonds {
-        &self.sim.bonds
-    }
 }

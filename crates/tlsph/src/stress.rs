@@ -4,20 +4,23 @@
 //! the first Piola-Kirchhoff stress is `P = J sigma F^-T` (docs/physics.md 1.4), of which the force
 //! stage needs `P K^T` in `D x D`.
 
+use crate::bond_state::{RowJumps, RowView, Stencil};
 use crate::bonds::{BondKernels, BondLookup, Bonds, Lookup};
-use crate::cracks::{Jumps, RowJumps};
-use crate::damage::bond::Stencil;
 use crate::dim::{project, Tensor, Tensor3, Vector};
 use crate::material::{BulkViscosity, Material, PointState, PointUpdate, StepKinematics};
-use crate::planes::Planes;
-use crate::simulation::Body;
+use crate::model::{Body, Model};
+use crate::numerics::PARALLEL_GRAIN;
+use crate::particles::{Deformation, Motion, Reference, Thermo};
+use crate::topology::Topology;
+use rayon::prelude::*;
+use std::ops::Range;
 
 /// Read-only inputs of the stress stage.
 pub struct StressInputs<'a, const D: usize> {
     /// Current positions.
     pub x: &'a [Vector<D>],
-    /// Layer offsets `o` from the crack openings (`len = layers`).
-    pub offsets: &'a [f64],
+    /// The state of the bonds: layer offsets, cut planes, stencils, pair damage, jumps.
+    pub view: RowView<'a, D>,
     /// Lattice layer of each particle.
     pub layer: &'a [u32],
     /// Reference positions.
@@ -38,23 +41,163 @@ pub struct StressInputs<'a, const D: usize> {
     pub f_old: &'a [Tensor<D>],
     /// Bonds.
     pub bonds: &'a Bonds,
-    /// Openable planes (a bond across a contact plane joins the kinematic stencil even between
-    /// two materials).
-    pub planes: &'a Planes,
-    /// Kinematic stencil of each particle with respect to failed bonds (empty: all full).
-    pub stencil: &'a [Stencil],
-    /// Damage `D^` of each pair (a pair at 1 has failed).
-    pub pair_damage: &'a [f64],
     /// Kernel data of the bonds.
     pub kernels: &'a BondKernels<D>,
-    /// Crack jumps of the bonds (`cracks`).
-    pub jumps: &'a Jumps<D>,
-    /// The longest span of a bond in lattice layers (`Simulation::layer_reach`).
+    /// The longest span of a bond in lattice layers (`Topology::layer_reach`).
     pub layer_reach: usize,
     /// Step.
     pub dt: f64,
     /// Bulk viscosity.
     pub viscosity: BulkViscosity,
+}
+
+impl<'a, const D: usize> StressInputs<'a, D> {
+    /// The inputs of the stress stage of a step of `dt` from the start-of-step `F` `f_old`.
+    pub fn new(
+        reference: &'a Reference<D>,
+        motion: &'a Motion<D>,
+        topology: &'a Topology<D>,
+        model: &'a Model,
+        view: RowView<'a, D>,
+        f_old: &'a [Tensor<D>],
+        dt: f64,
+    ) -> Self {
+        StressInputs {
+            x: &motion.x,
+            view,
+            layer: &reference.layer,
+            x0: &reference.x0,
+            volume0: &reference.volume0,
+            correction: &reference.correction,
+            material_of: &reference.material,
+            body_of: &reference.body,
+            bodies: model.bodies(),
+            materials: model.materials(),
+            f_old,
+            bonds: topology.bonds(),
+            kernels: topology.kernels(),
+            layer_reach: topology.layer_reach(),
+            dt,
+            viscosity: model.viscosity(),
+        }
+    }
+}
+
+/// What the stress stage keeps through a step: the start-of-step `F` (swapped out of the
+/// particles, which the stage writes in place), the start-of-step point state and stress of
+/// the particles a return map may update again, and the volumetric rate of every particle over
+/// the step.
+#[derive(Debug, Clone, Default)]
+pub struct StressScratch<const D: usize> {
+    /// Deformation gradient at the start of the step.
+    pub f_old: Vec<Tensor<D>>,
+    /// The start-of-step state of the particles the return maps may update again.
+    pub start: StartState,
+    /// `tr(F_dot F^-1)` of every particle over the last step (1/s).
+    pub volumetric_rate: Vec<f64>,
+}
+
+/// The start-of-step point state and stress of the particles `range`: the hull of the
+/// particles that the return maps may update again (`damage::Damage::restressed`).
+#[derive(Debug, Clone, Default)]
+pub struct StartState {
+    /// The particles.
+    pub range: Range<usize>,
+    /// Their point state at the start of the step.
+    pub state: Vec<PointState>,
+    /// Their stress at the start of the step.
+    pub stress: Vec<Tensor3>,
+}
+
+impl StartState {
+    /// The buffers for the particles `range`.
+    pub fn new(range: Range<usize>) -> Self {
+        StartState {
+            state: vec![PointState::default(); range.len()],
+            stress: vec![Tensor3::zeros(); range.len()],
+            range,
+        }
+    }
+}
+
+impl<const D: usize> StressScratch<D> {
+    /// Keeps the start-of-step state for the stress stage, which writes the new one in place:
+    /// `F` by swapping buffers (`F_dot` and the buffer swapped out are rewritten in full by
+    /// the stress stage before they are read), the point state and the stress by a copy for
+    /// the particles of `start`.
+    pub fn begin(&mut self, d: &mut Deformation<D>, t: &Thermo) {
+        std::mem::swap(&mut self.f_old, &mut d.f);
+        let s = &mut self.start;
+        s.state.copy_from_slice(&t.state[s.range.clone()]);
+        s.stress.copy_from_slice(&t.stress[s.range.clone()]);
+    }
+}
+
+/// Stress update of the particles `owned` (`only = None`), or again of the listed particles
+/// (ascending, within `start`) from the start of the step (the return map of a plane or a
+/// face): new `F`, `F_dot`, `P K^T`, point state, stress, viscous pressure, sound speed,
+/// tangent and volumetric rate, written in place.
+pub fn update_rows<const D: usize>(
+    inp: &StressInputs<D>,
+    d: &mut Deformation<D>,
+    t: &mut Thermo,
+    volumetric_rate: &mut [f64],
+    start: &StartState,
+    owned: Range<usize>,
+    only: Option<&[u32]>,
+) {
+    if let Some(list) = only {
+        // A stencil of a plane or a face is a handful of particles: not worth a parallel
+        // dispatch.
+        let from = start.range.start;
+        for &i in list {
+            let i = i as usize;
+            let k = i - from;
+            let (f_new, f_dot, u, pk_new) =
+                update_particle(inp, i, &start.state[k], &start.stress[k]);
+            d.f[i] = f_new;
+            d.f_dot[i] = f_dot;
+            d.pk[i] = pk_new;
+            t.state[i] = u.state;
+            t.stress[i] = u.stress;
+            t.viscous_pressure[i] = u.viscous_pressure;
+            t.sound_speed[i] = u.sound_speed;
+            t.tangent[i] = u.tangent;
+            volumetric_rate[i] = u.volumetric_rate;
+        }
+        return;
+    }
+    // The owned particles; the halo's state comes from its owners (`halo::Halo::exchange_trial`).
+    let range = owned;
+    let start = range.start;
+    let r = || range.clone();
+    (
+        d.f[r()].par_iter_mut(),
+        d.f_dot[r()].par_iter_mut(),
+        d.pk[r()].par_iter_mut(),
+        t.state[r()].par_iter_mut(),
+        t.stress[r()].par_iter_mut(),
+        t.viscous_pressure[r()].par_iter_mut(),
+        t.sound_speed[r()].par_iter_mut(),
+        t.tangent[r()].par_iter_mut(),
+        volumetric_rate[r()].par_iter_mut(),
+    )
+        .into_par_iter()
+        .with_max_len(PARALLEL_GRAIN)
+        .enumerate()
+        .for_each(|(k, (f, fd, pk, state, stress, q, c, tangent, tr))| {
+            // Inlined (`update_particle`), so that the update is written in place.
+            let (f_new, f_dot, u, pk_new) = update_particle(inp, start + k, state, stress);
+            *f = f_new;
+            *fd = f_dot;
+            *pk = pk_new;
+            *state = u.state;
+            *stress = u.stress;
+            *q = u.viscous_pressure;
+            *c = u.sound_speed;
+            *tangent = u.tangent;
+            *tr = u.volumetric_rate;
+        });
 }
 
 /// Solid position of particle `j`: its position minus the offset of its layer along x.
@@ -140,7 +283,7 @@ fn gradient_row<const D: usize>(
     lookup: &impl BondLookup<D>,
     i: usize,
 ) -> Tensor<D> {
-    if !inp.jumps.has(i) {
+    if !inp.view.jumps.has(i) {
         if let Some(f) = plain_gradient_row(inp, lookup, i) {
             return f;
         }
@@ -154,7 +297,7 @@ fn general_gradient_row<const D: usize>(
     lookup: &impl BondLookup<D>,
     i: usize,
 ) -> Tensor<D> {
-    match inp.jumps.row(i, inp.bonds.row(i).len()) {
+    match inp.view.jumps.row(i, inp.bonds.row(i).len()) {
         None => gradient_row_with(inp, lookup, i, ()),
         Some(slots) => gradient_row_with(inp, lookup, i, slots),
     }
@@ -172,14 +315,14 @@ fn plain_gradient_row<const D: usize>(
     lookup: &impl BondLookup<D>,
     i: usize,
 ) -> Option<Tensor<D>> {
-    if inp.stencil.get(i).is_some_and(|&s| s != Stencil::Full) {
+    if inp.view.stencil.get(i).is_some_and(|&s| s != Stencil::Full) {
         return None;
     }
     let layer_i = inp.layer[i] as usize;
     let reach = layer_i.saturating_sub(inp.layer_reach)
-        ..(layer_i + inp.layer_reach + 1).min(inp.offsets.len());
-    let o = inp.offsets[layer_i];
-    if !inp.offsets[reach]
+        ..(layer_i + inp.layer_reach + 1).min(inp.view.offsets.len());
+    let o = inp.view.offsets[layer_i];
+    if !inp.view.offsets[reach]
         .iter()
         .all(|p| p.to_bits() == o.to_bits())
     {
@@ -214,7 +357,7 @@ fn gradient_row_with<const D: usize>(
     i: usize,
     slots: impl RowJumps<D>,
 ) -> Tensor<D> {
-    let stencil = inp.stencil.get(i).copied().unwrap_or_default();
+    let stencil = inp.view.stencil.get(i).copied().unwrap_or_default();
     if stencil == Stencil::Isolated {
         return inp.f_old[i];
     }
@@ -231,7 +374,7 @@ fn gradient_row_with<const D: usize>(
     let material_i = material_of[i];
     let layer_i = layer[i];
     let f_old_i = inp.f_old[i];
-    let xi_i = solid_position(x, layer, inp.offsets, i);
+    let xi_i = solid_position(x, layer, inp.view.offsets, i);
     let mut sum = Tensor::<D>::zeros();
     let row = inp.bonds.row(i);
     let start = row.start;
@@ -241,14 +384,14 @@ fn gradient_row_with<const D: usize>(
         let layer_j = layer[j];
         let slot = slots.slot(k);
         let bonded_interface = material_of[j] != material_i
-            && !inp.planes.crosses_cut(layer_i, layer_j)
+            && !inp.view.cuts.crosses_cut(layer_i, layer_j)
             && !slot.is_some_and(|s| s.cut);
         // Failed bonds of the seed's literal bond damage leave the stencil (`damage::bond`).
-        if detached && inp.pair_damage[inp.bonds.pair[start + k] as usize] >= 1.0 {
+        if detached && inp.view.pair_damage[inp.bonds.pair[start + k] as usize] >= 1.0 {
             continue;
         }
         let mut xi_j = x[j];
-        xi_j[0] -= inp.offsets[layer_j as usize];
+        xi_j[0] -= inp.view.offsets[layer_j as usize];
         if let Some(s) = slot {
             xi_j -= s.jump;
         }

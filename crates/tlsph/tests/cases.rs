@@ -33,7 +33,7 @@ fn every_case_parses_builds_and_steps() {
             restart: false,
         };
         let mut steps = 0;
-        let result = prepared.run(&opts, &mut |_| {
+        let result = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| {
             steps += 1;
             steps < 5
         });
@@ -215,7 +215,7 @@ fn periodic_boundaries_are_checked() {
     let tlsph::case::Prepared::Two(p) = built else {
         panic!("a 2D case");
     };
-    assert!(p.sim.ghost_count() > 0, "periodic images");
+    assert!(!p.sim.halo().ghosts().is_empty(), "periodic images");
     let e = error(&with(&periodic.replace("\"y\"", "\"z\"")));
     assert!(
         e.contains("boundary.0.axis") && e.contains("dimension 2"),
@@ -285,8 +285,12 @@ fn spall_on_a_turned_lattice_is_on_the_cell_faces() {
     let default = text.replace(", variant = \"facets\" }", " }");
     assert_ne!(default, text);
     let p = build_2d(&default);
-    assert!(p.sim.cracks.len() > 1000, "{} faces", p.sim.cracks.len());
-    assert!(p.sim.planes.active.is_empty());
+    assert!(
+        p.sim.damage().faces().expect("cell faces").len() > 1000,
+        "{} faces",
+        p.sim.damage().faces().expect("cell faces").len()
+    );
+    assert!(p.sim.damage().planes().is_none());
     // The plane variant by name is refused, with the key.
     let planes = text.replace("variant = \"facets\"", "variant = \"opening\"");
     let e = build_error(&planes);
@@ -311,9 +315,9 @@ fn a_radius_makes_a_box_a_quarter_disc() {
     };
     let (r, dx) = (1.5e-3, 1.0e-4);
     let sim = &p.sim;
-    let x0 = &sim.particles.reference.x0;
-    let flyer: Vec<_> = (0..sim.real)
-        .filter(|&i| sim.particles.reference.body[i] == 0)
+    let x0 = &sim.particles().reference.x0;
+    let flyer: Vec<_> = (0..sim.len())
+        .filter(|&i| sim.particles().reference.body[i] == 0)
         .collect();
     assert!(flyer.iter().all(|&i| x0[i][1].hypot(x0[i][2]) < r));
     let per_layer = flyer.len() as f64 / 25.0;
@@ -407,7 +411,7 @@ fn a_short_run_writes_every_output() {
         plots: true,
         restart: false,
     };
-    let summary = prepared.run(&opts, &mut |_| true).unwrap();
+    let summary = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| true).unwrap();
     assert_eq!(summary.status, "completed");
     for f in [
         "gauges.csv",
@@ -527,7 +531,11 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
     let default = coarse.replace(", variant = \"facets\" }", " }");
     assert_ne!(default, coarse);
     let p = build_2d(&default);
-    assert!(p.sim.cracks.len() > 1000, "{} faces", p.sim.cracks.len());
+    assert!(
+        p.sim.damage().faces().expect("cell faces").len() > 1000,
+        "{} faces",
+        p.sim.damage().faces().expect("cell faces").len()
+    );
     // The one plane left is the contact plane between flyer and target.
     let cohesive = |planes: &tlsph::planes::Planes| {
         planes
@@ -536,7 +544,7 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
             .filter(|&&k| matches!(planes.kind[k], tlsph::planes::PlaneKind::Cohesive { .. }))
             .count()
     };
-    assert_eq!(cohesive(&p.sim.planes), 0);
+    assert_eq!(p.sim.damage().planes().map_or(0, cohesive), 0);
     // The plane variant by name is refused, naming the key and the body with the free edge.
     let planes = coarse.replace("variant = \"facets\"", "variant = \"opening\"");
     let e = build_error(&planes);
@@ -548,14 +556,18 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
     // variant by name builds the planes.
     let column = std::fs::read_to_string(root.join("plate_impact_2d.toml")).unwrap();
     let p = build_2d(&column);
-    assert!(p.sim.cracks.len() > 1000, "{} faces", p.sim.cracks.len());
-    assert_eq!(cohesive(&p.sim.planes), 0);
+    assert!(
+        p.sim.damage().faces().expect("cell faces").len() > 1000,
+        "{} faces",
+        p.sim.damage().faces().expect("cell faces").len()
+    );
+    assert_eq!(p.sim.damage().planes().map_or(0, cohesive), 0);
     let opening = column.replace(
         "critical_opening = 5.0e-6 }",
         "critical_opening = 5.0e-6, variant = \"opening\" }",
     );
     assert_ne!(opening, column);
     let p = build_2d(&opening);
-    assert!(p.sim.cracks.is_empty());
-    assert!(cohesive(&p.sim.planes) > 100);
+    assert!(p.sim.damage().faces().is_none());
+    assert!(p.sim.damage().planes().map_or(0, cohesive) > 100);
 }

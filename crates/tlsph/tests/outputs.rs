@@ -71,7 +71,7 @@ fn run(text: &str, dir: &Path) -> Prepared {
         plots: true,
         restart: false,
     };
-    prepared.run(&opts, &mut |_| true).unwrap();
+    tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| true).unwrap();
     prepared
 }
 
@@ -133,7 +133,7 @@ fn check_cracks<const D: usize>(dir: &Path, sim: &tlsph::Simulation<D>, shape: u
     let files = pvd_files(&dir.join("cracks.pvd"));
     assert_eq!(files.len(), pvd_files(&dir.join("particles.pvd")).len());
     let (cells, arrays) = read_vtu(&dir.join(files.last().unwrap()));
-    let c = &sim.cracks;
+    let c = sim.damage().faces().expect("cell faces");
     let damaged: Vec<usize> = (0..c.len()).filter(|&f| c.damage(f) > 0.0).collect();
     assert!(damaged.iter().any(|&f| c.cut[f]), "the column must spall");
     assert_eq!(cells, damaged.len());
@@ -146,7 +146,7 @@ fn check_cracks<const D: usize>(dir: &Path, sim: &tlsph::Simulation<D>, shape: u
     let direction = floats(&arrays, "direction");
     let xyz = floats(&arrays, "Points");
     assert_eq!(xyz.len(), 3 * points * cells);
-    let x = &sim.particles.motion.x;
+    let x = &sim.particles().motion.x;
     for (k, &f) in damaged.iter().enumerate() {
         assert_eq!(face[k], f as f64);
         assert_eq!(damage[k], c.damage(f));

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 use tlsph::case::{self, Prepared, PreparedCase};
+use tlsph::damage::bond::BondDamage;
 use tlsph::output::RunOptions;
 use tlsph::simulation::Simulation;
 
@@ -41,7 +42,7 @@ fn run(
         restart,
     };
     let mut steps = 0;
-    let result = prepared.run(&opts, &mut |_| {
+    let result = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| {
         steps += 1;
         stop_after.is_none_or(|n| steps < n)
     });
@@ -56,24 +57,31 @@ fn run(
 }
 
 fn bits<const D: usize>(s: &Simulation<D>) -> Vec<u64> {
-    let p = &s.particles;
-    let mut out = vec![s.time.to_bits(), s.steps];
+    let p = &s.particles();
+    let mut out = vec![s.time().to_bits(), s.steps()];
     for i in 0..p.len() {
         out.extend(p.motion.x[i].iter().map(|v| v.to_bits()));
         out.extend(p.motion.v[i].iter().map(|v| v.to_bits()));
         out.extend(p.thermo.stress[i].iter().map(|v| v.to_bits()));
         out.push(p.thermo.state[i].energy.to_bits());
     }
-    out.extend(s.pairs.damage.iter().map(|v| v.to_bits()));
-    out.extend(s.planes.opening.iter().map(|v| v.to_bits()));
-    out.extend(s.cracks.opening.iter().map(|v| v.to_bits()));
-    out.extend(s.cracks.cut.iter().map(|&c| u64::from(c)));
+    let damage = s.damage();
+    if let Some(b) = damage.model::<BondDamage>() {
+        out.extend(b.pair_damage.iter().map(|v| v.to_bits()));
+    }
+    if let Some(planes) = damage.planes() {
+        out.extend(planes.opening.iter().map(|v| v.to_bits()));
+    }
+    if let Some(c) = damage.faces() {
+        out.extend(c.opening.iter().map(|v| v.to_bits()));
+        out.extend(c.cut.iter().map(|&c| u64::from(c)));
+    }
     out
 }
 
 fn same_state<const D: usize>(a: &PreparedCase<D>, b: &PreparedCase<D>) {
-    assert_eq!(a.sim.time, b.sim.time);
-    assert_eq!(a.sim.steps, b.sim.steps);
+    assert_eq!(a.sim.time(), b.sim.time());
+    assert_eq!(a.sim.steps(), b.sim.steps());
     let (x, y) = (bits(&a.sim), bits(&b.sim));
     let first = x.iter().zip(&y).position(|(p, q)| p != q);
     assert!(
@@ -126,7 +134,11 @@ fn restarts_in_1d_with_spall_are_bitwise_identical() {
     let a = run(&case, &set, &whole, None, false);
     let a = one(&a);
     assert!(
-        a.sim.cracks.cut.iter().any(|&c| c) || a.sim.broken_bonds() > 0,
+        a.sim
+            .damage()
+            .faces()
+            .is_some_and(|c| c.cut.iter().any(|&c| c))
+            || a.sim.broken_bonds() > 0,
         "the case must have spalled by its end time to test the damage state"
     );
     // A periodic checkpoint before the end: the restart cuts the rows after it and appends.
@@ -154,7 +166,9 @@ fn restarts_in_1d_with_spall_are_bitwise_identical() {
         plots: false,
         restart: true,
     };
-    let err = prepared.run(&opts, &mut |_| true).unwrap_err().to_string();
+    let err = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| true)
+        .unwrap_err()
+        .to_string();
     assert!(
         err.contains("checkpoint") && err.contains("another case"),
         "{err}"
@@ -171,7 +185,7 @@ fn a_restart_in_2d_with_symmetry_planes_is_bitwise_identical() {
     let whole = out_dir("2d-whole");
     let a = run(&case, &set, &whole, None, false);
     let a = two(&a);
-    assert!(!a.sim.ghosts.is_empty());
+    assert!(!a.sim.halo().ghosts().is_empty());
     let stopped = out_dir("2d-interrupted");
     run(&case, &set, &stopped, Some(100), false);
     let b = run(&case, &[], &stopped, None, true);
@@ -204,7 +218,15 @@ fn a_restart_with_cracks_on_a_turned_lattice_is_bitwise_identical() {
     let whole = out_dir("turned-whole");
     let a = run(&case, &set, &whole, None, false);
     let a = two(&a);
-    let cut = a.sim.cracks.cut.iter().filter(|&&c| c).count();
+    let cut = a
+        .sim
+        .damage()
+        .faces()
+        .expect("cell faces")
+        .cut
+        .iter()
+        .filter(|&&c| c)
+        .count();
     assert!(cut > 0, "the target must spall within the run");
     let stopped = out_dir("turned-interrupted");
     // Stop after the first faces have opened (about 0.26 us into the run).

@@ -4,7 +4,8 @@
 //! `neighbour[offsets(i)..offsets(i + 1)]`, sorted by index, and `pair(k)` is the undirected
 //! pair of bond `k` (where pairs are kept). Both `i -> j` and `j -> i` exist, so a row loop
 //! over particles can write only its own particle: no atomics. [`Pairs`] holds the per-pair
-//! state (interaction area, bond damage), so the two directions share it by construction.
+//! state (the interaction area; the bond damage keeps its own per pair, `damage::bond`), so the
+//! two directions share it by construction.
 //!
 //! The kernel gradient `grad_w0` of a bond is not stored: on the lattice it is read from a
 //! table by the bond's lattice offset (one byte per bond, [`BondKernels`]), elsewhere it is
@@ -44,9 +45,6 @@ pub struct Pairs {
     /// Magnitude of the reference interaction area `|A0_ij| = V0_i V0_j |W'(R_ij)|`
     /// (m^(D-1)) (docs/physics.md 3.2).
     pub area: Vec<f64>,
-    /// Bond damage `D_ij` in \[0, 1\]; the pair force carries `(1 - D_ij)`. Zero unless a bond
-    /// damage model is active.
-    pub damage: Vec<f64>,
 }
 
 impl Bonds {
@@ -138,7 +136,6 @@ fn pair_bonds<const D: usize>(
         i: Vec::with_capacity(pairs_total),
         j: Vec::with_capacity(pairs_total),
         area: Vec::with_capacity(pairs_total),
-        damage: Vec::with_capacity(pairs_total),
     };
     let mut pair = vec![u32::MAX; neighbour.len()];
     for i in 0..n {
@@ -153,7 +150,6 @@ fn pair_bonds<const D: usize>(
                 pairs
                     .area
                     .push(volume0[i] * volume0[j] * kernel.dw_dr::<D>(r, h).abs());
-                pairs.damage.push(0.0);
             }
         }
     }

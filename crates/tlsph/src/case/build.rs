@@ -2,14 +2,14 @@
 
 use super::schema::{BoundaryKindCase, CaseFile, InterfaceKindCase, OutputCase};
 use super::LoadedCase;
-use crate::cracks::FaceKind;
+use crate::cracks::{Cracks, FaceKind};
 use crate::dim::{project, Tensor, Tensor3, Vector};
 use crate::domain::Communicator;
 use crate::error::{Error, Result};
 use crate::gauge::Gauge;
 use crate::memory::{self, Budget, Limit};
 use crate::numerics::Numerics;
-use crate::planes::PlaneKind;
+use crate::planes::{PlaneKind, Planes};
 use crate::setup::{BodySetup, InterfaceKind, InterfaceSetup, PeriodicSetup, Setup, SymmetrySetup};
 use crate::simulation::Simulation;
 use std::sync::Arc;
@@ -226,7 +226,7 @@ fn build_in<const D: usize>(
         })
         .collect();
     for g in &gauges {
-        if sim.gauge_particles(g) == Some(0) {
+        if crate::gauge::particles(&sim.probe(), g) == Some(0) {
             let (key, what) = match g.region {
                 Some(r) => (
                     "region.radius",
@@ -267,15 +267,6 @@ macro_rules! each_dimension {
 }
 
 impl Prepared {
-    /// Runs the case (see [`crate::output::run()`]).
-    pub fn run(
-        &mut self,
-        opts: &crate::output::RunOptions,
-        observer: &mut dyn FnMut(&crate::output::Progress) -> bool,
-    ) -> Result<crate::output::Summary> {
-        each_dimension!(self, p => crate::output::run(p, opts, observer))
-    }
-
     /// The output directory the case asks for.
     pub fn output_directory(&self) -> &str {
         each_dimension!(self, p => &p.output.directory)
@@ -299,6 +290,7 @@ impl Prepared {
 
 fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
     let s = &p.sim;
+    let t = s.topology();
     let dt = s.stable_dt();
     let mut out = format!(
         "{}\n  dimension {D}, {} particles, {} bonds ({:.1} per particle){}\n  \
@@ -309,34 +301,37 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
             &p.title
         },
         s.len(),
-        s.bonds.len(),
-        s.bonds.len() as f64 / s.len().max(1) as f64,
-        if s.pairs.i.is_empty() {
+        t.bonds().len(),
+        t.bonds().len() as f64 / s.len().max(1) as f64,
+        if t.pairs().i.is_empty() {
             String::new()
         } else {
             format!(
                 ", {} pairs with bond damage (the seed's literal variant)",
-                s.pairs.i.len()
+                t.pairs().i.len()
             )
         },
-        s.lattice.spacing,
-        s.h,
-        s.lattice.layers,
+        t.spacing(),
+        t.h(),
+        t.layers(),
     );
-    for (b, body) in s.bodies.iter().enumerate() {
-        let n = s.particles.reference.body[..s.len()]
+    let model = s.model();
+    for (b, body) in model.bodies().iter().enumerate() {
+        let n = s.particles().reference.body[..s.len()]
             .iter()
             .filter(|&&x| x as usize == b)
             .count();
         out.push_str(&format!(
             "  body `{}`: material `{}`, {} particles\n",
-            body.name, s.material_names[body.material], n
+            body.name,
+            model.material_names()[body.material],
+            n
         ));
     }
-    if !s.ghosts.is_empty() {
+    let ghosts = s.halo().ghosts().len();
+    if ghosts > 0 {
         out.push_str(&format!(
-            "  {} ghost particle(s) (mirror and periodic images)\n",
-            s.ghost_count()
+            "  {ghosts} ghost particle(s) (mirror and periodic images)\n"
         ));
     }
     out.push_str(&openable(s));
@@ -355,17 +350,22 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
 /// (cut from the start: they carry compression and open freely in tension) and the openable
 /// spall surfaces inside damageable bodies (Cochran-Banner, docs/physics.md 3.7 and 3.8).
 fn openable<const D: usize>(s: &Simulation<D>) -> String {
-    let count = |kind: fn(&PlaneKind) -> bool| s.planes.kind.iter().filter(|k| kind(k)).count();
+    let planes = s.damage().model::<Planes>();
+    let count = |kind: fn(&PlaneKind) -> bool| {
+        planes.map_or(0, |p| p.kind.iter().filter(|k| kind(k)).count())
+    };
     let contact_planes = count(|k| matches!(k, PlaneKind::Contact));
     let spall_planes = count(|k| matches!(k, PlaneKind::Cohesive { .. }));
-    let embedded = s.cracks.embedded.iter().filter(|&&e| e).count();
+    let cracks = s.damage().model::<Cracks<D>>();
+    let embedded = cracks.map_or(0, |c| c.embedded.iter().filter(|&&e| e).count());
     let faces = |contact: bool| {
-        s.cracks
-            .kind
-            .iter()
-            .zip(&s.cracks.embedded)
-            .filter(|(k, &e)| !e && matches!(k, FaceKind::Contact) == contact)
-            .count()
+        cracks.map_or(0, |c| {
+            c.kind
+                .iter()
+                .zip(&c.embedded)
+                .filter(|(k, &e)| !e && matches!(k, FaceKind::Contact) == contact)
+                .count()
+        })
     };
     let (contact_faces, spall_faces) = (faces(true), faces(false));
     let mut out = String::new();

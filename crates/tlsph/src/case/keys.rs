@@ -11,8 +11,8 @@
 //! place (a string). Nothing here names a key: a key added to any schema type is found.
 
 use super::schema::CaseFile;
-use super::suggest::{closest, parse_unknown};
 use crate::error::{Error, Result};
+use crate::suggest::{closest, parse_unknown};
 use serde::Deserialize;
 use std::sync::OnceLock;
 use toml::{Table, Value};

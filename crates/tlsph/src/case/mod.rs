@@ -12,7 +12,6 @@ mod build;
 pub mod keys;
 mod overrides;
 mod schema;
-pub mod suggest;
 mod validate;
 
 pub use build::{build, build_on, build_within, Prepared, PreparedCase};
@@ -165,8 +164,8 @@ fn deserialize(table: &Table) -> Result<CaseFile> {
     let (path, message) = &error;
     let mut at = segments(path);
     let ends_with = |at: &[Segment], name: &str| at.last() == Some(&Segment::Key(name.to_string()));
-    let mut reason = suggest::explain(message);
-    if let Some(u) = suggest::parse_unknown(message).filter(|u| u.is_key) {
+    let mut reason = crate::suggest::explain(message);
+    if let Some(u) = crate::suggest::parse_unknown(message).filter(|u| u.is_key) {
         if !ends_with(&at, &u.given) {
             at.push(Segment::Key(u.given));
         }

@@ -73,19 +73,23 @@
 //! **Energy.** The opening work `1/2 (G_f^n + G_f^(n+1)) d delta_f` goes to heat in the
 //! particles whose bonds cross the face, in proportion to their weight in `G_f`.
 //!
-//! The step reaches the state through [`CrackHost`]; the stress and force stages read the jumps
-//! of the bonds through [`Jumps`].
+//! The step reaches the faces through the interface of every model of what opens between
+//! particles (`opening`, implemented in `model`); the stress and force stages read the jumps of
+//! the bonds through [`Jumps`] (`bond_state`).
 
 mod anderson;
 mod band;
 mod embedded;
 mod faces;
 mod law;
+mod model;
 mod ranks;
 mod return_map;
 
 pub use faces::{crossed_faces, CrossedFace};
+pub use model::CRACK_SLOTS;
 
+use crate::bond_state::{Jumps, Slot};
 use crate::bonds::Bonds;
 use crate::dim::{Tensor3, Vector};
 use crate::halo::Period;
@@ -110,77 +114,6 @@ pub enum FaceKind {
         /// Critical opening `D_c` (m).
         critical_opening: f64,
     },
-}
-
-/// The jump of one bond: its crack jump `J_k`, the rate of it over the last step, and whether it
-/// crosses a cut face.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Slot<const D: usize> {
-    /// `J_k` (m).
-    pub jump: Vector<D>,
-    /// `(J_k^(n+1) - J_k^n) / dt` (m/s).
-    pub rate: Vector<D>,
-    /// Whether the bond crosses a cut face (contact faces included).
-    pub cut: bool,
-}
-
-impl<const D: usize> Default for Slot<D> {
-    fn default() -> Self {
-        Slot {
-            jump: Vector::<D>::zeros(),
-            rate: Vector::<D>::zeros(),
-            cut: false,
-        }
-    }
-}
-
-/// The jumps of the bonds of the particles whose bonds cross an open, cut or contact face, row
-/// by row (`start[i]` is the slot of the first bond of particle `i`, `u32::MAX` for particles
-/// without). A particle's row of slots is added when the first face its bonds cross starts to
-/// open (`Cracks::ensure_slots`): a row without slots has no jump, and the bond loops take the
-/// plain path for it, so that a crack costs memory only where it opens.
-#[derive(Debug, Clone, Default)]
-pub struct Jumps<const D: usize> {
-    start: Vec<u32>,
-    /// The slots.
-    pub slots: Vec<Slot<D>>,
-}
-
-impl<const D: usize> Jumps<D> {
-    /// The slots of the `len` bonds of particle `i`, if it has any.
-    #[inline]
-    pub fn row(&self, i: usize, len: usize) -> Option<&[Slot<D>]> {
-        let s = *self.start.get(i)?;
-        (s != u32::MAX).then(|| &self.slots[s as usize..s as usize + len])
-    }
-
-    /// Whether particle `i` has slots.
-    #[inline]
-    pub fn has(&self, i: usize) -> bool {
-        self.start.get(i).is_some_and(|&s| s != u32::MAX)
-    }
-}
-
-/// The slots of one bond row as the bond loops read them: `()` for a row without slots, so that
-/// the loops are monomorphised without the test (a run without cracks pays nothing), or the
-/// row's slots.
-pub trait RowJumps<const D: usize> {
-    /// The slot of the row's `k`-th bond, if the row has slots.
-    fn slot(&self, k: usize) -> Option<&Slot<D>>;
-}
-
-impl<const D: usize> RowJumps<D> for () {
-    #[inline(always)]
-    fn slot(&self, _: usize) -> Option<&Slot<D>> {
-        None
-    }
-}
-
-impl<const D: usize> RowJumps<D> for &[Slot<D>] {
-    #[inline(always)]
-    fn slot(&self, k: usize) -> Option<&Slot<D>> {
-        Some(&self[k])
-    }
 }
 
 /// A bond that crosses a face (24 bytes: the mirror is kept as the axes it flips; its slot in
@@ -223,29 +156,6 @@ impl Crossing {
             }
         })
     }
-}
-
-/// What a crack needs from the step.
-pub trait CrackHost<const D: usize> {
-    /// Pair stress force on particle `i` of its bond `k`: `(P_i K_i^T + P_j K_j^T) A0_k` (N).
-    fn pair_force(&self, k: usize, i: usize) -> Vector<D>;
-    /// `V0_i V0_j K_i^T grad_w0` of bond `k` of particle `i`.
-    fn bond_area(&self, k: usize, i: usize) -> Vector<D>;
-    /// Reference volume of particle `i`.
-    fn volume0(&self, i: usize) -> f64;
-    /// Uniaxial stiffness of particle `i` against an opening (Pa): its tangent, and at least its
-    /// elastic longitudinal modulus.
-    fn tangent(&self, i: usize) -> f64;
-    /// Cauchy stress of particle `i` (ghosts included).
-    fn stress(&self, i: usize) -> Tensor3;
-    /// Redoes the stress update of the real particles `particles` (ascending, owned by this
-    /// rank) from the start of the step, with the bond jumps `jumps`.
-    fn restress(&mut self, jumps: &Jumps<D>, particles: &[u32]);
-    /// Over several ranks, the halo's state of the stress stage from its owners after a
-    /// restress (collective; nothing in one process).
-    fn exchange_restressed(&mut self);
-    /// The bonds.
-    fn bonds(&self) -> &Bonds;
 }
 
 /// The input of [`Cracks::build`].
@@ -332,22 +242,6 @@ pub struct Cracks<const D: usize> {
     /// current step (see `Cracks::resolve`).
     step_tangent: HashMap<u32, f64>,
 }
-
-/// The evolving state of [`Cracks`], for the checkpoint: openings, openings at the start of
-/// the step, damage openings, tractions, cuts, cut times, directions, the first slot of each particle's row,
-/// the slots, faces evaluated in the last step.
-pub(crate) type CrackState<'a, const D: usize> = (
-    &'a mut Vec<f64>,
-    &'a mut Vec<f64>,
-    &'a mut Vec<f64>,
-    &'a mut Vec<f64>,
-    &'a mut Vec<bool>,
-    &'a mut Vec<f64>,
-    &'a mut Vec<Vector<D>>,
-    &'a mut Vec<u32>,
-    &'a mut Vec<Slot<D>>,
-    &'a mut Vec<bool>,
-);
 
 /// Integer lattice coordinates of a site.
 fn site_of<const D: usize>(lattice: &Lattice<D>, x: &Vector<D>) -> [i64; D] {
@@ -762,22 +656,6 @@ impl<const D: usize> Cracks<D> {
                 }
             }
         }
-    }
-
-    /// Checkpoint access: the evolving state of the faces and the jumps.
-    pub(crate) fn state_mut(&mut self) -> CrackState<'_, D> {
-        (
-            &mut self.opening,
-            &mut self.opening_old,
-            &mut self.damage_opening,
-            &mut self.traction,
-            &mut self.cut,
-            &mut self.cut_time,
-            &mut self.direction,
-            &mut self.jumps.start,
-            &mut self.jumps.slots,
-            &mut self.evaluated,
-        )
     }
 }
 

@@ -5,8 +5,10 @@ use super::anderson::Anderson;
 use super::band::Candidate;
 use super::law::Law;
 use super::ranks::{self, Record};
-use super::{bound, principal, CrackHost, Cracks, Crossing, FaceKind, MIN_PROJECTION};
+use super::{bound, principal, Cracks, Crossing, FaceKind, MIN_PROJECTION};
+use crate::bond_state::RowView;
 use crate::dim::Vector;
+use crate::host::StepHost;
 use std::collections::HashMap;
 
 /// The depth of the Anderson mixing of the faces' Newton iteration (`anderson`).
@@ -25,7 +27,7 @@ const INNER_RATIO: f64 = 0.01;
 
 impl<const D: usize> Cracks<D> {
     /// `G_f / (A_f n_f . N_f)` along the direction `n` (Pa), and the projected area.
-    fn traction_along(&self, f: usize, n: &Vector<D>, host: &impl CrackHost<D>) -> (f64, f64) {
+    fn traction_along(&self, f: usize, n: &Vector<D>, host: &StepHost<'_, D>) -> (f64, f64) {
         let mut g = 0.0;
         for x in self.crossings(f) {
             let force = host.pair_force(x.bond as usize, x.owner as usize);
@@ -49,20 +51,20 @@ impl<const D: usize> Cracks<D> {
 
     /// The return map of the faces for one step (see the module docs): initiation of cohesive
     /// faces, the coupled Newton iteration in face order with the particles of a changed face
-    /// updated again, then the cuts, the jump rates and the cut flags. `time` is the time at the
-    /// end of the step. Over several ranks it is collective, and every rank solves the whole
-    /// step's problem (`ranks`).
-    pub fn resolve(
-        &mut self,
-        dt: f64,
-        time: f64,
-        sweeps: usize,
-        tol: f64,
-        host: &mut impl CrackHost<D>,
-    ) {
+    /// updated again (with the view of the other models, `others`), then the cuts, the jump
+    /// rates and the cut flags. Over several ranks it is collective, and every rank solves the
+    /// whole step's problem (`ranks`).
+    pub fn resolve(&mut self, host: &mut StepHost<'_, D>, others: &RowView<'_, D>) {
         if self.is_empty() {
             return;
         }
+        let dt = host.dt();
+        // The time at the end of the step.
+        let time = host.time() + dt;
+        let sweeps = host.model().numerics().opening_iterations;
+        // Openings converged to 1e-9 dx (D_c is a fraction of dx): far below anything a face's
+        // law or a gauge can see, and the same solution whatever the order of the faces.
+        let tol = 1e-9 * host.topology().spacing();
         let (records, dormant) = self.find_active(host);
         let mut records_all = ranks::gather_records(self.ranks.as_ref(), records);
         self.share_combs(&mut records_all);
@@ -136,7 +138,7 @@ impl<const D: usize> Cracks<D> {
                 .zip(&current)
                 .fold(0.0f64, |m, (g, x)| m.max((g - x).abs()));
             if residual <= tol {
-                self.apply_openings(&records, &local, &current, &target, host);
+                self.apply_openings(&records, &local, &current, &target, host, others);
                 current = applied(&current, &target);
                 break;
             }
@@ -155,7 +157,7 @@ impl<const D: usize> Cracks<D> {
             for (a, r) in records.iter().enumerate() {
                 next[a] = r.law.accelerated(next[a], target[a]);
             }
-            self.apply_openings(&records, &local, &current, &next, host);
+            self.apply_openings(&records, &local, &current, &next, host, others);
             current = applied(&current, &next);
         }
         // Damage openings, cuts, rates, the faces whose traction is current.
@@ -193,7 +195,7 @@ impl<const D: usize> Cracks<D> {
     /// (which close again if the band refuses them). Open, cut or contact faces in tension and
     /// cohesive faces above their limit are active; a face starts to open along the principal
     /// direction of its particles.
-    fn find_active(&mut self, host: &impl CrackHost<D>) -> (Vec<Record<D>>, Vec<u32>) {
+    fn find_active(&mut self, host: &StepHost<'_, D>) -> (Vec<Record<D>>, Vec<u32>) {
         let mut records: Vec<Record<D>> = Vec::new();
         let mut dormant_candidates: Vec<u32> = Vec::new();
         for f in self.owned_faces() {
@@ -452,7 +454,7 @@ impl<const D: usize> Cracks<D> {
     /// terms `b_if . b_ig (n_f . n_g)` of `K_fg`, scaled by the owner's stiffness in each
     /// Newton iteration. The faces, their directions and the bonds' areas do not change within
     /// a step, so this is built once per step.
-    fn coupling(&self, active: &[u32], host: &impl CrackHost<D>) -> Coupling {
+    fn coupling(&self, active: &[u32], host: &StepHost<'_, D>) -> Coupling {
         let n = active.len();
         let mut projected = vec![0.0; n];
         let mut owners: Vec<(u32, u32, Vector<D>)> = Vec::new();
@@ -543,7 +545,7 @@ impl<const D: usize> Cracks<D> {
     /// The openings of all active faces (`records`, at the openings `current`) after one
     /// Newton correction together: the tractions at the current openings and the coupling
     /// `K_fg = -dT_f/d delta_g` through the particles the faces share (from the elastic
-    /// stiffness of each particle, `CrackHost::tangent`) give a linear complementarity problem
+    /// stiffness of each particle, `StepHost::tangent`) give a linear complementarity problem
     /// of the step's law, which is solved by projected Gauss-Seidel on the matrix (no stress
     /// update per face). Solving the coupled problem to convergence, rather than sweeping the
     /// faces with a stress update each, is what makes the result the step's one solution:
@@ -557,7 +559,7 @@ impl<const D: usize> Cracks<D> {
         coupling: &Coupling,
         current: &[f64],
         tol: f64,
-        host: &mut impl CrackHost<D>,
+        host: &mut StepHost<'_, D>,
     ) -> Vec<f64> {
         let n = records.len();
         let Coupling {
@@ -661,15 +663,16 @@ impl<const D: usize> Cracks<D> {
     }
 
     /// Sets the openings of the active faces (`records`, at `current`) to `d`, updates this
-    /// rank's particles of the changed faces once, and refreshes the halo where a changed face
-    /// reaches it.
+    /// rank's particles of the changed faces once (with the view of the other models,
+    /// `others`), and refreshes the halo where a changed face reaches it.
     fn apply_openings(
         &mut self,
         records: &[Record<D>],
         local: &[Option<u32>],
         current: &[f64],
         d: &[f64],
-        host: &mut impl CrackHost<D>,
+        host: &mut StepHost<'_, D>,
+        others: &RowView<'_, D>,
     ) {
         let particles = self.owned_particles();
         let mut stencil: Vec<u32> = Vec::new();
@@ -691,7 +694,11 @@ impl<const D: usize> Cracks<D> {
         if !stencil.is_empty() {
             stencil.sort_unstable();
             stencil.dedup();
-            host.restress(&self.jumps, &stencil);
+            let view = RowView {
+                jumps: &self.jumps,
+                ..*others
+            };
+            host.restress(&view, &stencil);
         }
         if exchange {
             host.exchange_restressed();
@@ -735,7 +742,7 @@ impl<const D: usize> Cracks<D> {
     /// their weight in `G` (over several ranks: of this rank's particles, from the new
     /// tractions and the sums of the weights of the faces' owners); stores the new tractions.
     /// Collective over ranks.
-    pub fn opening_work(&mut self, host: &impl CrackHost<D>, heat: &mut [f64]) {
+    pub fn opening_work(&mut self, host: &StepHost<'_, D>, heat: &mut [f64]) {
         let weight =
             |x: &Crossing| (host.bond_area(x.bond as usize, x.owner as usize) * x.coef).norm();
         // The owner's new traction, and the sum of the weights where the face did work.

@@ -43,31 +43,27 @@
 //! only on bonds that failed by their own damage, never on bonds that a rule removed, so `either`
 //! cannot chain through the body. Every pair loop writes only its own pair.
 
+use crate::bond_state::{RowView, Stencil};
 use crate::bonds::{Bonds, Pairs};
 use crate::dim::{det, inverse_or_pseudo, Tensor, Vector};
+use crate::error::Result;
+use crate::host::StepHost;
 use crate::material::{BondLaw, NeighbourCriterion};
-use crate::simulation::Simulation;
+use crate::opening::{BrokenBond, OpeningModel, Outputs};
+use crate::state::StateVisitor;
 use nalgebra::Vector3;
 use rayon::prelude::*;
+use std::any::Any;
 
 /// No entry.
 const NONE: u32 = u32::MAX;
 
-/// How a particle's kinematic stencil stands with respect to failed bonds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Stencil {
-    /// No failed bond: all kinematic bonds.
-    #[default]
-    Full,
-    /// Some bond failed: leave out the bonds of pairs with damage 1.
-    Detached,
-    /// Every kinematic bond failed: `F` is frozen.
-    Isolated,
-}
-
 /// State of the bond damage of the damageable pairs.
 #[derive(Debug, Clone, Default)]
 pub struct BondDamage {
+    /// Damage `D^_ij` in \[0, 1\] of every pair (of `Pairs`); the pair force carries
+    /// `(1 - D^_ij)`. Zero outside the damageable pairs.
+    pub pair_damage: Vec<f64>,
     /// Pair index (into `Pairs`) of each entry.
     pub pair: Vec<u32>,
     /// Law of each entry.
@@ -116,6 +112,7 @@ impl BondDamage {
             }
         }
         let n = s.pair.len();
+        s.pair_damage = vec![0.0; pairs.i.len()];
         s.accumulated = vec![0.0; n];
         s.failed = vec![false; n];
         s.removed = vec![false; n];
@@ -195,7 +192,7 @@ impl BondDamage {
     }
 
     /// Removes entry `e` by hand (as if it had failed by its own damage), e.g. to test the
-    /// criteria; takes effect at the next [`Simulation::update_bond_damage`].
+    /// criteria; takes effect at the next step's commit.
     pub fn fail(&mut self, e: usize) {
         self.accumulated[e] = self.accumulated[e].max(self.law[e].critical_opening);
         self.failed[e] = true;
@@ -217,18 +214,19 @@ fn fires(partners: &[u32; 2], failed: &[bool]) -> bool {
     partners.iter().any(|&q| q != NONE && failed[q as usize])
 }
 
-impl<const D: usize> Simulation<D> {
+impl BondDamage {
     /// Advances the bond damage over the step just committed and writes `D^` into
-    /// `Pairs::damage` (see the module docs). Particles of newly failed bonds get a kinematic
-    /// correction over their remaining bonds.
-    pub fn update_bond_damage(&mut self, dt: f64) {
-        if !self.bond_damage.is_active() {
+    /// [`BondDamage::pair_damage`] (see the module docs). Particles of newly failed bonds get a
+    /// kinematic correction over their remaining bonds.
+    pub fn update<const D: usize>(&mut self, host: &mut StepHost<'_, D>) {
+        if !self.is_active() {
             return;
         }
-        let p = &self.particles;
-        let pairs = &self.pairs;
-        let rate = &self.scratch.volumetric_rate;
-        let bd = &mut self.bond_damage;
+        let dt = host.dt();
+        let p = host.particles();
+        let pairs = host.topology().pairs();
+        let rate = host.volumetric_rate();
+        let bd = &mut *self;
         // Phase 1: own damage of every entry (writes only its own entry).
         bd.accumulated
             .par_iter_mut()
@@ -285,41 +283,37 @@ impl<const D: usize> Simulation<D> {
                 })
             })
             .collect();
-        let time = self.time;
+        let time = host.time();
         for &e in &newly {
-            self.bond_damage.removed_time[e as usize] = time;
+            self.removed_time[e as usize] = time;
         }
         // `D^` of every entry into the pair damage the forces read.
-        {
-            let bd = &self.bond_damage;
-            let damage = &mut self.pairs.damage;
-            for e in 0..bd.pair.len() {
-                damage[bd.pair[e] as usize] = bd.normalised(e);
-            }
+        for e in 0..self.pair.len() {
+            self.pair_damage[self.pair[e] as usize] = self.normalised(e);
         }
         if newly.is_empty() {
             return;
         }
+        let pairs = host.topology().pairs();
         let mut touched: Vec<usize> = newly
             .iter()
             .flat_map(|&e| {
-                let q = self.bond_damage.pair[e as usize] as usize;
-                [self.pairs.i[q] as usize, self.pairs.j[q] as usize]
+                let q = self.pair[e as usize] as usize;
+                [pairs.i[q] as usize, pairs.j[q] as usize]
             })
             .collect();
         touched.sort_unstable();
         touched.dedup();
         for i in touched {
-            self.detach(i);
+            self.detach(host, i);
         }
-        for k in 0..self.bond_damage.plane_entries.len() {
-            let bd = &mut self.bond_damage;
-            let entries = &bd.plane_entries[k];
-            if bd.plane_cut_time[k].is_nan()
+        for k in 0..self.plane_entries.len() {
+            let entries = &self.plane_entries[k];
+            if self.plane_cut_time[k].is_nan()
                 && !entries.is_empty()
-                && entries.iter().all(|&e| bd.removed[e as usize])
+                && entries.iter().all(|&e| self.removed[e as usize])
             {
-                bd.plane_cut_time[k] = time;
+                self.plane_cut_time[k] = time;
             }
         }
     }
@@ -331,25 +325,99 @@ impl<const D: usize> Simulation<D> {
     /// correction is taken over the same bonds as the sum of `F` (`stress::gradient_row_with`).
     /// Over the own-material bonds only, as the one-sided stencil had it, it would not match that
     /// sum at a particle beside a bonded interface.
-    fn detach(&mut self, i: usize) {
-        let r = &self.particles.reference;
+    fn detach<const D: usize>(&mut self, host: &mut StepHost<'_, D>, i: usize) {
+        let t = host.topology();
+        let (bonds, kernels) = (t.bonds(), t.kernels());
+        let r = &host.particles().reference;
         let mut b = Tensor::<D>::zeros();
         let mut kept = 0usize;
-        for k in self.bonds.row(i) {
-            let j = self.bonds.neighbour[k] as usize;
-            if self.pairs.damage[self.bonds.pair[k] as usize] >= 1.0 {
+        for k in bonds.row(i) {
+            let j = bonds.neighbour[k] as usize;
+            if self.pair_damage[bonds.pair[k] as usize] >= 1.0 {
                 continue;
             }
             kept += 1;
-            let g = self.bond_kernels.bond(k, &r.x0, i, j).grad_w0;
+            let g = kernels.bond(k, &r.x0, i, j).grad_w0;
             b += (r.x0[j] - r.x0[i]) * g.transpose() * r.volume0[j];
         }
         let correction = inverse_or_pseudo(&b);
-        self.particles.reference.correction[i] = correction;
-        self.bond_damage.stencil[i] = if kept == 0 {
+        host.particles_mut().reference.correction[i] = correction;
+        self.stencil[i] = if kept == 0 {
             Stencil::Isolated
         } else {
             Stencil::Detached
         };
+    }
+}
+
+impl<const D: usize> OpeningModel<D> for BondDamage {
+    fn name(&self) -> &'static str {
+        "bond_damage"
+    }
+
+    fn boxed_clone(&self) -> Box<dyn OpeningModel<D>> {
+        Box::new(self.clone())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+
+    fn view<'a>(&'a self, view: &mut RowView<'a, D>) {
+        view.stencil = &self.stencil;
+        view.pair_damage = &self.pair_damage;
+    }
+
+    fn commit(&mut self, host: &mut StepHost<'_, D>) {
+        self.update(host);
+    }
+
+    /// The largest `D^` of each particle's bonds.
+    fn particle_damage(&self, state: &Outputs<'_, D>, out: &mut [f64]) {
+        let bonds = state.topology.bonds();
+        for (i, d) in out.iter_mut().enumerate() {
+            let most = bonds
+                .row(i)
+                .map(|k| self.pair_damage[bonds.pair[k] as usize])
+                .fold(0.0, f64::max);
+            *d = d.max(most);
+        }
+    }
+
+    fn plane_damage(&self, _state: &Outputs<'_, D>, k: usize) -> f64 {
+        if self.is_active() {
+            BondDamage::plane_damage(self, k)
+        } else {
+            0.0
+        }
+    }
+
+    fn plane_cut(&self, k: usize) -> Option<f64> {
+        self.plane_cut_time.get(k).copied().filter(|t| !t.is_nan())
+    }
+
+    fn broken_bonds<'a>(&'a self, state: &Outputs<'a, D>) -> Option<BrokenBond<'a>> {
+        let pair = &state.topology.bonds().pair;
+        Some(Box::new(move |_, _, b| {
+            self.pair_damage[pair[b] as usize] >= 1.0
+        }))
+    }
+
+    fn holds_more_than_particles(&self) -> bool {
+        true
+    }
+
+    fn visit_state(&mut self, v: &mut dyn StateVisitor) -> Result<()> {
+        v.array("bond_damage.pair_damage", &mut self.pair_damage)?;
+        v.array("bond_damage.accumulated", &mut self.accumulated)?;
+        v.array("bond_damage.failed", &mut self.failed)?;
+        v.array("bond_damage.removed", &mut self.removed)?;
+        v.array("bond_damage.removed_time", &mut self.removed_time)?;
+        v.array("bond_damage.stencil", &mut self.stencil)?;
+        v.array("bond_damage.plane_cut_time", &mut self.plane_cut_time)
     }
 }

@@ -4,9 +4,10 @@
 //! it. The values travel as `f64` and arrive unchanged, so a halo particle holds exactly
 //! what its owner holds.
 
+use super::Domain;
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::material::PointState;
-use crate::simulation::Simulation;
+use crate::particles::Particles;
 use std::ops::Range;
 
 /// Writes the values of particle `i` with `put`, or reads them with `take`, field by field:
@@ -74,10 +75,10 @@ impl<const D: usize> Fields<D> for Take<'_> {
 
 /// What an exchange carries.
 #[derive(Clone, Copy)]
-enum Carried {
+pub(crate) enum Carried {
     /// Positions and velocities.
     Motion,
-    /// Everything the stress stage writes.
+    /// Everything the stress stage writes (with the volumetric rate of each particle).
     Trial,
     /// The correction matrices (once, at set-up).
     Correction,
@@ -93,9 +94,16 @@ impl Carried {
     }
 }
 
-impl<const D: usize> Simulation<D> {
+/// The particle arrays an exchange reads and writes: the particles and the volumetric rate
+/// of the stress stage.
+struct Exchanged<'a, const D: usize> {
+    particles: &'a mut Particles<D>,
+    volumetric_rate: &'a mut [f64],
+}
+
+impl<const D: usize> Exchanged<'_, D> {
     fn visit(&mut self, what: Carried, i: usize, f: &mut impl Fields<D>) {
-        let p = &mut self.particles;
+        let p = &mut *self.particles;
         match what {
             Carried::Motion => {
                 f.vector(&mut p.motion.x[i]);
@@ -112,7 +120,7 @@ impl<const D: usize> Simulation<D> {
                 f.scalar(&mut t.viscous_pressure[i]);
                 f.scalar(&mut t.sound_speed[i]);
                 f.scalar(&mut t.tangent[i]);
-                f.scalar(&mut self.scratch.volumetric_rate[i]);
+                f.scalar(&mut self.volumetric_rate[i]);
             }
             Carried::Correction => f.tensor(&mut p.reference.correction[i]),
         }
@@ -132,37 +140,28 @@ impl<const D: usize> Simulation<D> {
             self.visit(what, i, &mut take);
         }
     }
+}
 
-    fn exchange(&mut self, what: Carried) {
-        let Some(d) = &self.domain else {
-            return;
-        };
-        let comm = d.comm.clone();
-        let (send_lower, send_upper) = (d.send_lower.clone(), d.send_upper.clone());
-        let (halo_lower, halo_upper) = (d.halo_lower.clone(), d.halo_upper.clone());
-        let n = what.per_particle::<D>();
-        let to_lower = self.pack(what, send_lower);
-        let to_upper = self.pack(what, send_upper);
-        let mut from_lower = vec![0.0; halo_lower.len() * n];
-        let mut from_upper = vec![0.0; halo_upper.len() * n];
-        comm.exchange(&to_lower, &to_upper, &mut from_lower, &mut from_upper);
-        self.unpack(what, halo_lower, &from_lower);
-        self.unpack(what, halo_upper, &from_upper);
-    }
-
-    /// The halo's positions and velocities from their owners (after the drift).
-    pub(crate) fn exchange_motion(&mut self) {
-        self.exchange(Carried::Motion);
-    }
-
-    /// The halo's state of the stress stage from their owners.
-    pub(crate) fn exchange_trial(&mut self) {
-        self.exchange(Carried::Trial);
-    }
-
-    /// The halo's correction matrices from their owners (at set-up: a halo particle's own
-    /// bonds are cut off at the edge of the local particles).
-    pub(crate) fn exchange_correction(&mut self) {
-        self.exchange(Carried::Correction);
-    }
+/// The halo's `what` from its owners: the owned particles near each end of the slab to the
+/// neighbouring ranks, theirs into the halo slots (collective).
+pub(crate) fn exchange<const D: usize>(
+    domain: &Domain,
+    what: Carried,
+    particles: &mut Particles<D>,
+    volumetric_rate: &mut [f64],
+) {
+    let d = domain;
+    let mut x = Exchanged {
+        particles,
+        volumetric_rate,
+    };
+    let n = what.per_particle::<D>();
+    let to_lower = x.pack(what, d.send_lower.clone());
+    let to_upper = x.pack(what, d.send_upper.clone());
+    let mut from_lower = vec![0.0; d.halo_lower.len() * n];
+    let mut from_upper = vec![0.0; d.halo_upper.len() * n];
+    d.comm
+        .exchange(&to_lower, &to_upper, &mut from_lower, &mut from_upper);
+    x.unpack(what, d.halo_lower.clone(), &from_lower);
+    x.unpack(what, d.halo_upper.clone(), &from_upper);
 }

@@ -17,6 +17,7 @@ mod exchange;
 mod slabs;
 mod timed;
 
+pub(crate) use exchange::{exchange, Carried};
 pub use slabs::slabs;
 pub(crate) use slabs::Slab;
 pub use timed::Timed;

@@ -433,7 +433,7 @@ pub fn expand_presets(root: &mut Table) -> Result<()> {
         let key = format!("material.{name}.preset");
         let preset = Preset::deserialize(value.clone()).map_err(|e| {
             let message = e.message().to_string();
-            Error::invalid(key.clone(), crate::case::suggest::explain(&message))
+            Error::invalid(key.clone(), crate::suggest::explain(&message))
         })?;
         let entry = preset.entry().ok_or_else(|| {
             Error::invalid(key.clone(), "this preset has no entry in the library")

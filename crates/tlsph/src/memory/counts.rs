@@ -74,7 +74,7 @@ pub struct Counts {
     /// Undirected pairs of the seed's literal bond damage (`bonds::Pairs`).
     pub pairs: f64,
     /// Particles whose start-of-step state is kept for a second stress update in the step
-    /// (`Scratch::saved`): those of bodies with spall planes or with cell faces.
+    /// (`stress::StartState`): those of bodies with spall planes or with cell faces.
     pub saved_particles: f64,
     /// Particles of bodies with embedded cracks (one crack entity each).
     pub embedded: f64,
@@ -538,21 +538,22 @@ mod against_the_build {
 
     /// The counts of a built simulation, as [`Counts`] holds them.
     fn built<const D: usize>(s: &Simulation<D>) -> Counts {
-        let faces: Vec<usize> = (0..s.cracks.len())
-            .filter(|&f| !s.cracks.embedded[f] && s.cracks.kind[f] != FaceKind::Contact)
-            .collect();
+        let (faces, crossings, slots) = s.damage().faces().map_or((0, 0, 0), |c| {
+            let cohesive: Vec<usize> = (0..c.len())
+                .filter(|&f| !c.embedded[f] && c.kind[f] != FaceKind::Contact)
+                .collect();
+            let crossings = cohesive.iter().map(|&f| c.crossings(f).len()).sum();
+            (cohesive.len(), crossings, c.jumps.slots.len())
+        });
         Counts {
             particles: s.len() as f64,
-            ghosts: s.ghost_count() as f64,
-            bonds: s.bonds.len() as f64,
-            faces: faces.len() as f64,
-            crossings: faces
-                .iter()
-                .map(|&f| s.cracks.crossings(f).len())
-                .sum::<usize>() as f64,
-            slots: s.cracks.jumps.slots.len() as f64,
-            pairs: s.pairs.i.len() as f64,
-            layers: s.lattice.layers as f64,
+            ghosts: s.halo().ghosts().len() as f64,
+            bonds: s.topology().bonds().len() as f64,
+            faces: faces as f64,
+            crossings: crossings as f64,
+            slots: slots as f64,
+            pairs: s.topology().pairs().i.len() as f64,
+            layers: s.topology().lattice().layers as f64,
             ..Counts::default()
         }
     }

@@ -28,11 +28,11 @@ fn hugoniot(m: &Material) -> Hugoniot {
 /// The body across the face of `g` (the first particle beyond it within a spacing), if any.
 fn body_across<const D: usize>(p: &PreparedCase<D>, g: &Gauge<D>) -> Option<usize> {
     let sim = &p.sim;
-    let (face, normal) = sim.gauge_face(g);
-    let r = &sim.particles.reference;
-    let dx = sim.lattice.spacing;
+    let (face, normal) = crate::gauge::face(sim.model().bodies(), g);
+    let r = &sim.particles().reference;
+    let dx = sim.topology().lattice().spacing;
     // The first such particle in global order (collective over ranks).
-    let found = sim.fold_owned(&[f64::NAN], |first, i| {
+    let found = sim.halo().fold_owned(&[f64::NAN], |first, i| {
         let d = (r.x0[i][0] - face) * normal;
         if first[0].is_nan() && r.body[i] as usize != g.body && d > 0.0 && d < dx {
             first[0] = f64::from(r.body[i]);
@@ -54,7 +54,7 @@ pub fn spall_of_run<const D: usize>(
     // The body across each gauge's face, first, while every rank is here (collective).
     let across: Vec<Option<usize>> = p.gauges.iter().map(|g| body_across(p, g)).collect();
     let cut_x_planes = sim.cut_x_planes();
-    if sim.domain.as_ref().is_some_and(|d| d.rank() != 0) {
+    if sim.halo().domain().is_some_and(|d| d.rank() != 0) {
         return Ok(None);
     }
     let body_across = |_: &PreparedCase<D>, g: &Gauge<D>| {
@@ -67,7 +67,8 @@ pub fn spall_of_run<const D: usize>(
     let window_gauge = || {
         p.gauges.iter().find(|g| {
             g.quantity == Quantity::StressXx
-                && (g.position[0] - sim.gauge_face(g).0).abs() <= 0.5 * sim.lattice.spacing
+                && (g.position[0] - crate::gauge::face(sim.model().bodies(), g).0).abs()
+                    <= 0.5 * sim.topology().lattice().spacing
                 && body_across(p, g).is_some()
         })
     };
@@ -84,12 +85,12 @@ pub fn spall_of_run<const D: usize>(
         .ok_or_else(|| format!("gauge `{}` is not a column of gauges.csv", g.name))?;
     let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let record: Vec<f64> = rows.iter().map(|r| r[column]).collect();
-    let material = |body: usize| &sim.materials[sim.bodies[body].material];
+    let material = |body: usize| &sim.model().materials()[sim.model().bodies()[body].material];
     let analysis = match g.quantity {
         Quantity::FreeSurfaceVelocity => {
             let m = material(g.body);
-            let (face, _) = sim.gauge_face(g);
-            let b = &sim.bodies[g.body];
+            let (face, _) = crate::gauge::face(sim.model().bodies(), g);
+            let b = &sim.model().bodies()[g.body];
             let inside = |x: f64| x > b.lo[0] + 1e-9 && x < b.hi[0] - 1e-9;
             let scab = cut_x_planes
                 .iter()

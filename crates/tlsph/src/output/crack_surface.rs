@@ -1,6 +1,6 @@
 //! The crack surface as its own ParaView series: `cracks.pvd` + `cracks/cracks_NNNNNN.vtu`,
 //! written at the times of the particle snapshots, for 2D and 3D runs with cell faces that
-//! can open (`Simulation::cracks`).
+//! can open (`cracks::Cracks`).
 //!
 //! Each face with damage (opening, or cut) is one cell: in 3D a quad, the square of side `dx`
 //! with normal `N_f` and edges along the two other lattice axes; in 2D a segment (`VTK_LINE`)
@@ -13,6 +13,7 @@
 //! components). A snapshot before the first face opens has no cells.
 
 use super::vtk::{CellShape, Cells, PointField, PvdSeries};
+use crate::cracks::Cracks;
 use crate::dim::{pad3, Vector};
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
@@ -24,7 +25,7 @@ pub const CRACKS_DIR: &str = "cracks";
 
 /// Whether a run writes the crack series: 2D or 3D, with faces.
 pub fn has_crack_surface<const D: usize>(sim: &Simulation<D>) -> bool {
-    D >= 2 && !sim.cracks.is_empty()
+    D >= 2 && sim.damage().model::<Cracks<D>>().is_some()
 }
 
 /// The cells of the damaged faces: points, connectivity and cell data.
@@ -48,10 +49,10 @@ fn surface<const D: usize>(sim: &Simulation<D>) -> Option<Surface> {
         3 => CellShape::Quad,
         _ => return None,
     };
-    let c = &sim.cracks;
-    let x = &sim.particles.motion.x;
-    let rotation = &sim.lattice.rotation;
-    let half = 0.5 * sim.lattice.spacing;
+    let c = sim.damage().model::<Cracks<D>>()?;
+    let x = &sim.particles().motion.x;
+    let rotation = &sim.topology().lattice().rotation;
+    let half = 0.5 * sim.topology().lattice().spacing;
     let mut s = Surface {
         shape,
         points: Vec::new(),
@@ -149,7 +150,7 @@ pub fn write_crack_surface<const D: usize>(
     let Some(s) = surface(sim) else {
         return Ok(());
     };
-    let s = match &sim.domain {
+    let s = match sim.halo().domain() {
         Some(d) => s.gathered(d.comm.as_ref()),
         None => s,
     };
@@ -175,7 +176,7 @@ pub fn write_crack_surface<const D: usize>(
         connectivity: &s.connectivity,
     };
     series
-        .add_cells(sim.time, &s.points, cells, &fields)
+        .add_cells(sim.time(), &s.points, cells, &fields)
         .map(|_| ())
         .map_err(|e| Error::io(series.pvd_path(), e))
 }

@@ -2,6 +2,7 @@
 //! (PNG), the run summary.
 
 pub mod analysis;
+pub mod checkpoint;
 pub mod crack_surface;
 pub mod damage_map;
 pub mod figures;
@@ -12,4 +13,4 @@ pub mod run;
 pub mod snapshot;
 pub mod vtk;
 
-pub use run::{run, Progress, RunOptions, Summary};
+pub use run::{run, run_prepared, Progress, RunOptions, Summary};

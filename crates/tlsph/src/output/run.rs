@@ -10,6 +10,7 @@
 //! back to its time and appending to them.
 
 use super::analysis::spall_of_run;
+use super::checkpoint::{self, DriverState};
 use super::crack_surface::{has_crack_surface, write_crack_surface, CRACKS_DIR, CRACKS_PVD};
 use super::figures::draw_run;
 use super::files::{peak_memory_bytes, write_atomic, CsvTable, CASE_COPY};
@@ -17,8 +18,8 @@ use super::snapshot::{
     write_cracks, write_faces, write_final, write_snapshot, write_snapshot_piece, SNAPSHOT_FIELDS,
 };
 use super::vtk::{piece_file, PvdSeries};
-use crate::case::PreparedCase;
-use crate::checkpoint::{self, DriverState};
+use crate::case::{Prepared, PreparedCase};
+use crate::cracks::Cracks;
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
 use crate::spall::SpallAnalysis;
@@ -160,7 +161,7 @@ impl Recorder {
             text.push_str(&case_text(p));
             write_atomic(&dir.join(CASE_COPY), text.as_bytes())?;
         }
-        let until = p.sim.time;
+        let until = p.sim.time();
         let table = |name: &str, header: &[String]| match resume {
             None => CsvTable::create(&dir.join(name), header),
             Some(_) => CsvTable::resume(&dir.join(name), until),
@@ -173,11 +174,14 @@ impl Recorder {
             &["time", "kinetic", "internal", "total"].map(String::from),
         )?;
         let sim = &p.sim;
-        let bins = xt_bins(sim.lattice.layers);
+        let bins = xt_bins(sim.topology().lattice().layers);
         let mut xt_header = vec!["time".to_string()];
         xt_header.extend(bins.iter().map(|b| {
             let centre = 0.5 * (b.start + b.end) as f64;
-            format!("{:e}", sim.lattice.origin[0] + centre * sim.lattice.spacing)
+            format!(
+                "{:e}",
+                sim.topology().lattice().origin[0] + centre * sim.topology().lattice().spacing
+            )
         }));
         let xt = table("xt_stress.csv", &xt_header)?;
         let xt_damage = table("xt_damage.csv", &xt_header)?;
@@ -244,23 +248,23 @@ impl Sample {
     /// The histories' rows now (collective over ranks).
     fn take<const D: usize>(p: &PreparedCase<D>) -> Self {
         let sim = &p.sim;
-        let mut gauges = vec![sim.time];
+        let mut gauges = vec![sim.time()];
         gauges.extend(sim.gauge_values(&p.gauges));
         let (k, u) = (sim.kinetic_energy(), sim.internal_energy());
-        let bins = xt_bins(sim.lattice.layers);
-        let mut xt = vec![sim.time];
+        let bins = xt_bins(sim.topology().lattice().layers);
+        let mut xt = vec![sim.time()];
         xt.extend(mean_stress_by_bin(sim, bins.len()));
-        let planes = sim.planes.kind.len();
-        let faces = sim.face_damage_by_plane();
-        let mut xt_damage = vec![sim.time];
+        let damage = sim.damage().xt_damage(&sim.probe().outputs());
+        let planes = damage.len();
+        let mut xt_damage = vec![sim.time()];
         xt_damage.extend(bins.iter().map(|b| {
-            (b.start..b.end.min(planes))
-                .map(|k| sim.plane_damage(k).max(faces[k]))
-                .fold(0.0, f64::max)
+            damage[b.start.min(planes)..b.end.min(planes)]
+                .iter()
+                .fold(0.0, |a, &d| f64::max(a, d))
         }));
         Sample {
             gauges,
-            energy: vec![sim.time, k, u, k + u],
+            energy: vec![sim.time(), k, u, k + u],
             xt,
             xt_damage,
         }
@@ -270,14 +274,14 @@ impl Sample {
 /// The mean `sigma_xx` of the particles of each x-t column (the layers of [`xt_bins`]), NaN
 /// for an empty one: each column's particles summed in their order (collective over ranks).
 fn mean_stress_by_bin<const D: usize>(sim: &Simulation<D>, bins: usize) -> Vec<f64> {
-    let per = sim.lattice.layers.div_ceil(XT_COLUMNS).max(1);
-    let layer = &sim.particles.reference.layer;
-    let stress = &sim.particles.thermo.stress;
+    let per = sim.topology().lattice().layers.div_ceil(XT_COLUMNS).max(1);
+    let layer = &sim.particles().reference.layer;
+    let stress = &sim.particles().thermo.stress;
     // The neutral element of `f64`'s `Sum`, so that the fold is a sum as `Iterator::sum` adds.
     let zero = std::iter::empty::<f64>().sum::<f64>();
     let mut init = vec![zero; bins];
     init.extend(std::iter::repeat_n(0.0, bins));
-    let sums = sim.fold_owned(&init, |carry, i| {
+    let sums = sim.halo().fold_owned(&init, |carry, i| {
         let b = layer[i] as usize / per;
         carry[b] += stress[i][(0, 0)];
         carry[bins + b] += 1.0;
@@ -292,6 +296,19 @@ fn mean_stress_by_bin<const D: usize>(sim: &Simulation<D>, bins: usize) -> Vec<f
             }
         })
         .collect()
+}
+
+/// [`run`] of a prepared case of any dimension.
+pub fn run_prepared(
+    prepared: &mut Prepared,
+    opts: &RunOptions,
+    observer: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<Summary> {
+    match prepared {
+        Prepared::One(p) => run(p, opts, observer),
+        Prepared::Two(p) => run(p, opts, observer),
+        Prepared::Three(p) => run(p, opts, observer),
+    }
 }
 
 /// Runs a prepared case to its end time, writing all outputs into `opts.out_dir`.
@@ -311,15 +328,15 @@ pub fn run<const D: usize>(
     let history = p.output.history_interval;
     let snap = p.output.snapshot_interval;
     let every = p.output.checkpoint_interval;
-    let ranks = p.sim.domain.as_ref().map_or(1, |d| d.size());
-    let root = p.sim.domain.as_ref().is_none_or(|d| d.rank() == 0);
+    let ranks = p.sim.halo().domain().map_or(1, |d| d.size());
+    let root = p.sim.halo().domain().is_none_or(|d| d.rank() == 0);
     let checkpoint_path = checkpoint::path_of(dir, &p.sim);
     let mut driver = if opts.restart {
         let driver = checkpoint::read_any(dir, &mut p.sim, hash)?;
-        if let Some(d) = &p.sim.domain {
+        if let Some(d) = p.sim.halo().domain() {
             // The ranks' checkpoints must be of one step (a run stopped while they were
             // written leaves some of the step before).
-            let steps = p.sim.steps;
+            let steps = p.sim.steps();
             if d.comm.min_u64(steps) != d.comm.max_u64(steps) {
                 return Err(Error::invalid(
                     "restart",
@@ -348,7 +365,7 @@ pub fn run<const D: usize>(
     };
     // Over several ranks each rank writes its piece, then rank 0 the `.pvtu` that joins them.
     let snapshot = |sim: &Simulation<D>, rec: &mut Option<Recorder>, index: usize| -> Result<()> {
-        let Some(d) = &sim.domain else {
+        let Some(d) = sim.halo().domain() else {
             return rec.as_mut().map_or(Ok(()), |r| r.snapshot(sim));
         };
         if snap > 0.0 {
@@ -362,7 +379,7 @@ pub fn run<const D: usize>(
         d.comm.max_u64(0);
         if let Some(series) = rec.as_mut().and_then(|r| r.snapshots.as_mut()) {
             series
-                .add_pieces(sim.time, d.size(), &SNAPSHOT_FIELDS)
+                .add_pieces(sim.time(), d.size(), &SNAPSHOT_FIELDS)
                 .map_err(|e| Error::io(series.pvd_path(), e))?;
         }
         if snap > 0.0 && has_crack_surface(sim) {
@@ -376,63 +393,63 @@ pub fn run<const D: usize>(
         snapshot(&p.sim, &mut rec, 0)?;
         driver
             .snapshot_times
-            .extend((snap > 0.0).then_some(p.sim.time));
+            .extend((snap > 0.0).then_some(p.sim.time()));
     }
     let start = Instant::now();
     let communicated = p
         .sim
-        .domain
-        .as_ref()
+        .halo()
+        .domain()
         .map_or(0.0, |d| d.communication_seconds());
-    let steps0 = p.sim.steps;
+    let steps0 = p.sim.steps();
     let mut failure = None;
-    while p.sim.time < p.end_time {
-        let dt = p.sim.stable_dt().min(p.end_time - p.sim.time).max(1e-30);
+    while p.sim.time() < p.end_time {
+        let dt = p.sim.stable_dt().min(p.end_time - p.sim.time()).max(1e-30);
         if let Err(e) = p.sim.step_by(dt) {
             failure = Some(e);
             break;
         }
         let d = &mut driver;
-        if p.sim.time >= d.next_sample * (1.0 - 1e-12) {
+        if p.sim.time() >= d.next_sample * (1.0 - 1e-12) {
             sample(p, &mut rec)?;
-            while d.next_sample <= p.sim.time * (1.0 + 1e-12) {
+            while d.next_sample <= p.sim.time() * (1.0 + 1e-12) {
                 d.next_sample += history;
             }
         }
-        if snap > 0.0 && p.sim.time >= d.next_snapshot * (1.0 - 1e-12) {
+        if snap > 0.0 && p.sim.time() >= d.next_snapshot * (1.0 - 1e-12) {
             snapshot(&p.sim, &mut rec, d.snapshot_times.len())?;
-            d.snapshot_times.push(p.sim.time);
-            while d.next_snapshot <= p.sim.time * (1.0 + 1e-12) {
+            d.snapshot_times.push(p.sim.time());
+            while d.next_snapshot <= p.sim.time() * (1.0 + 1e-12) {
                 d.next_snapshot += snap;
             }
         }
-        if every > 0.0 && p.sim.time >= d.next_checkpoint * (1.0 - 1e-12) {
-            while d.next_checkpoint <= p.sim.time * (1.0 + 1e-12) {
+        if every > 0.0 && p.sim.time() >= d.next_checkpoint * (1.0 - 1e-12) {
+            while d.next_checkpoint <= p.sim.time() * (1.0 + 1e-12) {
                 d.next_checkpoint += every;
             }
             checkpoint::write(&checkpoint_path, &mut p.sim, d, hash)?;
         }
         let progress = Progress {
-            time: p.sim.time,
+            time: p.sim.time(),
             end_time: p.end_time,
-            steps: p.sim.steps,
+            steps: p.sim.steps(),
         };
         // Every rank stops together when any is interrupted.
         let stop = !observer(&progress);
-        let stop = match &p.sim.domain {
+        let stop = match p.sim.halo().domain() {
             None => stop,
             Some(d) => d.comm.max_u64(u64::from(stop)) > 0,
         };
         if stop {
             failure = Some(Error::Interrupted {
-                step: p.sim.steps,
-                time: p.sim.time,
+                step: p.sim.steps(),
+                time: p.sim.time(),
             });
             break;
         }
     }
     let wall = start.elapsed().as_secs_f64();
-    let communication = p.sim.domain.as_ref().map_or(0.0, |d| {
+    let communication = p.sim.halo().domain().map_or(0.0, |d| {
         let mine = d.communication_seconds() - communicated;
         // The largest over the ranks, in nanoseconds (a maximum of integers is exact).
         d.comm.max_u64((mine * 1e9) as u64) as f64 * 1e-9
@@ -442,26 +459,27 @@ pub fn run<const D: usize>(
     }
     let sim = &p.sim;
     let final_energy = sim.kinetic_energy() + sim.internal_energy();
-    let steps = sim.steps - steps0;
+    let steps = sim.steps() - steps0;
     let status = match &failure {
         None => "completed",
         Some(Error::Interrupted { .. }) => "interrupted",
         Some(_) => "unstable",
     };
     let initial_energy = driver.initial_energy;
-    let particles = sim.global_len();
-    let (bonds, peak) = match &sim.domain {
-        None => (sim.bonds.len(), peak_memory_bytes()),
+    let particles = sim.halo().global_len();
+    let (bonds, peak) = match sim.halo().domain() {
+        None => (sim.topology().bonds().len(), peak_memory_bytes()),
         Some(d) => {
-            let owned = sim.owned();
-            let mine = sim.bonds.offsets[owned.end] - sim.bonds.offsets[owned.start];
+            let owned = sim.halo().owned();
+            let mine = sim.topology().bonds().offsets[owned.end]
+                - sim.topology().bonds().offsets[owned.start];
             (
                 d.comm.sum_u64(u64::from(mine)) as usize,
                 d.comm.max_u64(peak_memory_bytes()),
             )
         }
     };
-    let (owned_per_rank, halo_per_rank) = match &sim.domain {
+    let (owned_per_rank, halo_per_rank) = match sim.halo().domain() {
         None => (particles, 0),
         Some(d) => (
             d.comm.max_u64(d.owned.len() as u64) as usize,
@@ -476,9 +494,9 @@ pub fn run<const D: usize>(
         dimension: D,
         particles,
         bonds,
-        pairs: sim.pairs.i.len(),
-        steps: sim.steps,
-        simulated_time: sim.time,
+        pairs: sim.topology().pairs().i.len(),
+        steps: sim.steps(),
+        simulated_time: sim.time(),
         wall_time_s: wall,
         threads: opts.threads,
         ranks,
@@ -500,19 +518,19 @@ pub fn run<const D: usize>(
         spall: None,
         spall_note: None,
     };
-    if failure.is_none() && sim.time > 0.0 {
+    if failure.is_none() && sim.time() > 0.0 {
         snapshot(sim, &mut rec, driver.snapshot_times.len())?;
     }
     write_final(&dir.join("final.csv"), sim)?;
-    if !sim.cracks.is_empty() {
-        write_faces(&dir.join("faces.csv"), sim)?;
+    if let Some(cracks) = sim.damage().model::<Cracks<D>>() {
+        write_faces(&dir.join("faces.csv"), sim, cracks)?;
     }
     if root {
         write_cracks(&dir.join("cracks.csv"), sim)?;
     }
     // The histories are complete on disk before any rank reads them back.
     drop(rec);
-    if let Some(d) = &sim.domain {
+    if let Some(d) = sim.halo().domain() {
         d.comm.max_u64(0);
     }
     match spall_of_run(p, dir) {
@@ -531,7 +549,7 @@ pub fn run<const D: usize>(
             write_summary(&summary)?;
         }
     }
-    if let Some(d) = &p.sim.domain {
+    if let Some(d) = p.sim.halo().domain() {
         // Every rank leaves once rank 0 has written its last file: a rank that ends with an
         // error (an instability reaches all) must not have the launcher end rank 0 mid-write.
         d.comm.max_u64(0);

@@ -39,16 +39,16 @@ pub fn record_column<const D: usize>(mut p: PreparedCase<D>) -> Result<ColumnRec
     let mut trace = Trace::default();
     let mut next = 0.0;
     let mut lateral = 0.0f64;
-    while p.sim.time < COLUMN_END {
+    while p.sim.time() < COLUMN_END {
         p.sim.step()?;
         let s = &p.sim;
-        for v in &s.particles.motion.v[..s.len()] {
+        for v in &s.particles().motion.v[..s.len()] {
             for a in 1..D {
                 lateral = lateral.max(v[a].abs());
             }
         }
-        if s.time >= next {
-            trace.t.push(s.time);
+        if s.time() >= next {
+            trace.t.push(s.time());
             trace.gpa.push(-s.gauge_value(&gauge) * 1e-9);
             next += SAMPLE_INTERVAL;
         }

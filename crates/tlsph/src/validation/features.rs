@@ -152,10 +152,10 @@ pub fn rms_difference(a: &Trace, b: &Trace, t_end: f64) -> f64 {
 /// zero-energy (odd-even) mode of docs/validation.md section 2.
 pub fn odd_even(p: &PreparedCase<1>, lo: f64, hi: f64) -> f64 {
     let s = &p.sim;
-    let x = &s.particles.motion.x;
-    let x0 = &s.particles.reference.x0;
-    let body = &s.particles.reference.body;
-    let dx = s.lattice.spacing;
+    let x = &s.particles().motion.x;
+    let x0 = &s.particles().reference.x0;
+    let body = &s.particles().reference.body;
+    let dx = s.topology().lattice().spacing;
     let mut m: f64 = 0.0;
     for k in 1..x.len().saturating_sub(2) {
         if x0[k - 1][0] < lo || x0[k + 2][0] > hi {

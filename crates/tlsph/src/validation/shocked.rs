@@ -69,11 +69,11 @@ impl ShockRecord {
 /// (m).
 fn front(p: &PreparedCase<1>, level: f64) -> f64 {
     let s = &p.sim;
-    let x0 = &s.particles.reference.x0;
+    let x0 = &s.particles().reference.x0;
     let mut best = f64::NAN;
     for i in 0..s.len() {
-        let body = &s.bodies[s.particles.reference.body[i] as usize].name;
-        if body == "target" && -s.particles.thermo.stress[i][(0, 0)] >= level {
+        let body = &s.model().bodies()[s.particles().reference.body[i] as usize].name;
+        if body == "target" && -s.particles().thermo.stress[i][(0, 0)] >= level {
             best = x0[i][0];
         }
     }
@@ -81,7 +81,7 @@ fn front(p: &PreparedCase<1>, level: f64) -> f64 {
 }
 
 fn mean_over(p: &PreparedCase<1>, lo: f64, hi: f64, f: impl Fn(usize) -> f64) -> f64 {
-    let x0 = &p.sim.particles.reference.x0;
+    let x0 = &p.sim.particles().reference.x0;
     let idx: Vec<usize> = (0..p.sim.len())
         .filter(|&i| x0[i][0] >= lo && x0[i][0] <= hi)
         .collect();
@@ -133,9 +133,9 @@ pub fn record_shock(mut p: PreparedCase<1>) -> Result<ShockRecord> {
     let marks = [0.4e-6, 0.5e-6, 0.8e-6, 2.0e-6];
     let mut next_mark = 0;
     let mut next_sample = 0.0;
-    while p.sim.time < p.end_time {
+    while p.sim.time() < p.end_time {
         p.sim.step()?;
-        let t = p.sim.time;
+        let t = p.sim.time();
         if t >= next_sample {
             rec.gauge.t.push(t);
             rec.gauge.gpa.push(-p.sim.gauge_value(&gauge) * 1e-9);
@@ -151,9 +151,9 @@ pub fn record_shock(mut p: PreparedCase<1>) -> Result<ShockRecord> {
                 }
                 1 => {
                     rec.interface_velocity =
-                        mean_over(&p, -0.3e-3, 0.3e-3, |i| sim.particles.motion.v[i][0]);
-                    let sxx = |i: usize| -sim.particles.thermo.stress[i][(0, 0)];
-                    let x0 = &sim.particles.reference.x0;
+                        mean_over(&p, -0.3e-3, 0.3e-3, |i| sim.particles().motion.v[i][0]);
+                    let sxx = |i: usize| -sim.particles().thermo.stress[i][(0, 0)];
+                    let x0 = &sim.particles().reference.x0;
                     let face = (0..sim.len()).find(|&i| x0[i][0] > 0.0).unwrap_or(1).max(1);
                     rec.contact_face_stress = [sxx(face - 1), sxx(face)];
                     rec.contact_bulk_stress = 0.5
@@ -164,18 +164,19 @@ pub fn record_shock(mut p: PreparedCase<1>) -> Result<ShockRecord> {
                     rec.shock_x[1] = front(&p, SHOCK_LEVEL);
                     rec.precursor_x[1] = front(&p, PRECURSOR_LEVEL);
                     rec.cu_stress = mean_over(&p, 0.5e-3, 2.5e-3, |i| {
-                        -sim.particles.thermo.stress[i][(0, 0)]
+                        -sim.particles().thermo.stress[i][(0, 0)]
                     });
                     rec.cu_density_ratio = mean_over(&p, 0.5e-3, 2.5e-3, |i| {
-                        1.0 / det(&sim.particles.deformation.f[i])
+                        1.0 / det(&sim.particles().deformation.f[i])
                     });
-                    rec.cu_energy =
-                        mean_over(&p, 0.5e-3, 2.5e-3, |i| sim.particles.thermo.state[i].energy);
+                    rec.cu_energy = mean_over(&p, 0.5e-3, 2.5e-3, |i| {
+                        sim.particles().thermo.state[i].energy
+                    });
                     // Between the shock foot (the front is spread over ~0.2 mm) and the
                     // precursor front.
                     let (xs, xp) = (rec.shock_x[1], rec.precursor_x[1]);
                     rec.precursor_level = mean_over(&p, xs + 0.25e-3, xp - 0.1e-3, |i| {
-                        -sim.particles.thermo.stress[i][(0, 0)]
+                        -sim.particles().thermo.stress[i][(0, 0)]
                     });
                     rec.odd_even_cu = odd_even(&p, -1.2e-3, 3.1e-3);
                 }

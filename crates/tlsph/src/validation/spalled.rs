@@ -7,6 +7,7 @@ use super::features::Trace;
 use super::shocked::{window_gauge, SAMPLE_INTERVAL};
 use crate::case::PreparedCase;
 use crate::error::Result;
+use crate::opening::OpeningModel;
 
 /// What a 1D damage run yields.
 #[derive(Debug, Clone)]
@@ -36,10 +37,10 @@ pub fn record_spall(mut p: PreparedCase<1>) -> Result<SpallRecord> {
     let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
     let mut trace = Trace::default();
     let mut next = 0.0;
-    while p.sim.time < p.end_time {
+    while p.sim.time() < p.end_time {
         p.sim.step()?;
-        if p.sim.time >= next {
-            trace.t.push(p.sim.time);
+        if p.sim.time() >= next {
+            trace.t.push(p.sim.time());
             trace.gpa.push(-p.sim.gauge_value(&gauge) * 1e-9);
             next += SAMPLE_INTERVAL;
         }
@@ -47,14 +48,26 @@ pub fn record_spall(mut p: PreparedCase<1>) -> Result<SpallRecord> {
     let sim = &p.sim;
     let mut cuts = sim.cut_x_planes();
     cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
-    let faces = sim.cracks.damage_cut_bonds();
+    // The bonds across a plane or a face cut by damage (not those the seed's bond damage broke).
+    let state = sim.probe().outputs();
+    let damage = sim.damage();
+    let across: Vec<_> = [
+        damage
+            .planes()
+            .and_then(|m| OpeningModel::<1>::broken_bonds(m, &state)),
+        damage.faces().and_then(|m| m.broken_bonds(&state)),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
     let bonds_across_cuts = sim
+        .probe()
         .undirected_bonds()
-        .filter(|&(i, j, b)| sim.crosses_damage_cut(i, j) || faces.contains(&(b as u32)))
+        .filter(|&(i, j, b)| across.iter().any(|t| t(i, j, b)))
         .count();
     let e = sim.kinetic_energy() + sim.internal_energy();
     Ok(SpallRecord {
-        dx: sim.lattice.spacing,
+        dx: sim.topology().lattice().spacing,
         gauge: trace,
         cuts,
         broken_bonds: sim.broken_bonds(),

@@ -36,13 +36,17 @@ pub struct TurnedRecord {
 
 /// Smallest current distance of two particles whose bond crosses a cut face (m).
 pub fn closest_across_cuts<const D: usize>(s: &Simulation<D>) -> f64 {
-    let cut = s.cracks.damage_cut_bonds();
-    let x = &s.particles.motion.x;
+    let cut = s
+        .damage()
+        .faces()
+        .map(|c| c.damage_cut_bonds())
+        .unwrap_or_default();
+    let x = &s.particles().motion.x;
     let mut closest = f64::INFINITY;
     for i in 0..s.len() {
-        for k in s.bonds.row(i) {
+        for k in s.topology().bonds().row(i) {
             if cut.contains(&(k as u32)) {
-                let j = s.bonds.neighbour[k] as usize;
+                let j = s.topology().bonds().neighbour[k] as usize;
                 closest = closest.min((x[j] - x[i]).norm());
             }
         }
@@ -53,14 +57,18 @@ pub fn closest_across_cuts<const D: usize>(s: &Simulation<D>) -> f64 {
 /// Whether the particles of `body` with reference X below `lo` and above `hi` are joined by
 /// bonds that cross no cut face (a ghost stands for its source).
 fn joined_across<const D: usize>(s: &Simulation<D>, body: u16, lo: f64, hi: f64) -> bool {
-    let r = &s.particles.reference;
+    let r = &s.particles().reference;
     let n = s.len();
-    let cut = s.cracks.damage_cut_bonds();
+    let cut = s
+        .damage()
+        .faces()
+        .map(|c| c.damage_cut_bonds())
+        .unwrap_or_default();
     let real = |j: usize| {
         if j < n {
             j
         } else {
-            s.ghosts.source[j - n] as usize
+            s.halo().ghosts().source[j - n] as usize
         }
     };
     let mut seen = vec![false; n];
@@ -74,8 +82,8 @@ fn joined_across<const D: usize>(s: &Simulation<D>, body: u16, lo: f64, hi: f64)
         if r.x0[i][0] > hi {
             return true;
         }
-        for k in s.bonds.row(i) {
-            let j = real(s.bonds.neighbour[k] as usize);
+        for k in s.topology().bonds().row(i) {
+            let j = real(s.topology().bonds().neighbour[k] as usize);
             if r.body[j] == body && !seen[j] && !cut.contains(&(k as u32)) {
                 seen[j] = true;
                 stack.push(j);
@@ -99,7 +107,8 @@ pub fn record_turned<const D: usize>(mut p: PreparedCase<D>) -> Result<TurnedRec
         .clone();
     let target = p
         .sim
-        .bodies
+        .model()
+        .bodies()
         .iter()
         .position(|b| b.name == "target")
         .ok_or_else(|| Error::invalid("body", "the column needs a body named `target`"))?
@@ -109,36 +118,35 @@ pub fn record_turned<const D: usize>(mut p: PreparedCase<D>) -> Result<TurnedRec
     let mut next = 0.0;
     let mut lateral = 0.0f64;
     let mut closest = f64::INFINITY;
-    while p.sim.time < COLUMN_END {
+    while p.sim.time() < COLUMN_END {
         p.sim.step()?;
         let s = &p.sim;
-        if s.time >= next {
-            trace.t.push(s.time);
+        if s.time() >= next {
+            trace.t.push(s.time());
             trace.gpa.push(-s.gauge_value(&gauge) * 1e-9);
-            let v = &s.particles.motion.v[..s.len()];
+            let v = &s.particles().motion.v[..s.len()];
             let sum: f64 = v
                 .iter()
                 .map(|v| (1..D).map(|a| v[a] * v[a]).sum::<f64>())
                 .sum();
             lateral = lateral.max((sum / s.len() as f64).sqrt());
-            if s.cracks.cut.iter().any(|&c| c) {
-                closest = closest.min(closest_across_cuts(s) / s.lattice.spacing);
+            if s.damage().faces().is_some_and(|c| c.cut.iter().any(|&c| c)) {
+                closest = closest.min(closest_across_cuts(s) / s.topology().lattice().spacing);
             }
             next += SAMPLE_INTERVAL;
         }
     }
     let s = &p.sim;
-    let x0 = &s.particles.reference.x0;
-    let mut cuts: Vec<(f64, f64)> = (0..s.cracks.len())
-        .filter(|&f| s.cracks.cut[f])
-        .map(|f| {
-            let [a, b] = s.cracks.sides[f];
-            (
-                0.5 * (x0[a as usize][0] + x0[b as usize][0]),
-                s.cracks.cut_time[f],
-            )
-        })
-        .collect();
+    let x0 = &s.particles().reference.x0;
+    let mut cuts: Vec<(f64, f64)> = s.damage().faces().map_or_else(Vec::new, |c| {
+        (0..c.len())
+            .filter(|&f| c.cut[f])
+            .map(|f| {
+                let [a, b] = c.sides[f];
+                (0.5 * (x0[a as usize][0] + x0[b as usize][0]), c.cut_time[f])
+            })
+            .collect()
+    });
     cuts.sort_by(|a, b| a.1.total_cmp(&b.1));
     let e = s.kinetic_energy() + s.internal_energy();
     Ok(TurnedRecord {

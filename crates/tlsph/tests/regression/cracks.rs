@@ -235,44 +235,54 @@ history_interval = 1.0e-8
     };
     let mut p = *p;
     let s0 = &p.sim;
-    assert!(!s0.cracks.is_empty(), "contact faces between the halves");
+    assert!(
+        s0.damage().faces().is_some(),
+        "contact faces between the halves"
+    );
     let e0 = s0.kinetic_energy() + s0.internal_energy();
-    let dx = s0.lattice.spacing;
+    let dx = s0.topology().lattice().spacing;
     // The pairs across the interface: every bond that crosses a contact face.
     let across: Vec<(usize, usize)> = {
-        let cut = (0..s0.cracks.len())
-            .flat_map(|f| s0.cracks.crossings(f).iter().map(|x| x.bond))
+        let cut = (0..s0.damage().faces().expect("cell faces").len())
+            .flat_map(|f| {
+                s0.damage()
+                    .faces()
+                    .expect("cell faces")
+                    .crossings(f)
+                    .iter()
+                    .map(|x| x.bond)
+            })
             .collect::<std::collections::HashSet<u32>>();
         (0..s0.len())
-            .flat_map(|i| s0.bonds.row(i).map(move |k| (i, k)))
+            .flat_map(|i| s0.topology().bonds().row(i).map(move |k| (i, k)))
             .filter(|&(_, k)| cut.contains(&(k as u32)))
-            .map(|(i, k)| (i, s0.bonds.neighbour[k] as usize))
+            .map(|(i, k)| (i, s0.topology().bonds().neighbour[k] as usize))
             .collect()
     };
     let mut closest = f64::INFINITY;
-    while p.sim.time < p.end_time {
+    while p.sim.time() < p.end_time {
         p.sim.step().expect("stable run");
-        let x = &p.sim.particles.motion.x;
+        let x = &p.sim.particles().motion.x;
         for &(i, j) in &across {
             closest = closest.min((x[j] - x[i]).norm());
         }
     }
     let s = &p.sim;
-    let r = &s.particles.reference;
+    let r = &s.particles().reference;
     let mean = |b: u16| {
         let (mut m, mut mv) = (0.0, 0.0);
         for i in 0..s.len() {
             if r.body[i] == b {
                 m += r.mass[i];
-                mv += r.mass[i] * s.particles.motion.v[i][0];
+                mv += r.mass[i] * s.particles().motion.v[i][0];
             }
         }
         mv / m
     };
     let (left, right) = (mean(0), mean(1));
     let e = s.kinetic_energy() + s.internal_energy();
-    let opened = (0..s.cracks.len())
-        .filter(|&f| s.cracks.opening[f] > 0.0)
+    let opened = (0..s.damage().faces().expect("cell faces").len())
+        .filter(|&f| s.damage().faces().expect("cell faces").opening[f] > 0.0)
         .count();
     eprintln!(
         "halves: closest pair across the cut {:.3} dx; mean velocities after {:.1} / {:.1} m/s; \
@@ -280,7 +290,7 @@ history_interval = 1.0e-8
         closest / dx,
         left,
         right,
-        s.cracks.len(),
+        s.damage().faces().expect("cell faces").len(),
         s.momentum()[0],
         (e - e0) / e0
     );
@@ -324,7 +334,7 @@ history_interval = 1.0e-8
         p.sim.run_until(end, |_| true).expect("stable run");
         let s = &p.sim;
         let n = s.len() / 2;
-        (0..n).map(|i| s.particles.motion.v[i][0]).sum::<f64>() / n as f64
+        (0..n).map(|i| s.particles().motion.v[i][0]).sum::<f64>() / n as f64
     };
     eprintln!("halves in 1D: left {one_d:.2} m/s");
     assert!(
@@ -373,10 +383,10 @@ fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
     let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
     let mut trace = Trace::default();
     let mut next = 0.0;
-    while p.sim.time < END {
+    while p.sim.time() < END {
         p.sim.step().expect("stable run");
-        if p.sim.time >= next {
-            trace.t.push(p.sim.time);
+        if p.sim.time() >= next {
+            trace.t.push(p.sim.time());
             trace.gpa.push(-p.sim.gauge_value(&gauge) * 1e-9);
             next += 5e-9;
         }
@@ -391,17 +401,23 @@ fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
     let plateau = one.gauge.features().plateau;
     let rms = rms_difference(&trace, &one.gauge, END);
     // The cut x-faces of the target's central 8 mm, by their plane.
-    let x0 = &s.particles.reference.x0;
+    let x0 = &s.particles().reference.x0;
     let mut rows: std::collections::BTreeMap<i64, usize> = Default::default();
     let mut first_cut: std::collections::BTreeMap<i64, f64> = Default::default();
-    for f in (0..s.cracks.len()).filter(|&f| s.cracks.cut[f]) {
-        let [a, b] = s.cracks.sides[f].map(|i| x0[i as usize]);
+    for f in (0..s.damage().faces().expect("cell faces").len())
+        .filter(|&f| s.damage().faces().expect("cell faces").cut[f])
+    {
+        let [a, b] = s.damage().faces().expect("cell faces").sides[f].map(|i| x0[i as usize]);
         let c = (a + b) * 0.5;
-        if c[0] > 0.0 && c[0] < 5e-3 && c[1].abs() < 4e-3 && s.cracks.normal[f][0] > 0.99 {
+        if c[0] > 0.0
+            && c[0] < 5e-3
+            && c[1].abs() < 4e-3
+            && s.damage().faces().expect("cell faces").normal[f][0] > 0.99
+        {
             let key = (c[0] / dx * 2.0).round() as i64;
             *rows.entry(key).or_default() += 1;
             let t = first_cut.entry(key).or_insert(f64::INFINITY);
-            *t = t.min(s.cracks.cut_time[f]);
+            *t = t.min(s.damage().faces().expect("cell faces").cut_time[f]);
         }
     }
     // The plate's rows and 1D's planes in the order they were cut.

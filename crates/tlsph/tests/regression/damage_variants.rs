@@ -11,6 +11,7 @@
 //! cut-off lies where the release waves first put the target in tension above sigma_s.
 
 use super::features::{one_d, prepare, Trace};
+use tlsph::damage::bond::BondDamage;
 use tlsph::Gauge;
 
 fn gauge() -> Gauge<1> {
@@ -34,26 +35,28 @@ fn literal(criterion: &str) -> (Trace, usize, (f64, f64), f64) {
     let g = gauge();
     let mut trace = Trace::default();
     let mut next = 0.0;
-    while p.sim.time < p.end_time {
+    while p.sim.time() < p.end_time {
         if let Err(e) = p.sim.step() {
             panic!("criterion {criterion}: {e}");
         }
-        if p.sim.time >= next {
-            trace.t.push(p.sim.time);
+        if p.sim.time() >= next {
+            trace.t.push(p.sim.time());
             trace.gpa.push(-p.sim.gauge_value(&g) * 1e-9);
             next += 5e-9;
         }
     }
     let s = &p.sim;
-    let bd = &s.bond_damage;
-    let x0 = &s.particles.reference.x0;
+    let bd = s.damage().model::<BondDamage>().expect("bond damage");
+    let x0 = &s.particles().reference.x0;
     let mut range = (f64::INFINITY, f64::NEG_INFINITY);
     let mut removed = 0;
     for e in 0..bd.pair.len() {
         if bd.removed[e] {
             removed += 1;
             let q = bd.pair[e] as usize;
-            let mid = 0.5 * (x0[s.pairs.i[q] as usize][0] + x0[s.pairs.j[q] as usize][0]);
+            let mid = 0.5
+                * (x0[s.topology().pairs().i[q] as usize][0]
+                    + x0[s.topology().pairs().j[q] as usize][0]);
             range = (range.0.min(mid), range.1.max(mid));
         }
     }
@@ -64,7 +67,8 @@ fn literal(criterion: &str) -> (Trace, usize, (f64, f64), f64) {
          {:?}, pullback min {:.4} GPa at {:.3} us, recompressed {:.4} GPa, energy error {:.2e}",
         range.0 * 1e3,
         range.1 * 1e3,
-        s.cut_planes()
+        s.damage()
+            .cut_planes(s.topology())
             .iter()
             .map(|c| (c.1 * 1e6).round() / 1e3)
             .collect::<Vec<_>>(),
@@ -111,19 +115,19 @@ fn particle_failure_first_fails_at_the_spall_plane() {
         &["discretisation.spacing=2e-5"],
     ));
     let mut first: Option<(f64, f64)> = None;
-    while p.sim.time < p.end_time {
+    while p.sim.time() < p.end_time {
         p.sim.step().expect("stable run");
         let s = &p.sim;
         if first.is_none() {
             first = (0..s.len())
-                .find(|&i| s.particles.thermo.state[i].failed)
-                .map(|i| (s.particles.reference.x0[i][0], s.time));
+                .find(|&i| s.particles().thermo.state[i].failed)
+                .map(|i| (s.particles().reference.x0[i][0], s.time()));
         }
     }
     let (x, t) = first.expect("a particle failed");
     let failed: Vec<f64> = (0..p.sim.len())
-        .filter(|&i| p.sim.particles.thermo.state[i].failed)
-        .map(|i| p.sim.particles.reference.x0[i][0])
+        .filter(|&i| p.sim.particles().thermo.state[i].failed)
+        .map(|i| p.sim.particles().reference.x0[i][0])
         .collect();
     eprintln!(
         "particle failure: first at X = {:.3} mm, t = {:.3} us; {} failed over X = {:.3}..{:.3} \

@@ -25,7 +25,10 @@ const T_END: f64 = tlsph::validation::column::COLUMN_END;
 
 /// Runs a column to `T_END` (`tlsph::validation::column`).
 fn run<const D: usize>(p: PreparedCase<D>) -> ColumnRecord {
-    assert!(p.sim.ghost_count() > 0, "the column has lateral ghosts");
+    assert!(
+        !p.sim.halo().ghosts().is_empty(),
+        "the column has lateral ghosts"
+    );
     record_column(p).expect("stable run")
 }
 

@@ -66,12 +66,12 @@ fn run<const D: usize>(numerics: Numerics, steps: usize, seed: u64) -> Run {
     })
     .unwrap();
     let mut rng = Rng::new(seed);
-    for v in sim.particles.motion.v.iter_mut() {
+    for v in sim.particles_mut().motion.v.iter_mut() {
         *v = rng.vector::<D>(1.0);
     }
     let dt = 0.9 * sim.stable_dt();
     let shadow = |s: &Simulation<D>| {
-        let p = &s.particles;
+        let p = &s.particles();
         let a2: f64 = (0..s.len())
             .map(|i| p.reference.mass[i] * p.motion.acc[i].norm_squared())
             .sum();
@@ -81,9 +81,9 @@ fn run<const D: usize>(numerics: Numerics, steps: usize, seed: u64) -> Run {
     let e0 = k0 + sim.internal_energy();
     let s0 = shadow(&sim);
     let p0 = sim.momentum();
-    let m = &sim.particles.reference.mass;
+    let m = &sim.particles().reference.mass;
     let scale_p: f64 = (0..sim.len())
-        .map(|i| m[i] * sim.particles.motion.v[i].norm())
+        .map(|i| m[i] * sim.particles().motion.v[i].norm())
         .sum();
     let mut out = Run {
         force_sum: 0.0,
@@ -96,7 +96,7 @@ fn run<const D: usize>(numerics: Numerics, steps: usize, seed: u64) -> Run {
     for _ in 0..steps {
         assert!(dt <= sim.stable_dt(), "the fixed step became unstable");
         sim.step_by(dt).unwrap();
-        let p = &sim.particles;
+        let p = &sim.particles();
         let (mut sum, mut abs) = (Vector::<D>::zeros(), 0.0);
         for i in 0..sim.len() {
             let f = p.motion.acc[i] * p.reference.mass[i];

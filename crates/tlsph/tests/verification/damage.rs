@@ -10,6 +10,7 @@
 //!   default plane model with `D_c = 0` (an instant cut).
 
 use crate::support::{body1, copper_elastic, setup1};
+use tlsph::damage::bond::BondDamage;
 use tlsph::dim::Vector;
 use tlsph::material::{CochranBannerVariant, DamageModel, NeighbourCriterion};
 use tlsph::{Eos, Material, Numerics, Simulation};
@@ -57,23 +58,29 @@ fn cubic_spline_slope_1d(r: f64, h: f64) -> f64 {
 
 /// Entry of the damage state of the pair of particles `a < b`.
 fn entry(sim: &Simulation<1>, a: usize, b: usize) -> usize {
-    let bd = &sim.bond_damage;
+    let bd = sim.damage().model::<BondDamage>().expect("bond damage");
     (0..bd.pair.len())
         .find(|&e| {
             let q = bd.pair[e] as usize;
-            (sim.pairs.i[q] as usize, sim.pairs.j[q] as usize) == (a, b)
+            (
+                sim.topology().pairs().i[q] as usize,
+                sim.topology().pairs().j[q] as usize,
+            ) == (a, b)
         })
         .expect("a damageable pair")
 }
 
 /// Pairs removed, as `(a, b)` with `a < b`.
 fn removed(sim: &Simulation<1>) -> Vec<(usize, usize)> {
-    let bd = &sim.bond_damage;
+    let bd = sim.damage().model::<BondDamage>().expect("bond damage");
     let mut out: Vec<(usize, usize)> = (0..bd.pair.len())
         .filter(|&e| bd.removed[e])
         .map(|e| {
             let q = bd.pair[e] as usize;
-            (sim.pairs.i[q] as usize, sim.pairs.j[q] as usize)
+            (
+                sim.topology().pairs().i[q] as usize,
+                sim.topology().pairs().j[q] as usize,
+            )
         })
         .collect();
     out.sort_unstable();
@@ -88,7 +95,8 @@ fn t15_increment_is_volume_change_over_interaction_area() {
     let mut sim = bar(literal(NeighbourCriterion::None, 1.0, 1.0), 40);
     let rate = 1.0e4;
     for i in 0..sim.len() {
-        sim.particles.motion.v[i] = Vector::<1>::new(rate * sim.particles.reference.x0[i][0]);
+        sim.particles_mut().motion.v[i] =
+            Vector::<1>::new(rate * sim.particles().reference.x0[i][0]);
     }
     let dt = 0.5 * sim.stable_dt();
     sim.step_by(dt).unwrap();
@@ -99,7 +107,11 @@ fn t15_increment_is_volume_change_over_interaction_area() {
         let e = entry(&sim, a, b);
         let area = v0 * v0 * cubic_spline_slope_1d((b - a) as f64 * DX, h);
         let expected = dt * v0 * rate / area;
-        let got = sim.bond_damage.accumulated[e];
+        let got = sim
+            .damage()
+            .model::<BondDamage>()
+            .expect("bond damage")
+            .accumulated[e];
         assert!(
             (got - expected).abs() <= 1e-9 * expected,
             "pair ({a}, {b}): D = {got:e} m, closed form {expected:e} m"
@@ -109,8 +121,24 @@ fn t15_increment_is_volume_change_over_interaction_area() {
     assert_eq!(checked, 6);
     // The force factor is 1 - D/D_c.
     let e = entry(&sim, 5, 6);
-    let q = sim.bond_damage.pair[e] as usize;
-    assert!((sim.pairs.damage[q] - sim.bond_damage.accumulated[e]).abs() < 1e-15);
+    let q = sim
+        .damage()
+        .model::<BondDamage>()
+        .expect("bond damage")
+        .pair[e] as usize;
+    assert!(
+        (sim.damage()
+            .model::<BondDamage>()
+            .expect("bond damage")
+            .pair_damage[q]
+            - sim
+                .damage()
+                .model::<BondDamage>()
+                .expect("bond damage")
+                .accumulated[e])
+            .abs()
+            < 1e-15
+    );
 }
 
 /// T15: two particles, one pair, pulled apart. With the bond failed by hand both feel exactly
@@ -119,20 +147,29 @@ fn t15_increment_is_volume_change_over_interaction_area() {
 fn t15_failed_bond_carries_no_force() {
     for fail in [false, true] {
         let mut sim = bar(literal(NeighbourCriterion::None, 1.0e9, 1.0e-6), 2);
-        sim.particles.motion.v[0] = Vector::<1>::new(-10.0);
-        sim.particles.motion.v[1] = Vector::<1>::new(10.0);
+        sim.particles_mut().motion.v[0] = Vector::<1>::new(-10.0);
+        sim.particles_mut().motion.v[1] = Vector::<1>::new(10.0);
         if fail {
-            sim.bond_damage.fail(0);
+            sim.damage_mut()
+                .model_mut::<BondDamage>()
+                .expect("bond damage")
+                .fail(0);
         }
         let dt = 0.5 * sim.stable_dt();
         for _ in 0..5 {
             sim.step_by(dt).unwrap();
         }
-        let acc = sim.particles.motion.acc[0][0];
+        let acc = sim.particles().motion.acc[0][0];
         if fail {
-            assert_eq!(sim.pairs.damage[0], 1.0);
+            assert_eq!(
+                sim.damage()
+                    .model::<BondDamage>()
+                    .expect("bond damage")
+                    .pair_damage[0],
+                1.0
+            );
             assert_eq!(acc, 0.0, "a failed bond pulled with a = {acc:e}");
-            assert_eq!(sim.particles.motion.acc[1][0], 0.0);
+            assert_eq!(sim.particles().motion.acc[1][0], 0.0);
         } else {
             assert!(
                 acc > 1.0e6,
@@ -144,8 +181,8 @@ fn t15_failed_bond_carries_no_force() {
 
 /// Momenta of the particles left and right of `x_cut` (reference).
 fn half_momenta(sim: &Simulation<1>, x_cut: f64) -> (f64, f64) {
-    let r = &sim.particles.reference;
-    let m = &sim.particles.motion;
+    let r = &sim.particles().reference;
+    let m = &sim.particles().motion;
     let mut out = (0.0, 0.0);
     for i in 0..sim.len() {
         let p = r.mass[i] * m.v[i][0];
@@ -162,12 +199,12 @@ fn half_momenta(sim: &Simulation<1>, x_cut: f64) -> (f64, f64) {
 fn check_halves_separate(mut sim: Simulation<1>, x_cut: f64, what: &str) {
     let v = 20.0;
     for i in 0..sim.len() {
-        let s = if sim.particles.reference.x0[i][0] < x_cut {
+        let s = if sim.particles().reference.x0[i][0] < x_cut {
             -v
         } else {
             v
         };
-        sim.particles.motion.v[i] = Vector::<1>::new(s);
+        sim.particles_mut().motion.v[i] = Vector::<1>::new(s);
     }
     let (l0, r0) = half_momenta(&sim, x_cut);
     let dt = 0.5 * sim.stable_dt();
@@ -178,18 +215,18 @@ fn check_halves_separate(mut sim: Simulation<1>, x_cut: f64, what: &str) {
     // The impulse a bonded plane would pass, rho c_L v t, sets the scale; the mean traction
     // across the cut must be below 1e-6 of it (the return map's tolerance).
     let m = copper_elastic();
-    let bonded = m.density * crate::support::c_l(&m) * v * sim.time;
+    let bonded = m.density * crate::support::c_l(&m) * v * sim.time();
     assert!(
         (l - l0).abs() < 1e-6 * bonded && (r - r0).abs() < 1e-6 * bonded,
         "{what}: momenta moved from ({l0:e}, {r0:e}) to ({l:e}, {r:e}), bonded impulse \
          {bonded:e}"
     );
     // They did separate: the gap grew by about 2 v t.
-    let r = &sim.particles.reference;
-    let x = &sim.particles.motion.x;
+    let r = &sim.particles().reference;
+    let x = &sim.particles().motion.x;
     let k = (0..sim.len()).filter(|&i| r.x0[i][0] < x_cut).count();
     let gap = (x[k][0] - x[k - 1][0]) - DX;
-    let expected = 2.0 * v * sim.time;
+    let expected = 2.0 * v * sim.time();
     assert!(
         (gap - expected).abs() < 0.02 * expected,
         "{what}: gap {gap:e} m, 2 v t = {expected:e} m"
@@ -202,7 +239,10 @@ fn t15_fully_cut_plane_lets_halves_separate() {
     let mut sim = bar(literal(NeighbourCriterion::None, 1.0e9, 1.0e-6), 40);
     for (a, b) in [(19, 20), (18, 20), (19, 21)] {
         let e = entry(&sim, a, b);
-        sim.bond_damage.fail(e);
+        sim.damage_mut()
+            .model_mut::<BondDamage>()
+            .expect("bond damage")
+            .fail(e);
     }
     sim.step_by(1e-15).unwrap();
     assert_eq!(removed(&sim), vec![(18, 20), (19, 20), (19, 21)]);
@@ -226,7 +266,10 @@ fn t15_fully_cut_plane_lets_halves_separate() {
 fn broken_by_hand(criterion: NeighbourCriterion, a: usize, b: usize) -> Vec<(usize, usize)> {
     let mut sim = bar(literal(criterion, 1.0e9, 1.0e-6), 40);
     let e = entry(&sim, a, b);
-    sim.bond_damage.fail(e);
+    sim.damage_mut()
+        .model_mut::<BondDamage>()
+        .expect("bond damage")
+        .fail(e);
     sim.step_by(0.5 * sim.stable_dt()).unwrap();
     removed(&sim)
 }
@@ -258,9 +301,17 @@ fn t16_neighbour_criteria_remove_the_right_bonds() {
     // The plane is cut once every bond across it is removed.
     let mut sim = bar(literal(FirstFailsSecond, 1.0e9, 1.0e-6), 40);
     let e = entry(&sim, 19, 20);
-    sim.bond_damage.fail(e);
+    sim.damage_mut()
+        .model_mut::<BondDamage>()
+        .expect("bond damage")
+        .fail(e);
     sim.step_by(0.5 * sim.stable_dt()).unwrap();
-    let cuts: Vec<usize> = sim.cut_planes().iter().map(|c| c.0).collect();
+    let cuts: Vec<usize> = sim
+        .damage()
+        .cut_planes(sim.topology())
+        .iter()
+        .map(|c| c.0)
+        .collect();
     assert_eq!(cuts, vec![19]);
 }
 
@@ -297,12 +348,12 @@ fn first_failure(damage: DamageModel) -> f64 {
     .unwrap();
     let c = 4.7e3;
     let end = 3.0 * d_t / c;
-    while sim.time < end {
+    while sim.time() < end {
         sim.step().unwrap();
         let failed: Vec<f64> = (0..sim.len())
-            .filter(|&i| sim.particles.reference.x0[i][0] > 0.0)
-            .filter(|&i| sim.particles.thermo.state[i].failed)
-            .map(|i| sim.particles.reference.x0[i][0])
+            .filter(|&i| sim.particles().reference.x0[i][0] > 0.0)
+            .filter(|&i| sim.particles().thermo.state[i].failed)
+            .map(|i| sim.particles().reference.x0[i][0])
             .collect();
         let cuts: Vec<f64> = sim
             .cut_x_planes()

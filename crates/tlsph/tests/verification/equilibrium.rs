@@ -39,7 +39,7 @@ fn block<const D: usize>(n: usize, dx: f64) -> Simulation<D> {
 /// control would resist that jump; T6 and T9 concern the stress forces.
 fn load<const D: usize>(sim: &mut Simulation<D>, f: &Tensor<D>) {
     for i in 0..sim.len() {
-        sim.particles.motion.x[i] = f * sim.particles.reference.x0[i];
+        sim.particles_mut().motion.x[i] = f * sim.particles().reference.x0[i];
     }
     sim.step_by(1e-9).unwrap();
 }
@@ -65,7 +65,7 @@ fn uniform_stress<const D: usize>() {
     let mut f = Tensor::<D>::identity();
     f[(0, 0)] += eps;
     load(&mut sim, &f);
-    let p = &sim.particles;
+    let p = &sim.particles();
     let sigma = p.thermo.stress[0][(0, 0)];
     assert!(
         sigma > 0.0,
@@ -83,7 +83,7 @@ fn uniform_stress<const D: usize>() {
     for i in 0..sim.len() {
         let force = (p.motion.acc[i] * p.reference.mass[i]).norm() / unit;
         let dist = distance_to_faces(&p.reference.x0[i], -half, half);
-        if dist > 4.0 * sim.h {
+        if dist > 4.0 * sim.topology().h() {
             interior += 1;
             worst = worst.max(force);
             assert!(
@@ -150,11 +150,11 @@ fn stretched_bar_contracts<const D: usize>() {
     let half = 0.5 * n as f64 * dx;
     let ends = |sim: &Simulation<D>, side: f64| -> Vec<usize> {
         (0..sim.len())
-            .filter(|&i| (sim.particles.reference.x0[i][0] - side * half).abs() < dx)
+            .filter(|&i| (sim.particles().reference.x0[i][0] - side * half).abs() < dx)
             .collect()
     };
     let (left, right) = (ends(&sim, -1.0), ends(&sim, 1.0));
-    let p = &sim.particles;
+    let p = &sim.particles();
     assert!(
         p.thermo.stress.iter().all(|s| s[(0, 0)] > 0.0),
         "sigma_xx must be tensile"
@@ -173,20 +173,23 @@ fn stretched_bar_contracts<const D: usize>() {
     }
     let mean_x = |sim: &Simulation<D>, set: &[usize]| {
         set.iter()
-            .map(|&i| sim.particles.motion.x[i][0])
+            .map(|&i| sim.particles().motion.x[i][0])
             .sum::<f64>()
             / set.len() as f64
     };
     let length0 = mean_x(&sim, &right) - mean_x(&sim, &left);
-    sim.numerics.hourglass = Numerics::default().hourglass;
+    sim.set_numerics(Numerics {
+        hourglass: Numerics::default().hourglass,
+        ..*sim.model().numerics()
+    });
     let t_end = 0.4 * n as f64 * dx / crate::support::c_l(&copper_elastic());
-    while sim.time < t_end {
+    while sim.time() < t_end {
         sim.step().unwrap();
     }
     let length = mean_x(&sim, &right) - mean_x(&sim, &left);
     let v = |set: &[usize]| {
         set.iter()
-            .map(|&i| sim.particles.motion.v[i][0])
+            .map(|&i| sim.particles().motion.v[i][0])
             .sum::<f64>()
             / set.len() as f64
     };

@@ -10,11 +10,11 @@
 //! `alpha Z w`, and a static displacement mode must stay force-free (a true zero-energy mode).
 
 use crate::support::{copper_elastic, impedance, setup1};
+use tlsph::bond_state::{CutLayers, Jumps, RowView};
 use tlsph::bonds;
 use tlsph::dim::{det, Vector};
 use tlsph::forces::{compute_forces, ForceInputs};
 use tlsph::kinematics::{compute_correction, deformation_gradient, deformation_rate};
-use tlsph::planes::{PlaneKind, Planes};
 use tlsph::{Kernel, Numerics, Simulation};
 
 const DX: f64 = 1.0e-5;
@@ -67,12 +67,13 @@ fn odd_even_displacement_is_invisible() {
     .unwrap();
     for i in 0..n {
         let s = if i % 2 == 0 { 1.0 } else { -1.0 };
-        sim.particles.motion.x[i] = sim.particles.reference.x0[i] + Vector::<1>::new(eps * s);
+        sim.particles_mut().motion.x[i] =
+            sim.particles().reference.x0[i] + Vector::<1>::new(eps * s);
     }
     sim.step_by(1e-10).unwrap();
     let scale = 1e-12 * 138.6e9 * DX / DX; // 1e-12 sigma V / dx with sigma ~ K
     for i in deep_interior(n) {
-        let p = &sim.particles;
+        let p = &sim.particles();
         assert!((det(&p.deformation.f[i]) - 1.0).abs() < 1e-12);
         assert!(
             p.thermo.stress[i].amax() < 1e-12 * 138.6e9,
@@ -103,7 +104,9 @@ fn mode_forces(n: usize, alpha: f64, w: f64) -> (Vec<f64>, Vec<f64>) {
         .map(|i| deformation_rate(i, &v, &x0, &v0, &k, &b, KERNEL, h))
         .collect();
     let layer: Vec<u32> = (0..n as u32).collect();
-    let planes = Planes::new(vec![PlaneKind::Solid; n - 1], vec![1.0; n - 1]);
+    let offsets = vec![0.0; n];
+    let (cuts, jumps) = (CutLayers::default(), Jumps::default());
+    let pair_damage = vec![0.0; pairs.i.len()];
     let identity = vec![tlsph::dim::Tensor::<1>::identity(); n];
     let inp = ForceInputs {
         x0: &x0,
@@ -119,11 +122,16 @@ fn mode_forces(n: usize, alpha: f64, w: f64) -> (Vec<f64>, Vec<f64>) {
         xi_dot: &v,
         impedance: &vec![cu.impedance0(); n],
         modulus: &vec![cu.density * cu.longitudinal_speed0().powi(2); n],
-        damage: &vec![0.0; pairs.i.len()],
         bonds: &b,
-        planes: &planes,
         kernels: &bonds::BondKernels::Computed { kernel: KERNEL, h },
-        jumps: &tlsph::cracks::Jumps::default(),
+        view: RowView {
+            offsets: &offsets,
+            rate_offsets: &offsets,
+            cuts: &cuts,
+            jumps: &jumps,
+            stencil: &[],
+            pair_damage: &pair_damage,
+        },
         h,
         hourglass: alpha,
         interface_stiffness: 1.0,
@@ -187,7 +195,7 @@ fn hourglass_force_opposes_velocity_mode() {
 /// Alternating part `<(-1)^i (v_i - (v_{i-1} + v_{i+1})/2) / 2>` of the velocities of the
 /// particles in `range` (equals `w` for `v_i = w (-1)^i`).
 fn alternating_amplitude(sim: &Simulation<1>, range: std::ops::Range<usize>) -> f64 {
-    let v = &sim.particles.motion.v;
+    let v = &sim.particles().motion.v;
     let len = range.len() as f64;
     range
         .map(|i| {
@@ -219,7 +227,7 @@ fn mode_run(alpha: f64, steps: usize) -> f64 {
     ))
     .unwrap();
     for i in 0..n {
-        sim.particles.motion.v[i][0] = w * if i % 2 == 0 { 1.0 } else { -1.0 };
+        sim.particles_mut().motion.v[i][0] = w * if i % 2 == 0 { 1.0 } else { -1.0 };
     }
     let dt = 0.2 * DX / crate::support::c_l(&copper_elastic());
     assert!(dt < sim.stable_dt());

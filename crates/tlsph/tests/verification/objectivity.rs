@@ -1,6 +1,7 @@
 //! T4: rigid rotation and objectivity of the stress update (polar decomposition), D = 2, 3.
 
 use crate::support::{centred_lattice, copper_elastic, Rng};
+use tlsph::bond_state::{CutLayers, Jumps, RowView};
 use tlsph::bonds;
 use tlsph::dim::{det, embed, Tensor, Tensor3, Vector};
 use tlsph::kinematics::{compute_correction, deformation_gradient, deformation_rate};
@@ -117,13 +118,20 @@ fn drive<const D: usize>(
     };
     let b = Vector::<D>::from_fn(|k, _| 2e-5 * (k as f64 - 0.5));
     let mut f_old = vec![f_start; n];
-    let planes = tlsph::planes::Planes::default();
+    let (cuts, jumps) = (CutLayers::default(), Jumps::default());
     for step in 1..=steps {
         let fa = path(step);
         let x: Vec<Vector<D>> = l.x0.iter().map(|p| fa * p + b).collect();
         let inp = StressInputs {
             x: &x,
-            offsets: &[0.0],
+            view: RowView {
+                offsets: &[0.0],
+                rate_offsets: &[0.0],
+                cuts: &cuts,
+                jumps: &jumps,
+                stencil: &[],
+                pair_damage: &[],
+            },
             layer: &layer,
             x0: &l.x0,
             volume0: &l.v0,
@@ -134,14 +142,10 @@ fn drive<const D: usize>(
             materials: &materials,
             f_old: &f_old,
             bonds: &l.bonds,
-            planes: &planes,
-            stencil: &[],
-            pair_damage: &[],
             kernels: &bonds::BondKernels::Computed {
                 kernel: KERNEL,
                 h: l.h,
             },
-            jumps: &tlsph::cracks::Jumps::default(),
             // One layer: every bond stays in it.
             layer_reach: 0,
             dt: 1e-9,

@@ -192,7 +192,7 @@ fn affine_step<const D: usize>() {
     let b = rng.vector::<D>(1e-4);
     let dt = 3e-6;
     {
-        let p = &mut sim.particles;
+        let p = sim.particles_mut();
         for i in 0..p.len() {
             let x0 = p.reference.x0[i];
             p.motion.x[i] = a * x0 + b;
@@ -204,8 +204,8 @@ fn affine_step<const D: usize>() {
     sim.step_by(dt).unwrap();
     let f_expected = a + a_dot * dt;
     for i in 0..sim.len() {
-        let f = sim.particles.deformation.f[i];
-        let fd = sim.particles.deformation.f_dot[i];
+        let f = sim.particles().deformation.f[i];
+        let fd = sim.particles().deformation.f_dot[i];
         let ef = max_abs(&(f - f_expected)) / max_abs(&f_expected);
         let ed = max_abs(&(fd - a_dot)) / max_abs(&a_dot);
         assert!(ef < 1e-12, "T3 step D={D} particle {i}: F error {ef:.3e}");

@@ -64,7 +64,7 @@ fn block<const D: usize>(
 fn nearest<const D: usize>(sim: &Simulation<D>, x: &Vector<D>) -> usize {
     (0..sim.len())
         .min_by(|&a, &b| {
-            let r = &sim.particles.reference.x0;
+            let r = &sim.particles().reference.x0;
             (r[a] - x).norm().total_cmp(&(r[b] - x).norm())
         })
         .unwrap()
@@ -72,14 +72,14 @@ fn nearest<const D: usize>(sim: &Simulation<D>, x: &Vector<D>) -> usize {
 
 /// Neighbour count, Shepard sum and correction matrix of particle `i`.
 fn kernel_of<const D: usize>(sim: &Simulation<D>, i: usize) -> (usize, f64, Tensor<D>) {
-    let r = &sim.particles.reference;
-    let k = sim.numerics.kernel;
-    let mut sum = r.volume0[i] * k.w::<D>(0.0, sim.h);
-    for b in sim.bonds.row(i) {
-        let j = sim.bonds.neighbour[b] as usize;
-        sum += r.volume0[j] * k.w::<D>((r.x0[j] - r.x0[i]).norm(), sim.h);
+    let r = &sim.particles().reference;
+    let k = sim.model().numerics().kernel;
+    let mut sum = r.volume0[i] * k.w::<D>(0.0, sim.topology().h());
+    for b in sim.topology().bonds().row(i) {
+        let j = sim.topology().bonds().neighbour[b] as usize;
+        sum += r.volume0[j] * k.w::<D>((r.x0[j] - r.x0[i]).norm(), sim.topology().h());
     }
-    (sim.bonds.row(i).len(), sum, r.correction[i])
+    (sim.topology().bonds().row(i).len(), sum, r.correction[i])
 }
 
 fn bulk_kernel_next_to_planes<const D: usize>() {
@@ -98,7 +98,7 @@ fn bulk_kernel_next_to_planes<const D: usize>() {
         (n, vec![(1, 0)]),
     ] {
         let sim = block::<D>(n, ny, dx, &faces, Numerics::default()).unwrap();
-        assert!(sim.ghost_count() > 0);
+        assert!(!sim.halo().ghosts().is_empty());
         // Next to every plane of the column (a corner in 3D); for the wide block next to its
         // one plane and away from its free faces.
         let at = Vector::<D>::from_fn(|a, _| {
@@ -114,7 +114,7 @@ fn bulk_kernel_next_to_planes<const D: usize>() {
         eprintln!(
             "symmetry D={D} ny={ny}: {count} neighbours (bulk {count0}), Shepard sum {sum:.15} \
              (bulk {sum0:.15}), |K - K_bulk|/|K| = {dk:.1e}, {} ghosts",
-            sim.ghost_count()
+            sim.halo().ghosts().len()
         );
         assert_eq!(count, count0, "D={D} ny={ny}: incomplete kernel");
         assert!((sum - sum0).abs() < 1e-12, "D={D} ny={ny}: Shepard sum");
@@ -147,12 +147,12 @@ fn uniform_stress_with_planes<const D: usize>(ny: usize) {
     let faces: Vec<(usize, usize)> = (1..D).flat_map(|a| [(a, 0), (a, 1)]).collect();
     let mut sim = block::<D>(nx, ny, dx, &faces, numerics).unwrap();
     for i in 0..sim.len() {
-        let x0 = sim.particles.reference.x0[i];
-        sim.particles.motion.x[i] = x0;
-        sim.particles.motion.x[i][0] = (1.0 + eps) * x0[0];
+        let x0 = sim.particles().reference.x0[i];
+        sim.particles_mut().motion.x[i] = x0;
+        sim.particles_mut().motion.x[i][0] = (1.0 + eps) * x0[0];
     }
     sim.step_by(1e-9).unwrap();
-    let p = &sim.particles;
+    let p = &sim.particles();
     let sigma = p.thermo.stress[0][(0, 0)];
     assert!(sigma > 0.0);
     let unit = sigma * dx.powi(D as i32) / dx;
@@ -162,7 +162,7 @@ fn uniform_stress_with_planes<const D: usize>(ny: usize) {
         let force = (p.motion.acc[i] * p.reference.mass[i]).norm() / unit;
         let x = p.reference.x0[i][0];
         let dist = x.min(length - x);
-        if dist > 4.0 * sim.h {
+        if dist > 4.0 * sim.topology().h() {
             checked += 1;
             worst = worst.max(force);
             assert!(
@@ -257,10 +257,10 @@ fn lateral_speed<const D: usize>(ny: usize, with_planes: bool) -> f64 {
     .unwrap();
     let t_end = 2.0e-7;
     let mut worst = 0.0f64;
-    while sim.time < t_end {
+    while sim.time() < t_end {
         sim.step().unwrap();
         for i in 0..sim.len() {
-            let v = sim.particles.motion.v[i];
+            let v = sim.particles().motion.v[i];
             for a in 1..D {
                 worst = worst.max(v[a].abs() / v0);
             }

@@ -114,10 +114,12 @@ fn run(threads: usize) -> (Simulation<3>, f64) {
         *p
     };
     run_in(threads, build, |s| {
-        s.planes
+        s.damage()
+            .planes()
+            .expect("lattice planes")
             .active
             .iter()
-            .map(|&k| s.planes.damage(k))
+            .map(|&k| s.damage().planes().expect("lattice planes").damage(k))
             .fold(0.0, f64::max)
     })
 }
@@ -128,7 +130,7 @@ fn bits(v: &[f64]) -> Vec<u64> {
 
 /// Every particle's position, velocity, stress and energy, bit for bit.
 fn same_particles<const D: usize>(a: &Simulation<D>, b: &Simulation<D>) {
-    let (pa, pb) = (&a.particles, &b.particles);
+    let (pa, pb) = (&a.particles(), &b.particles());
     for i in 0..a.len() {
         assert_eq!(
             bits(pa.motion.x[i].as_slice()),
@@ -157,13 +159,16 @@ fn same_particles<const D: usize>(a: &Simulation<D>, b: &Simulation<D>) {
 fn one_and_two_threads_give_identical_bits() {
     let (a, damage_a) = run(1);
     let (b, damage_b) = run(2);
-    assert_eq!(a.steps, b.steps);
-    assert!(a.steps >= 100, "{} steps", a.steps);
+    assert_eq!(a.steps(), b.steps());
+    assert!(a.steps() >= 100, "{} steps", a.steps());
     // The run must exercise the spall planes: some plane in the target opened.
     assert!(damage_a > 0.1, "largest plane damage {damage_a}");
     assert_eq!(damage_a.to_bits(), damage_b.to_bits());
     same_particles(&a, &b);
-    assert_eq!(bits(&a.planes.opening), bits(&b.planes.opening));
+    assert_eq!(
+        bits(&a.damage().planes().expect("lattice planes").opening),
+        bits(&b.damage().planes().expect("lattice planes").opening)
+    );
     assert_eq!(
         (a.kinetic_energy() + a.internal_energy()).to_bits(),
         (b.kinetic_energy() + b.internal_energy()).to_bits()
@@ -225,8 +230,8 @@ fn run_turned(threads: usize) -> (Simulation<2>, f64) {
         *p
     };
     run_in(threads, build, |s| {
-        (0..s.cracks.len())
-            .map(|f| s.cracks.damage(f))
+        (0..s.damage().faces().expect("cell faces").len())
+            .map(|f| s.damage().faces().expect("cell faces").damage(f))
             .fold(0.0, f64::max)
     })
 }
@@ -235,9 +240,12 @@ fn run_turned(threads: usize) -> (Simulation<2>, f64) {
 fn cracks_on_one_and_two_threads_give_identical_bits() {
     let (a, damage_a) = run_turned(1);
     let (b, damage_b) = run_turned(2);
-    assert_eq!(a.steps, b.steps);
+    assert_eq!(a.steps(), b.steps());
     assert!(damage_a > 0.1, "largest face damage {damage_a}");
     assert_eq!(damage_a.to_bits(), damage_b.to_bits());
     same_particles(&a, &b);
-    assert_eq!(bits(&a.cracks.opening), bits(&b.cracks.opening));
+    assert_eq!(
+        bits(&a.damage().faces().expect("cell faces").opening),
+        bits(&b.damage().faces().expect("cell faces").opening)
+    );
 }

@@ -52,18 +52,18 @@ fn uniform_stress_equilibrium_on_a_turned_lattice() {
     for theta in ANGLES {
         let mut sim = column(theta, dx, length, 3.0, Numerics::default());
         for i in 0..sim.len() {
-            let x0 = sim.particles.reference.x0[i];
-            sim.particles.motion.v[i] = Vector::<2>::new(eps * x0[0] / dt, 0.0);
+            let x0 = sim.particles().reference.x0[i];
+            sim.particles_mut().motion.v[i] = Vector::<2>::new(eps * x0[0] / dt, 0.0);
         }
         sim.step_by(dt).unwrap();
-        let p = &sim.particles;
+        let p = &sim.particles();
         let sigma = p.thermo.stress[sim.len() / 2][(0, 0)];
         let unit = sigma * dx * dx / dx;
         let mut interior = 0;
         let mut worst = 0.0f64;
         for i in 0..sim.len() {
             let x = p.reference.x0[i][0];
-            if x > 4.0 * sim.h && x < length - 4.0 * sim.h {
+            if x > 4.0 * sim.topology().h() && x < length - 4.0 * sim.topology().h() {
                 interior += 1;
                 let f = (p.motion.acc[i] * p.reference.mass[i]).norm() / unit;
                 worst = worst.max(f);
@@ -96,32 +96,32 @@ fn elastic_wave_speed_on_a_turned_lattice() {
     for theta in ANGLES {
         let mut sim = column(theta, dx, length, 2.0, Numerics::default());
         for i in 0..sim.len() {
-            if sim.particles.reference.x0[i][0] < step_at {
-                sim.particles.motion.v[i][0] = v;
+            if sim.particles().reference.x0[i][0] < step_at {
+                sim.particles_mut().motion.v[i][0] = v;
             }
         }
         let probes = [0.3e-3, 0.6e-3];
         let mut arrival = [f64::NAN; 2];
         let mut lateral = 0.0f64;
-        while sim.time < 0.16e-6 {
+        while sim.time() < 0.16e-6 {
             sim.step().unwrap();
             for (k, &d) in probes.iter().enumerate() {
                 if arrival[k].is_nan() {
                     let x = step_at + d;
                     let (mut sum, mut n) = (0.0, 0);
                     for i in 0..sim.len() {
-                        if (sim.particles.reference.x0[i][0] - x).abs() < 0.6 * dx {
-                            sum += sim.particles.motion.v[i][0];
+                        if (sim.particles().reference.x0[i][0] - x).abs() < 0.6 * dx {
+                            sum += sim.particles().motion.v[i][0];
                             n += 1;
                         }
                     }
                     if sum / n as f64 >= 0.25 * v {
-                        arrival[k] = sim.time;
+                        arrival[k] = sim.time();
                     }
                 }
             }
             let sum: f64 = (0..sim.len())
-                .map(|i| sim.particles.motion.v[i][1].powi(2))
+                .map(|i| sim.particles().motion.v[i][1].powi(2))
                 .sum();
             lateral = lateral.max((sum / sim.len() as f64).sqrt());
         }
@@ -137,7 +137,7 @@ fn elastic_wave_speed_on_a_turned_lattice() {
         );
         for (k, &d) in probes.iter().enumerate() {
             assert!(
-                (arrival[k] - d / c).abs() <= sim.h / c,
+                (arrival[k] - d / c).abs() <= sim.topology().h() / c,
                 "theta = {theta}: front at {d} m after {} s, acoustic {} s",
                 arrival[k],
                 d / c

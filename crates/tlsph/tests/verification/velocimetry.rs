@@ -13,7 +13,7 @@
 //! * misplaced velocimetry gauges and bad regions are rejected naming the key.
 
 use tlsph::case::{build, load_str, Prepared};
-use tlsph::{Gauge, Quantity, Simulation};
+use tlsph::{Gauge, Numerics, Quantity, Simulation};
 
 const DX: f64 = 1.0e-4;
 
@@ -50,9 +50,9 @@ fn prepared(text: &str) -> tlsph::Result<Prepared> {
 fn readings<const D: usize>(sim: &mut Simulation<D>, gauges: &[Gauge<D>]) -> Vec<f64> {
     let (a, b, c) = (100.0, 3.0e5, 2.0e5);
     for i in 0..sim.len() {
-        let x0 = sim.particles.reference.x0[i];
+        let x0 = sim.particles().reference.x0[i];
         let y = if D > 1 { x0[1] } else { 0.0 };
-        sim.particles.motion.v[i][0] = a + b * x0[0] + c * y;
+        sim.particles_mut().motion.v[i][0] = a + b * x0[0] + c * y;
     }
     gauges.iter().map(|g| sim.gauge_value(g)).collect()
 }
@@ -151,15 +151,18 @@ fn a_stress_gauge_region_reads_the_uniform_stress() {
         panic!("not 2D")
     };
     let sim = &mut p.sim;
-    sim.numerics.hourglass = 0.0;
+    sim.set_numerics(Numerics {
+        hourglass: 0.0,
+        ..*sim.model().numerics()
+    });
     let eps = (2.0f64).powi(-7);
     for i in 0..sim.len() {
-        let x0 = sim.particles.reference.x0[i];
-        sim.particles.motion.x[i] = x0;
-        sim.particles.motion.x[i][0] = (1.0 + eps) * x0[0];
+        let x0 = sim.particles().reference.x0[i];
+        sim.particles_mut().motion.x[i] = x0;
+        sim.particles_mut().motion.x[i][0] = (1.0 + eps) * x0[0];
     }
     sim.step_by(1e-9).unwrap();
-    let sigma = sim.particles.thermo.stress[0][(0, 0)];
+    let sigma = sim.particles().thermo.stress[0][(0, 0)];
     let read: Vec<f64> = p.gauges.iter().map(|g| p.sim.gauge_value(g)).collect();
     assert!(sigma > 1e8, "{sigma}");
     assert!(

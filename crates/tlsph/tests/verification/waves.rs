@@ -46,10 +46,10 @@ fn run(
     for (tr, g) in traces.iter_mut().zip(gauges) {
         tr.push(0.0, sim.gauge_value(g));
     }
-    while sim.time < t_end {
+    while sim.time() < t_end {
         sim.step().unwrap();
         for (tr, g) in traces.iter_mut().zip(gauges) {
-            tr.push(sim.time, sim.gauge_value(g));
+            tr.push(sim.time(), sim.gauge_value(g));
         }
     }
     (sim, traces)
@@ -92,7 +92,7 @@ fn elastic_wave_speed() {
         &gauges,
         0.45 * US,
     );
-    let tol = sim.h / c;
+    let tol = sim.topology().h() / c;
     let mut arrivals = Vec::new();
     for (k, &x) in xs.iter().enumerate() {
         let t = tr[k].crossing(0.25 * v, true, 0.0).expect("no front");
@@ -181,12 +181,12 @@ fn symmetric_elastic_impact() {
         expected * 1e9
     );
     assert!(
-        (up - t1).abs() < sim.h / c,
+        (up - t1).abs() < sim.topology().h() / c,
         "T10: front arrival off by {:e} s",
         up - t1
     );
     assert!(
-        (length - expected).abs() < 2.0 * sim.h / c,
+        (length - expected).abs() < 2.0 * sim.topology().h() / c,
         "T10: pulse length {length:e} vs {expected:e}"
     );
 }
@@ -440,15 +440,15 @@ fn free_surface_doubling() {
     ))
     .unwrap();
     let last = sim.len() - 1;
-    assert!((sim.particles.reference.x0[last][0] - (d_t - 0.5 * DX)).abs() < 1e-3 * DX);
+    assert!((sim.particles().reference.x0[last][0] - (d_t - 0.5 * DX)).abs() < 1e-3 * DX);
     let mut tr = vec![Trace::default(); gauges.len()];
     let mut surface_stress = Trace::default();
-    while sim.time < t_end {
+    while sim.time() < t_end {
         sim.step().unwrap();
         for (t, g) in tr.iter_mut().zip(&gauges) {
-            t.push(sim.time, sim.gauge_value(g));
+            t.push(sim.time(), sim.gauge_value(g));
         }
-        surface_stress.push(sim.time, sim.particles.thermo.stress[last][(0, 0)]);
+        surface_stress.push(sim.time(), sim.particles().thermo.stress[last][(0, 0)]);
     }
     let m = 0.05 * US;
     let (w0, w1) = (d_t / c + m, t_end - m);

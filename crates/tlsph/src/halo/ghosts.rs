@@ -1,4 +1,4 @@
-//! The halo: mirror ("ghost") particles across symmetry planes and translated images across
+//! The ghosts of the halo: mirror particles across symmetry planes and translated images across
 //! periodic boundaries, so that a particle next to a lateral face sees a complete kernel
 //! (docs/physics.md 1.10).
 //!
@@ -24,7 +24,7 @@
 //! `F_g = M F_s M`, `P_g K_g^T = M (P_s K_s^T) M`, `sigma_g = M sigma_s M`, scalars copied.
 //!
 //! Ghosts own no bond row (their CSR rows are empty): they are never integrated and never
-//! updated by the stress stage; [`Simulation`] refreshes them from their sources after the
+//! updated by the stress stage; the halo (`halo::Halo`) refreshes them from their sources after the
 //! drift (positions and velocities) and after every stress update (everything the force loop
 //! and the plane return map read). Bonds from real particles to ghosts sit in the rows of the
 //! real particles, so the hot loops see a complete kernel without knowing about ghosts. Ghosts
@@ -36,12 +36,6 @@
 
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::material::PointState;
-use crate::simulation::Simulation;
-use rayon::prelude::*;
-
-/// Fewest ghosts in one rayon task of the ghost refresh: a copy is cheap, so small ranges (the
-/// stencil of a plane) stay on one thread.
-const GHOST_GRAIN: usize = 1024;
 
 /// A symmetry plane `X[axis] = position` (axis 1 = y or 2 = z).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -201,88 +195,5 @@ impl<const D: usize> Ghosts<D> {
             .partition_point(|&s| (s as usize) < sources.start);
         let b = self.source.partition_point(|&s| (s as usize) < sources.end);
         a..b
-    }
-}
-
-impl<const D: usize> Simulation<D> {
-    /// Number of ghost (mirror) particles.
-    pub fn ghost_count(&self) -> usize {
-        self.ghosts.len()
-    }
-
-    /// Positions and velocities of the ghosts from their sources (after the drift).
-    pub(crate) fn refresh_ghost_motion(&mut self) {
-        let g = &self.ghosts;
-        let m = &mut self.particles.motion;
-        let (x_src, x_ghost) = m.x.split_at_mut(self.real);
-        let (v_src, v_ghost) = m.v.split_at_mut(self.real);
-        (x_ghost, v_ghost)
-            .into_par_iter()
-            .with_min_len(GHOST_GRAIN)
-            .enumerate()
-            .for_each(|(k, (x, v))| {
-                let s = g.source[k] as usize;
-                *x = g.point(k, &x_src[s]);
-                *v = g.vector(k, &v_src[s]);
-            });
-    }
-
-    /// The new state of the ghosts whose sources are in `sources` (after a stress update).
-    pub(crate) fn refresh_ghost_trial(&mut self, sources: &std::ops::Range<usize>) {
-        let real = self.real;
-        let g = &self.ghosts;
-        let range = g.of_sources(sources);
-        let d = &mut self.particles.deformation;
-        let t = &mut self.particles.thermo;
-        let rate = &mut self.scratch.volumetric_rate;
-        let (f_src, f) = d.f.split_at_mut(real);
-        let (f_dot_src, f_dot) = d.f_dot.split_at_mut(real);
-        let (pk_src, pk) = d.pk.split_at_mut(real);
-        let (state_src, state) = t.state.split_at_mut(real);
-        let (stress_src, stress) = t.stress.split_at_mut(real);
-        let (q_src, q) = t.viscous_pressure.split_at_mut(real);
-        let (c_src, c) = t.sound_speed.split_at_mut(real);
-        let (tangent_src, tangent) = t.tangent.split_at_mut(real);
-        let (rate_src, rate) = rate.split_at_mut(real);
-        let r = || range.clone();
-        (
-            &mut f[r()],
-            &mut f_dot[r()],
-            &mut pk[r()],
-            &mut state[r()],
-            &mut stress[r()],
-            &mut q[r()],
-            &mut c[r()],
-            &mut tangent[r()],
-            &mut rate[r()],
-        )
-            .into_par_iter()
-            .with_min_len(GHOST_GRAIN)
-            .enumerate()
-            .for_each(|(n, (f, fd, pk, st, sg, q, c, tg, tr))| {
-                let k = range.start + n;
-                let src = g.source[k] as usize;
-                *f = g.tensor(k, &f_src[src]);
-                *fd = g.tensor(k, &f_dot_src[src]);
-                *pk = g.tensor(k, &pk_src[src]);
-                *st = g.state(k, &state_src[src]);
-                *sg = g.tensor3(k, &stress_src[src]);
-                *q = q_src[src];
-                *c = c_src[src];
-                *tg = tangent_src[src];
-                *tr = rate_src[src];
-            });
-    }
-
-    /// The committed energy of the ghosts (heat booked into their sources after the stress
-    /// update: opening work, interface work, hourglass heat).
-    pub(crate) fn refresh_ghost_energy(&mut self) {
-        let g = &self.ghosts;
-        let (src, ghosts) = self.particles.thermo.state.split_at_mut(self.real);
-        ghosts
-            .par_iter_mut()
-            .with_min_len(GHOST_GRAIN)
-            .enumerate()
-            .for_each(|(k, st)| st.energy = src[g.source[k] as usize].energy);
     }
 }

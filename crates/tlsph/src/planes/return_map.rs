@@ -19,77 +19,29 @@
 //! that the solid strain does not see; it goes to heat in the particles of the plane's stencil,
 //! in proportion to their weight in `T_k`, so total energy is conserved.
 
-use crate::dim::{Tensor, Vector};
-use crate::planes::PlaneKind;
-use crate::simulation::Simulation;
+use super::{PlaneKind, Planes};
+use crate::bond_state::RowView;
+use crate::domain::Domain;
+use crate::host::StepHost;
+use std::ops::Range;
 
-impl<const D: usize> Simulation<D> {
-    /// Particles whose bonds can cross plane `k`.
-    pub(crate) fn plane_stencil(&self, k: usize) -> std::ops::Range<usize> {
-        let reach = self.layer_reach.max(1);
-        let lo = (k + 1).saturating_sub(reach);
-        let hi = (k + reach).min(self.lattice.layers - 1);
-        self.layer_start[lo]..self.layer_start[hi + 1]
-    }
-
-    /// Visits every bond `i -> j` that crosses plane `k` from left (`layer_i <= k`) to right,
-    /// optionally only bonds with an end in `body`.
-    fn for_crossing_bonds(
-        &self,
-        k: usize,
-        body: Option<u16>,
-        mut visit: impl FnMut(usize, usize, usize),
-    ) {
-        let r = &self.particles.reference;
-        let stencil = self.plane_stencil(k);
-        for i in stencil {
-            if r.layer[i] as usize > k {
-                break;
-            }
-            for b in self.bonds.row(i) {
-                let j = self.bonds.neighbour[b] as usize;
-                if (r.layer[j] as usize) > k
-                    && body.is_none_or(|bd| r.body[i] == bd || r.body[j] == bd)
-                {
-                    visit(b, i, j);
-                }
-            }
-        }
-    }
-
-    /// Normal traction across plane `k` from the `P K^T` values `pk`, per unit area
-    /// `area` (Pa, tension positive).
-    pub(crate) fn traction_from(
-        &self,
-        k: usize,
-        pk: &[Tensor<D>],
-        body: Option<u16>,
-        area: f64,
-    ) -> f64 {
-        let r = &self.particles.reference;
-        let mut sum = 0.0;
-        self.for_crossing_bonds(k, body, |b, i, j| {
-            let g = self.bond_kernels.bond(b, &r.x0, i, j).grad_w0;
-            let f: Vector<D> = (pk[i] + pk[j]) * g * (r.volume0[i] * r.volume0[j]);
-            sum += f[0];
-        });
-        sum / area
-    }
-
+impl Planes {
     /// Weight `V0_i b_i` of every stencil particle in the traction of plane `k`, with
     /// `b_i = sum_{j across} V0_j |(K_i^T grad_w0_ij)_x|`, and the stencil range.
-    fn plane_weights(&self, k: usize) -> (std::ops::Range<usize>, Vec<f64>) {
-        let r = &self.particles.reference;
-        let stencil = self.plane_stencil(k);
+    fn plane_weights<const D: usize>(host: &StepHost<'_, D>, k: usize) -> (Range<usize>, Vec<f64>) {
+        let t = host.topology();
+        let r = &host.particles().reference;
+        let (bonds, kernels) = (t.bonds(), t.kernels());
+        let stencil = t.plane_stencil(k);
         let mut w = vec![0.0; stencil.len()];
         for i in stencil.clone() {
             let li = r.layer[i] as usize;
             let mut b = 0.0;
-            for bond in self.bonds.row(i) {
-                let j = self.bonds.neighbour[bond] as usize;
+            for bond in bonds.row(i) {
+                let j = bonds.neighbour[bond] as usize;
                 let lj = r.layer[j] as usize;
                 if (li <= k) != (lj <= k) {
-                    let g = self.bond_kernels.bond(bond, &r.x0, i, j).grad_w0;
+                    let g = kernels.bond(bond, &r.x0, i, j).grad_w0;
                     let gc = r.correction[i].transpose() * g;
                     b += r.volume0[j] * gc[0].abs();
                 }
@@ -100,14 +52,21 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Stiffness `-dT_k/d delta_k` from the trial tangents (Pa/m).
-    fn plane_stiffness(&self, k: usize) -> f64 {
-        let r = &self.particles.reference;
-        let (stencil, w) = self.plane_weights(k);
-        let area = self.planes.area[k];
+    fn plane_stiffness<const D: usize>(&self, host: &StepHost<'_, D>, k: usize) -> f64 {
+        let p = host.particles();
+        let (stencil, w) = Self::plane_weights(host, k);
+        let area = self.area[k];
         stencil
             .zip(w)
-            .map(|(i, wi)| wi * wi / r.volume0[i] * self.particles.thermo.tangent[i] / area)
+            .map(|(i, wi)| wi * wi / p.reference.volume0[i] * p.thermo.tangent[i] / area)
             .sum()
+    }
+
+    /// The traction across plane `k` from the trial stress (Pa, tension positive).
+    fn trial_traction<const D: usize>(&self, host: &StepHost<'_, D>, k: usize) -> f64 {
+        let p = host.particles();
+        host.topology()
+            .plane_traction(&p.reference, k, &p.deformation.pk, None, self.area[k])
     }
 
     /// Return map of the openable planes (see the module docs). Planes are swept in colours
@@ -121,20 +80,31 @@ impl<const D: usize> Simulation<D> {
     /// at dx = 10 um, 5.91 us). The tangent, with the bulk modulus alone where the deviator is
     /// plastic, is the softest response of the stencil, so a smaller secant is not a
     /// stiffness of the plane.
-    pub(crate) fn resolve_openings(&mut self, dt: f64) {
-        if self.planes.active.is_empty() {
+    ///
+    /// The particles of a plane whose opening changed are updated again with the view of the
+    /// other models (`others`) and this model's new offsets.
+    pub(super) fn resolve<const D: usize>(
+        &mut self,
+        host: &mut StepHost<'_, D>,
+        others: &RowView<'_, D>,
+    ) {
+        if self.active.is_empty() {
             return;
         }
-        let tol = 1e-10 * self.lattice.spacing;
-        let colours = 2 * self.layer_reach.max(1);
-        let n_active = self.planes.active.len();
+        let topology = host.topology();
+        let tol = 1e-10 * topology.spacing();
+        let reach = topology.layer_reach().max(1);
+        let last = topology.layers() - 1;
+        let colours = 2 * reach;
+        let n_active = self.active.len();
         let mut previous: Vec<Option<(f64, f64)>> = vec![None; n_active];
-        let domain = self.domain.clone();
+        let domain = host.halo().domain().cloned();
         let mut in_colour = vec![false; colours];
-        for &k in &self.planes.active {
+        for &k in &self.active {
             in_colour[k % colours] = true;
         }
-        for _ in 0..self.numerics.opening_iterations {
+        let sweeps = host.model().numerics().opening_iterations;
+        for _ in 0..sweeps {
             let mut any = false;
             for colour in 0..colours {
                 if !in_colour[colour] {
@@ -142,7 +112,7 @@ impl<const D: usize> Simulation<D> {
                 }
                 let mut changed = Vec::new();
                 for idx in 0..n_active {
-                    let k = self.planes.active[idx];
+                    let k = self.active[idx];
                     if k % colours != colour {
                         continue;
                     }
@@ -150,9 +120,9 @@ impl<const D: usize> Simulation<D> {
                     if domain.as_ref().is_some_and(|d| !d.owns_layer(k)) {
                         continue;
                     }
-                    if let Some(nd) = self.corrected_opening(k, &mut previous[idx]) {
-                        if (nd - self.planes.opening[k]).abs() > tol {
-                            self.planes.opening[k] = nd;
+                    if let Some(nd) = self.corrected_opening(host, k, &mut previous[idx]) {
+                        if (nd - self.opening[k]).abs() > tol {
+                            self.opening[k] = nd;
                             changed.push(idx);
                         }
                     }
@@ -164,31 +134,33 @@ impl<const D: usize> Simulation<D> {
                     continue;
                 }
                 any = true;
-                let owned = self.owned();
+                self.refresh_offsets();
+                let owned = host.halo().owned();
+                let mut view = *others;
+                view.offsets = &self.offsets;
+                view.rate_offsets = &self.rate_offsets;
+                view.cuts = &self.cuts;
                 for &idx in &changed {
-                    let stencil = self.plane_stencil(self.planes.active[idx]);
-                    // Also where the rank owns none of the stencil: the call takes the new
-                    // openings into the layer offsets the force stage reads.
+                    let stencil = host.topology().plane_stencil(self.active[idx]);
+                    // Also where the rank owns none of the stencil (an empty list).
                     let mine = stencil.start.max(owned.start)..stencil.end.min(owned.end);
-                    self.compute_stress(dt, Some(mine.start..mine.end.max(mine.start)));
+                    let list: Vec<u32> = mine.map(|i| i as u32).collect();
+                    host.restress(&view, &list);
                 }
                 if let Some(d) = &domain {
                     // The halo's restressed particles from their owners, where a changed
                     // stencil reaches into a halo (every rank knows every change, so all take
                     // the same branch).
-                    let reach = self.layer_reach.max(1);
-                    let last = self.lattice.layers - 1;
                     let halo = d.halo_layers;
                     let near = changed.iter().any(|&idx| {
-                        let k = self.planes.active[idx];
+                        let k = self.active[idx];
                         let (lo, hi) = ((k + 1).saturating_sub(reach), (k + reach).min(last));
                         d.cuts[1..d.cuts.len() - 1]
                             .iter()
                             .any(|&c| lo < c + halo && hi + halo >= c)
                     });
                     if near {
-                        self.exchange_trial();
-                        self.refresh_ghost_trial(&(0..self.real));
+                        host.exchange_restressed();
                     }
                 }
             }
@@ -196,24 +168,24 @@ impl<const D: usize> Simulation<D> {
                 break;
             }
         }
-        self.mark_cut_planes();
+        self.mark_cut_planes(host.time());
     }
 
     /// Over several ranks: the openings that each owner changed (`changed`, indices into
-    /// `planes.active`) on every rank, and all changed indices in ascending order.
-    fn share_openings(&mut self, d: &crate::domain::Domain, changed: &[usize]) -> Vec<usize> {
-        let n = self.planes.active.len();
+    /// `active`) on every rank, and all changed indices in ascending order.
+    fn share_openings(&mut self, d: &Domain, changed: &[usize]) -> Vec<usize> {
+        let n = self.active.len();
         let mut mine = vec![false; n];
         let mut values = vec![f64::NAN; n];
         for &idx in changed {
             mine[idx] = true;
-            values[idx] = self.planes.opening[self.planes.active[idx]];
+            values[idx] = self.opening[self.active[idx]];
         }
         let all = d.pick(&values, &mine);
         let mut out = Vec::new();
         for (idx, v) in all.into_iter().enumerate() {
             if !v.is_nan() {
-                self.planes.opening[self.planes.active[idx]] = v;
+                self.opening[self.active[idx]] = v;
                 out.push(idx);
             }
         }
@@ -223,16 +195,20 @@ impl<const D: usize> Simulation<D> {
     /// One Newton/secant correction of the opening of plane `k` from the trial traction, or
     /// `None` when the plane stays as it is. `previous` holds the last (opening, residual) of
     /// this step's iteration on the same branch.
-    fn corrected_opening(&self, k: usize, previous: &mut Option<(f64, f64)>) -> Option<f64> {
-        let area = self.planes.area[k];
-        let t = self.traction_from(k, &self.particles.deformation.pk, None, area);
-        let d = self.planes.opening[k];
-        let limit = self.planes.tension_limit(k);
-        let softening = match self.planes.kind[k] {
+    fn corrected_opening<const D: usize>(
+        &self,
+        host: &StepHost<'_, D>,
+        k: usize,
+        previous: &mut Option<(f64, f64)>,
+    ) -> Option<f64> {
+        let t = self.trial_traction(host, k);
+        let d = self.opening[k];
+        let limit = self.tension_limit(k);
+        let softening = match self.kind[k] {
             PlaneKind::Cohesive {
                 spall_strength,
                 critical_opening,
-            } if !self.planes.cut[k] && critical_opening > 0.0 => spall_strength / critical_opening,
+            } if !self.cut[k] && critical_opening > 0.0 => spall_strength / critical_opening,
             _ => 0.0,
         };
         // Opening branch: tension above the limit. Closure branch: compression on an open
@@ -249,12 +225,12 @@ impl<const D: usize> Simulation<D> {
             let s = -(residual - r0) / (d - d0);
             (d != d0 && s.is_finite() && s > 0.0).then_some(s)
         });
-        let tangent = self.plane_stiffness(k) - slope_offset;
+        let tangent = self.plane_stiffness(host, k) - slope_offset;
         let slope = secant.map_or(tangent, |s| s.max(tangent));
         *previous = Some((d, residual));
         if !(slope > 0.0) {
             // The softening outruns the elastic unloading: the plane snaps open.
-            return match self.planes.kind[k] {
+            return match self.kind[k] {
                 PlaneKind::Cohesive {
                     critical_opening, ..
                 } => Some(d.max(critical_opening)),
@@ -264,38 +240,39 @@ impl<const D: usize> Simulation<D> {
         Some((d + residual / slope).max(0.0))
     }
 
-    /// Cohesive planes whose opening reached `D_c` are cut from now on.
-    fn mark_cut_planes(&mut self) {
-        for idx in 0..self.planes.active.len() {
-            let k = self.planes.active[idx];
+    /// Cohesive planes whose opening reached `D_c` are cut from `time` (s) on.
+    fn mark_cut_planes(&mut self, time: f64) {
+        for idx in 0..self.active.len() {
+            let k = self.active[idx];
             if let PlaneKind::Cohesive {
                 critical_opening, ..
-            } = self.planes.kind[k]
+            } = self.kind[k]
             {
-                let d = self.planes.opening[k];
-                if !self.planes.cut[k] && d > 0.0 && d >= critical_opening {
-                    self.planes.mark_cut(k, self.time);
+                let d = self.opening[k];
+                if !self.cut[k] && d > 0.0 && d >= critical_opening {
+                    self.mark_cut(k, time);
                 }
             }
         }
     }
 
-    /// Heat of the opening work of the last step; stores the new tractions.
-    pub(crate) fn add_opening_work(&mut self, _dt: f64) {
-        for idx in 0..self.planes.active.len() {
-            let k = self.planes.active[idx];
-            let area = self.planes.area[k];
-            let t_new = self.traction_from(k, &self.particles.deformation.pk, None, area);
-            let dd = self.planes.opening[k] - self.planes.opening_old[k];
-            let work = 0.5 * (self.planes.traction[k] + t_new) * dd * area;
-            self.planes.traction[k] = t_new;
+    /// Heat of the opening work of the step; stores the new tractions.
+    pub(super) fn add_opening_work<const D: usize>(&mut self, host: &mut StepHost<'_, D>) {
+        for idx in 0..self.active.len() {
+            let k = self.active[idx];
+            let area = self.area[k];
+            let t_new = self.trial_traction(host, k);
+            let dd = self.opening[k] - self.opening_old[k];
+            let work = 0.5 * (self.traction[k] + t_new) * dd * area;
+            self.traction[k] = t_new;
             if work != 0.0 {
-                let (stencil, w) = self.plane_weights(k);
+                let (stencil, w) = Self::plane_weights(host, k);
                 let total: f64 = w.iter().sum();
                 if total > 0.0 {
+                    let p = host.particles_mut();
                     for (i, wi) in stencil.zip(w) {
-                        let m = self.particles.reference.mass[i];
-                        self.particles.thermo.state[i].energy += work * wi / total / m;
+                        let m = p.reference.mass[i];
+                        p.thermo.state[i].energy += work * wi / total / m;
                     }
                 }
             }

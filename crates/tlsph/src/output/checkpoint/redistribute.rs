@@ -5,12 +5,11 @@
 //! gives them, and the ghosts are refreshed from their sources. The rest of the state (time,
 //! planes, the run driver) is the same in every file.
 
-use super::{
-    read, state_arrays, DriverState, Field, Visitor, CHECKPOINT, CRACK_SLOTS, INTERFACE_IDS,
-    LAYOUT, MAGIC, SNAPSHOT_TIMES, VERSION,
-};
+use super::{read, state_arrays, DriverState, CHECKPOINT, MAGIC, SNAPSHOT_TIMES, VERSION};
+use crate::cracks::CRACK_SLOTS;
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
+use crate::state::{Array, StateVisitor, INTERFACE_IDS, LAYOUT};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -85,15 +84,15 @@ pub fn read_any<const D: usize>(
 ) -> Result<DriverState> {
     let own = super::path_of(dir, sim);
     let files = written(dir);
-    let ranks = sim.domain.as_ref().map_or(1, |d| d.size());
-    let same = match &sim.domain {
+    let ranks = sim.halo().domain().map_or(1, |d| d.size());
+    let same = match sim.halo().domain() {
         None => files == [dir.join(CHECKPOINT)],
         Some(_) => files.len() == ranks && files[0] != dir.join(CHECKPOINT),
     };
     if same || files.is_empty() {
         return read(&own, sim, case_hash);
     }
-    if !sim.pairs.i.is_empty() || !sim.cracks.is_empty() {
+    if sim.damage().holds_more_than_particles() {
         return Err(Error::invalid(
             "restart",
             format!(
@@ -245,7 +244,7 @@ fn redistribute<const D: usize>(
         .iter()
         .map(|p| p.array("steps").map(|a| &a.2))
         .collect();
-    if next != sim.global_len() || steps.iter().any(|s| *s != steps[0]) {
+    if next != sim.halo().global_len() || steps.iter().any(|s| *s != steps[0]) {
         return Err(Error::invalid(
             "restart",
             "the ranks' checkpoints are of different steps or particle counts (the run stopped \
@@ -253,8 +252,8 @@ fn redistribute<const D: usize>(
         ));
     }
     // Only the files that hold a particle this rank keeps are read whole.
-    let first = sim.global_index(0);
-    let kept = first..first + sim.real;
+    let first = sim.halo().global_index(0);
+    let kept = first..first + sim.len();
     let parsed: Vec<Parsed> = heads
         .iter()
         .filter(|p| {
@@ -265,12 +264,12 @@ fn redistribute<const D: usize>(
         .collect::<Result<_>>()?;
     let mut remap = Remap {
         files: &parsed,
-        first: sim.global_index(0),
-        real: sim.real,
+        first: sim.halo().global_index(0),
+        real: sim.len(),
         interface: sim
-            .interface_particles
+            .interface_particles()
             .iter()
-            .map(|&i| sim.global_index(i))
+            .map(|&i| sim.halo().global_index(i))
             .collect(),
         interface_index: parsed
             .iter()
@@ -282,9 +281,7 @@ fn redistribute<const D: usize>(
     };
     let mut driver = DriverState::default();
     state_arrays(sim, &mut driver, &mut remap)?;
-    sim.refresh_ghost_motion();
-    sim.refresh_ghost_trial(&(0..sim.real));
-    sim.refresh_ghost_energy();
+    sim.refresh_ghosts();
     Ok(driver)
 }
 
@@ -312,38 +309,39 @@ impl Remap<'_> {
         (p, g - p.first)
     }
 
-    fn element<T: Field>(file: &Parsed, name: &str, index: usize) -> Result<T> {
+    /// The words of element `index` of the array `name` of `file`, of `words` words each.
+    fn element<'f>(file: &'f Parsed, name: &str, index: usize, words: usize) -> Result<&'f [u64]> {
         let bad = |reason: String| Error::Checkpoint {
             path: file.path.display().to_string(),
             reason,
         };
-        let (_, words, data) = file
+        let (_, found, data) = file
             .array(name)
             .ok_or_else(|| bad(format!("it has no array `{name}`")))?;
-        if *words != T::WORDS {
-            return Err(bad(format!("`{name}` has {words} words per element")));
+        if *found != words {
+            return Err(bad(format!("`{name}` has {found} words per element")));
         }
-        let at = index * T::WORDS;
-        data.get(at..at + T::WORDS)
-            .map(T::get)
+        let at = index * words;
+        data.get(at..at + words)
             .ok_or_else(|| bad(format!("`{name}` is too short")))
     }
 }
 
-impl Visitor for Remap<'_> {
-    fn array<T: Field>(&mut self, name: &str, v: &mut Vec<T>) -> Result<()> {
+impl StateVisitor for Remap<'_> {
+    fn array(&mut self, name: &str, v: &mut dyn Array) -> Result<()> {
         if name == LAYOUT || name == INTERFACE_IDS {
             return Ok(());
         }
+        let words = v.words();
         if PER_PARTICLE.contains(&name) {
-            for (i, e) in v.iter_mut().enumerate().take(self.real) {
+            for i in 0..self.real.min(v.len()) {
                 let (file, k) = self.owner(self.first + i);
-                *e = Self::element(file, name, k)?;
+                v.set_element(i, Self::element(file, name, k, words)?);
             }
             return Ok(());
         }
         if name == "interface_f" {
-            for (e, &g) in v.iter_mut().zip(&self.interface) {
+            for (n, &g) in self.interface.iter().enumerate().take(v.len()) {
                 let (file, _) = self.owner(g);
                 let k = self
                     .interface_index
@@ -353,18 +351,17 @@ impl Visitor for Remap<'_> {
                         path: file.path.display().to_string(),
                         reason: format!("it has no interface state of particle {g}"),
                     })?;
-                *e = Self::element(file, name, k)?;
+                v.set_element(n, Self::element(file, name, k, words)?);
             }
             return Ok(());
         }
         // The same in every file: the first file read's, of the length this run has (the arrays
         // whose length only the file knows, as they are).
         let file = &self.files[0];
-        let count = file.array(name).map_or(0, |a| a.2.len() / T::WORDS.max(1));
+        let count = file.array(name).map_or(0, |a| a.2.len() / words.max(1));
         if name == SNAPSHOT_TIMES || name == CRACK_SLOTS {
-            *v = (0..count)
-                .map(|k| Self::element(file, name, k))
-                .collect::<Result<_>>()?;
+            let all = file.array(name).map_or(&[][..], |a| &a.2[..count * words]);
+            v.set(all);
             return Ok(());
         }
         if count != v.len() {
@@ -376,8 +373,8 @@ impl Visitor for Remap<'_> {
                 ),
             });
         }
-        for (k, e) in v.iter_mut().enumerate() {
-            *e = Self::element(file, name, k)?;
+        for k in 0..count {
+            v.set_element(k, Self::element(file, name, k, words)?);
         }
         Ok(())
     }

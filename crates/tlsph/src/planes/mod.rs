@@ -13,6 +13,20 @@
 //! without switching any bond (docs/physics.md 3.7 item 1). A [`PlaneKind::Cohesive`] plane (inside
 //! a body whose material has Cochran-Banner damage) carries tension up to `sigma_s (1 - delta/D_c)`
 //! and is cut once `delta` reaches `D_c`. [`PlaneKind::Solid`] planes never open.
+//!
+//! The return map of the openings and their work (`return_map`) and the outputs reach the step
+//! through the interface of every model of what opens between particles (`opening`).
+
+mod return_map;
+
+use crate::bond_state::{CutLayers, RowView};
+use crate::error::Result;
+use crate::host::StepHost;
+use crate::opening::{BrokenBond, OpeningModel, Outputs};
+use crate::state::StateVisitor;
+use crate::topology::Topology;
+use std::any::Any;
+use std::ops::Range;
 
 /// What a lattice plane can do.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,25 +65,13 @@ pub struct Planes {
     pub cut_time: Vec<f64>,
     /// Planes that can open (kind other than Solid), in increasing order.
     pub active: Vec<usize>,
-    /// For each layer (`len = planes + 1`), the layers that no cut plane separates from it
-    /// ([`Planes::uncut_span`]), so that whether a bond crosses a cut plane is one comparison.
-    spans: Vec<UncutSpan>,
-}
-
-/// The layers `lo..=lo + width` that no cut plane separates from a given layer: a bond from
-/// that layer crosses a cut plane exactly when its other end lies outside ([`Planes::uncut_span`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UncutSpan {
-    lo: u32,
-    width: u32,
-}
-
-impl UncutSpan {
-    /// Whether a bond to layer `b` crosses a cut plane.
-    #[inline(always)]
-    pub fn crosses(&self, b: u32) -> bool {
-        b.wrapping_sub(self.lo) > self.width
-    }
+    /// For each layer (`len = planes + 1`), the layers that no cut plane separates from it.
+    cuts: CutLayers,
+    /// Offset `o` of every layer: the sum of the openings of the planes before it
+    /// (`len = planes + 1`), as the rows read it.
+    offsets: Vec<f64>,
+    /// The rate of each layer's offset over the last step (m/s).
+    rate_offsets: Vec<f64>,
 }
 
 impl Planes {
@@ -87,9 +89,12 @@ impl Planes {
             cut: vec![false; n],
             cut_time: vec![f64::NAN; n],
             active,
-            spans: Vec::new(),
+            cuts: CutLayers::default(),
+            offsets: vec![0.0; n + 1],
+            rate_offsets: vec![0.0; n + 1],
         };
         planes.find_uncut_spans();
+        planes.refresh_offsets();
         planes
     }
 
@@ -100,29 +105,22 @@ impl Planes {
         self.find_uncut_spans();
     }
 
-    /// Finds the runs of layers between the cut planes, each layer's span the run it lies in
-    /// (after the cuts were set, or restored).
+    /// Finds the runs of layers between the cut planes (after the cuts were set, or
+    /// restored).
     pub(crate) fn find_uncut_spans(&mut self) {
-        self.spans.clear();
-        let layers = self.kind.len() + 1;
-        let mut lo = 0;
-        for l in 0..layers {
-            // Plane `l` lies between layers `l` and `l + 1`: a run ends before a cut plane.
-            if l + 1 == layers || self.is_cut(l) {
-                let span = UncutSpan {
-                    lo: lo as u32,
-                    width: (l - lo) as u32,
-                };
-                self.spans.extend(std::iter::repeat_n(span, l + 1 - lo));
-                lo = l + 1;
-            }
-        }
+        self.cuts = CutLayers::new(self.kind.len(), |l| self.is_cut(l));
     }
 
-    /// Offset `o` of every layer: the sum of the openings of the planes before it
-    /// (`len = planes + 1`).
-    pub fn layer_offsets(&self, out: &mut Vec<f64>) {
-        self.sums_before_layers(|k| self.opening[k], out);
+    /// Which layers a cut plane separates.
+    pub fn cuts(&self) -> &CutLayers {
+        &self.cuts
+    }
+
+    /// The offset `o` of every layer from the current openings (after they changed).
+    fn refresh_offsets(&mut self) {
+        let mut out = std::mem::take(&mut self.offsets);
+        self.sums_before_layers(|k| self.opening[k], &mut out);
+        self.offsets = out;
     }
 
     /// For every layer, the sum of `value(k)` over the planes `k` before it
@@ -187,26 +185,106 @@ impl Planes {
             _ => 0.0,
         }
     }
+}
 
-    /// Whether any plane between layers `a` and `b` (in either order) is cut.
-    #[inline]
-    pub fn crosses_cut(&self, a: u32, b: u32) -> bool {
-        self.uncut_span(a).crosses(b)
+impl<const D: usize> OpeningModel<D> for Planes {
+    fn name(&self) -> &'static str {
+        "planes"
     }
 
-    /// The layers that no cut plane separates from layer `a`, for a loop over the bonds of one
-    /// particle (`crosses_cut(a, b)` is `uncut_span(a).crosses(b)`).
-    #[inline]
-    pub fn uncut_span(&self, a: u32) -> UncutSpan {
-        match self.spans.get(a as usize) {
-            Some(&span) => span,
-            // Beyond the layers, or without planes (`Default`, where nothing is cut): the span
-            // of all layers beyond them.
-            None => UncutSpan {
-                lo: self.spans.len() as u32,
-                width: u32::MAX - self.spans.len() as u32,
-            },
+    fn boxed_clone(&self) -> Box<dyn OpeningModel<D>> {
+        Box::new(self.clone())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+
+    fn restressed(&self, topology: &Topology<D>) -> Range<usize> {
+        let (lo, hi) = self.active.iter().fold((usize::MAX, 0), |(lo, hi), &k| {
+            let r = topology.plane_stencil(k);
+            (lo.min(r.start), hi.max(r.end))
+        });
+        if lo < hi {
+            lo..hi
+        } else {
+            0..0
         }
+    }
+
+    fn begin_step(&mut self) {
+        self.opening_old.clone_from(&self.opening);
+    }
+
+    fn view<'a>(&'a self, view: &mut RowView<'a, D>) {
+        view.offsets = &self.offsets;
+        view.rate_offsets = &self.rate_offsets;
+        view.cuts = &self.cuts;
+    }
+
+    fn return_map(&mut self, host: &mut StepHost<'_, D>, others: &RowView<'_, D>) {
+        self.resolve(host, others);
+    }
+
+    fn commit(&mut self, host: &mut StepHost<'_, D>) {
+        self.add_opening_work(host);
+        let dt = host.dt();
+        let mut rates = std::mem::take(&mut self.rate_offsets);
+        self.sums_before_layers(|k| (self.opening[k] - self.opening_old[k]) / dt, &mut rates);
+        self.rate_offsets = rates;
+    }
+
+    fn particle_damage(&self, state: &Outputs<'_, D>, out: &mut [f64]) {
+        let planes = self.kind.len();
+        let layer = &state.particles.reference.layer;
+        for (i, d) in out.iter_mut().enumerate() {
+            let l = layer[i] as usize;
+            let before = if l > 0 { self.damage(l - 1) } else { 0.0 };
+            let after = if l < planes { self.damage(l) } else { 0.0 };
+            *d = d.max(before).max(after);
+        }
+    }
+
+    fn plane_damage(&self, _state: &Outputs<'_, D>, k: usize) -> f64 {
+        self.damage(k)
+    }
+
+    fn plane_opening(&self, k: usize) -> Option<f64> {
+        Some(self.opening[k])
+    }
+
+    fn plane_cut(&self, k: usize) -> Option<f64> {
+        self.cut[k].then(|| self.cut_time[k])
+    }
+
+    fn broken_bonds<'a>(&'a self, state: &Outputs<'a, D>) -> Option<BrokenBond<'a>> {
+        let layer = &state.particles.reference.layer;
+        Some(Box::new(move |i, j, _| {
+            let (lo, hi) = (
+                layer[i].min(layer[j]) as usize,
+                layer[i].max(layer[j]) as usize,
+            );
+            // Cut by damage: the contact planes, cut from the start, do not count.
+            (lo..hi).any(|k| self.cut[k])
+        }))
+    }
+
+    fn visit_state(&mut self, v: &mut dyn StateVisitor) -> Result<()> {
+        v.array("planes.opening", &mut self.opening)?;
+        v.array("planes.opening_old", &mut self.opening_old)?;
+        v.array("planes.traction", &mut self.traction)?;
+        v.array("planes.stiffness", &mut self.stiffness)?;
+        v.array("planes.cut", &mut self.cut)?;
+        v.array("planes.cut_time", &mut self.cut_time)
+    }
+
+    fn restored(&mut self, _topology: &Topology<D>) {
+        self.find_uncut_spans();
+        self.refresh_offsets();
     }
 }
 
@@ -249,14 +327,19 @@ mod tests {
             };
             for a in (0..10).chain([u32::MAX]) {
                 for b in (0..10).chain([u32::MAX - 1, u32::MAX]) {
-                    assert_eq!(planes.crosses_cut(a, b), searched(a, b), "{a} -> {b}");
+                    assert_eq!(
+                        planes.cuts().crosses_cut(a, b),
+                        searched(a, b),
+                        "{a} -> {b}"
+                    );
                 }
             }
         };
         check(&planes);
-        assert!(planes.crosses_cut(1, 2) && planes.crosses_cut(2, 1) && !planes.crosses_cut(2, 5));
+        let cuts = planes.cuts();
+        assert!(cuts.crosses_cut(1, 2) && cuts.crosses_cut(2, 1) && !cuts.crosses_cut(2, 5));
         planes.mark_cut(4, 1e-6);
-        assert!(planes.crosses_cut(2, 5));
+        assert!(planes.cuts().crosses_cut(2, 5));
         check(&planes);
         check(&Planes::default());
     }

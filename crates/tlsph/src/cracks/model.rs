@@ -1,0 +1,174 @@
+//! The faces as one of the models of what opens between particles (`opening`): the hooks the
+//! step calls, and what the outputs read of the faces (their damage by particle and by lattice
+//! plane, the planes they cut, the bonds they broke).
+
+use super::{Cracks, FaceKind};
+use crate::bond_state::RowView;
+use crate::error::Result;
+use crate::host::StepHost;
+use crate::opening::{BrokenBond, OpeningModel, Outputs};
+use crate::state::StateVisitor;
+use crate::topology::Topology;
+use std::any::Any;
+use std::collections::BTreeMap;
+use std::ops::Range;
+
+impl<const D: usize> Cracks<D> {
+    /// The cohesive cell faces normal to x that this rank owns, each with the lattice plane it
+    /// lies on (plane `k` between layers `k` and `k + 1`; on an unturned lattice, where such
+    /// faces lie on the planes); `layer` is the layer of each particle.
+    fn x_faces<'a>(&'a self, layer: &'a [u32]) -> impl Iterator<Item = (usize, usize)> + 'a {
+        self.owned_faces()
+            .filter(|&f| {
+                !self.embedded[f]
+                    && self.kind[f] != FaceKind::Contact
+                    && (self.normal[f][0] - 1.0).abs() <= 1e-9
+            })
+            .map(|f| (f, layer[self.sides[f][0] as usize] as usize))
+    }
+}
+
+impl<const D: usize> OpeningModel<D> for Cracks<D> {
+    fn name(&self) -> &'static str {
+        "cracks"
+    }
+
+    fn boxed_clone(&self) -> Box<dyn OpeningModel<D>> {
+        Box::new(self.clone())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+
+    fn restressed(&self, _topology: &Topology<D>) -> Range<usize> {
+        self.particle_hull()
+    }
+
+    fn begin_step(&mut self) {
+        Cracks::begin_step(self);
+    }
+
+    fn view<'a>(&'a self, view: &mut RowView<'a, D>) {
+        view.jumps = &self.jumps;
+    }
+
+    fn return_map(&mut self, host: &mut StepHost<'_, D>, others: &RowView<'_, D>) {
+        self.resolve(host, others);
+    }
+
+    fn commit(&mut self, host: &mut StepHost<'_, D>) {
+        host.book_heat(|host, heat| self.opening_work(host, heat));
+    }
+
+    fn particle_damage(&self, _state: &Outputs<'_, D>, out: &mut [f64]) {
+        Cracks::particle_damage(self, out);
+    }
+
+    /// The largest damage of the cohesive cell faces normal to x on each lattice plane
+    /// (collective over ranks: each rank's owned faces, the largest over the ranks).
+    fn xt_damage(&self, state: &Outputs<'_, D>, out: &mut [f64]) {
+        let mut d = vec![0.0; out.len()];
+        for (f, k) in self.x_faces(&state.particles.reference.layer) {
+            if let Some(slot) = d.get_mut(k) {
+                *slot = self.damage(f).max(*slot);
+            }
+        }
+        let d = match state.halo.domain() {
+            Some(dom) => dom.fold(&d, |carry| {
+                for (c, v) in carry.iter_mut().zip(&d) {
+                    *c = c.max(*v);
+                }
+            }),
+            None => d,
+        };
+        for (o, v) in out.iter_mut().zip(d) {
+            *o = o.max(v);
+        }
+    }
+
+    /// The lattice planes whose cohesive cell faces normal to x are all cut (on an unturned
+    /// lattice; in 1D a face is a plane), with the time of their first cut (collective over
+    /// ranks).
+    fn x_cuts(&self, state: &Outputs<'_, D>) -> Vec<(f64, f64)> {
+        let layer = &state.particles.reference.layer;
+        // Per plane: whether every face is cut, and the first cut time.
+        let mut planes: BTreeMap<usize, (bool, f64)> = Default::default();
+        let mut add = |k: usize, cut: bool, t: f64| {
+            let e = planes.entry(k).or_insert((true, f64::INFINITY));
+            e.0 &= cut;
+            e.1 = e.1.min(t);
+        };
+        match state.halo.domain() {
+            Some(d) => {
+                // Each rank's owned faces, plane by plane.
+                let mut mine: BTreeMap<usize, (bool, f64)> = Default::default();
+                for (f, k) in self.x_faces(layer) {
+                    let e = mine.entry(k).or_insert((true, f64::INFINITY));
+                    e.0 &= self.cut[f];
+                    if self.cut[f] {
+                        e.1 = e.1.min(self.cut_time[f]);
+                    }
+                }
+                let words: Vec<f64> = mine
+                    .into_iter()
+                    .flat_map(|(k, (all, t))| [k as f64, f64::from(u8::from(all)), t])
+                    .collect();
+                for w in d.comm.all_gather_f64(&words).chunks_exact(3) {
+                    add(w[0] as usize, w[1] != 0.0, w[2]);
+                }
+            }
+            None => {
+                for (f, k) in self.x_faces(layer) {
+                    let t = if self.cut[f] {
+                        self.cut_time[f]
+                    } else {
+                        f64::INFINITY
+                    };
+                    add(k, self.cut[f], t);
+                }
+            }
+        }
+        let lattice = state.topology.lattice();
+        planes
+            .into_iter()
+            .filter(|(_, (all, _))| *all)
+            .map(|(k, (_, t))| (lattice.plane_position(k), t))
+            .collect()
+    }
+
+    fn broken_bonds<'a>(&'a self, _state: &Outputs<'a, D>) -> Option<BrokenBond<'a>> {
+        let cut = self.damage_cut_bonds();
+        Some(Box::new(move |_, _, b| cut.contains(&(b as u32))))
+    }
+
+    fn holds_more_than_particles(&self) -> bool {
+        true
+    }
+
+    fn visit_state(&mut self, v: &mut dyn StateVisitor) -> Result<()> {
+        v.array("cracks.opening", &mut self.opening)?;
+        v.array("cracks.opening_old", &mut self.opening_old)?;
+        v.array("cracks.damage_opening", &mut self.damage_opening)?;
+        v.array("cracks.traction", &mut self.traction)?;
+        v.array("cracks.cut", &mut self.cut)?;
+        v.array("cracks.cut_time", &mut self.cut_time)?;
+        v.array("cracks.direction", &mut self.direction)?;
+        v.array("cracks.slot_start", &mut self.jumps.start)?;
+        v.array(CRACK_SLOTS, &mut self.jumps.slots)?;
+        v.array("cracks.evaluated", &mut self.evaluated)
+    }
+
+    fn restored(&mut self, topology: &Topology<D>) {
+        self.restore_embedded(topology.bonds());
+    }
+}
+
+/// The name of the array of the crack slots in a checkpoint: a row is added where a crack
+/// starts to open, so their number depends on the run so far (a checkpoint's reader takes its
+/// length from the file).
+pub const CRACK_SLOTS: &str = "cracks.slots";
