@@ -250,7 +250,7 @@ fn the_2d_turned_periodic_column_is_the_same_on_1_2_and_3_ranks() {
 }
 
 #[test]
-fn a_run_with_cracks_restarts_on_its_number_of_ranks_and_is_refused_on_another() {
+fn a_run_with_cracks_restarts_bit_for_bit_on_its_number_of_ranks_and_on_others() {
     let case = case("column_3d_cracks.toml");
     let root = scratch("restart_cracks");
     let one = root.join("single");
@@ -285,15 +285,16 @@ fn a_run_with_cracks_restarts_on_its_number_of_ranks_and_is_refused_on_another()
     let o = mpirun(3, &["run", "--restart", &same, "--quiet", "--no-plots"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     same_outputs(&one, Path::new(&same), "after the restart on 3 ranks");
+    // On other ranks the faces take their state by key and the jump slots by bond from the
+    // files that owned them (`checkpoint::redistribute`).
     let other = copy("on2");
     let o = mpirun(2, &["run", "--restart", &other, "--quiet", "--no-plots"]);
-    refused(
-        &o,
-        &[
-            "written by 3 rank(s) and this restart runs on 2",
-            "cell faces",
-        ],
-    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    same_outputs(&one, Path::new(&other), "after the restart on 2 ranks");
+    let alone = copy("on1");
+    let o = single(&["run", "--restart", &alone, "--quiet", "--no-plots"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    same_outputs(&one, Path::new(&alone), "after the restart in one process");
 }
 
 #[test]

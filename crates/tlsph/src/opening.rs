@@ -121,14 +121,19 @@ pub trait OpeningModel<const D: usize>: std::fmt::Debug + Send + Sync {
         None
     }
 
-    /// Whether the model's state holds more than values per particle and per plane (a restart
-    /// on another number of ranks cannot carry it).
-    fn holds_more_than_particles(&self) -> bool {
-        false
+    /// Whether a restart on another number of ranks can carry the model's state (its arrays
+    /// per particle, per plane or per face, which the checkpoint remaps).
+    fn redistributable(&self) -> bool {
+        true
     }
 
-    /// Visits the model's evolving state (`state`), each array named `<name>.<array>`.
-    fn visit_state(&mut self, _visitor: &mut dyn StateVisitor) -> Result<()> {
+    /// Visits the model's evolving state (`state`), each array named `<name>.<array>`; `layout`
+    /// is the rest of the simulation, for the arrays that record where the state sits.
+    fn visit_state(
+        &mut self,
+        _layout: &Outputs<'_, D>,
+        _visitor: &mut dyn StateVisitor,
+    ) -> Result<()> {
         Ok(())
     }
 

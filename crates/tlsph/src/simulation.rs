@@ -36,6 +36,7 @@ use crate::integrate::{kick_drift, stable_dt};
 use crate::interface_work::InterfaceWork;
 use crate::model::Model;
 use crate::numerics::Numerics;
+use crate::opening::Outputs;
 use crate::particles::Particles;
 use crate::state::{StateVisitor, INTERFACE_IDS, LAYOUT};
 use crate::stress::{update_rows, StartState, StressInputs, StressScratch};
@@ -548,7 +549,12 @@ impl<const D: usize> Simulation<D> {
         v.array("scratch.f_old", &mut self.stress.f_old)?;
         v.array("scratch.hourglass_force", &mut c.hourglass_force)?;
         v.array("scratch.heating", &mut c.heating)?;
-        self.damage.visit_state(v)?;
+        let layout = Outputs {
+            particles: &self.particles,
+            topology: &self.topology,
+            halo: &self.halo,
+        };
+        self.damage.visit_state(&layout, v)?;
         self.interface.visit_state(v)?;
         self.time = clock[0];
         self.last_dt = clock[1];

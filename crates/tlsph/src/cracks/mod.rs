@@ -87,7 +87,7 @@ mod ranks;
 mod return_map;
 
 pub use faces::{crossed_faces, CrossedFace};
-pub use model::CRACK_SLOTS;
+pub use model::{CRACK_SLOTS, FACE_ARRAYS, FACE_KEYS, SLOT_NEIGHBOURS, SLOT_START};
 
 use crate::bond_state::{Jumps, Slot};
 use crate::bonds::Bonds;
@@ -535,6 +535,12 @@ impl<const D: usize> Cracks<D> {
     fn slot_of(&self, x: &Crossing) -> usize {
         let o = x.owner as usize;
         (self.jumps.start[o] + x.bond - self.rows[o]) as usize
+    }
+
+    /// The key of each face, `global lower particle x D + axis` (the embedded cracks after the
+    /// faces), ascending.
+    pub fn keys(&self) -> &[u64] {
+        &self.key
     }
 
     /// Number of faces (this rank's, over several ranks).

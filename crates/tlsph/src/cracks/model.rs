@@ -4,6 +4,7 @@
 
 use super::{Cracks, FaceKind};
 use crate::bond_state::RowView;
+use crate::dim::Vector;
 use crate::error::Result;
 use crate::host::StepHost;
 use crate::opening::{BrokenBond, OpeningModel, Outputs};
@@ -146,21 +147,33 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
         Some(Box::new(move |_, _, b| cut.contains(&(b as u32))))
     }
 
-    fn holds_more_than_particles(&self) -> bool {
-        true
+    /// The faces' arrays and the jump slots are remapped by face key and by bond (the bond's
+    /// owner and the reference position of its neighbour, `SLOT_NEIGHBOURS`); the embedded
+    /// cracks are not (nor run over several ranks, `setup`).
+    fn redistributable(&self) -> bool {
+        !self.embedded.iter().any(|&e| e)
     }
 
-    fn visit_state(&mut self, v: &mut dyn StateVisitor) -> Result<()> {
-        v.array("cracks.opening", &mut self.opening)?;
-        v.array("cracks.opening_old", &mut self.opening_old)?;
-        v.array("cracks.damage_opening", &mut self.damage_opening)?;
-        v.array("cracks.traction", &mut self.traction)?;
-        v.array("cracks.cut", &mut self.cut)?;
-        v.array("cracks.cut_time", &mut self.cut_time)?;
-        v.array("cracks.direction", &mut self.direction)?;
-        v.array("cracks.slot_start", &mut self.jumps.start)?;
-        v.array(CRACK_SLOTS, &mut self.jumps.slots)?;
-        v.array("cracks.evaluated", &mut self.evaluated)
+    fn visit_state(&mut self, layout: &Outputs<'_, D>, v: &mut dyn StateVisitor) -> Result<()> {
+        // Where the state sits, for a restart on another number of ranks: the faces' global
+        // keys, and the reference position of the neighbour of each slot's bond (what a read
+        // on the same ranks finds again, and leaves).
+        let mut keys = self.key.clone();
+        v.array(FACE_KEYS, &mut keys)?;
+        let mut neighbours = self.slot_neighbours(layout);
+        v.array(SLOT_NEIGHBOURS, &mut neighbours)?;
+        let [opening, opening_old, damage_opening, traction, cut, cut_time, direction, evaluated] =
+            FACE_ARRAYS;
+        v.array(opening, &mut self.opening)?;
+        v.array(opening_old, &mut self.opening_old)?;
+        v.array(damage_opening, &mut self.damage_opening)?;
+        v.array(traction, &mut self.traction)?;
+        v.array(cut, &mut self.cut)?;
+        v.array(cut_time, &mut self.cut_time)?;
+        v.array(direction, &mut self.direction)?;
+        v.array(evaluated, &mut self.evaluated)?;
+        v.array(SLOT_START, &mut self.jumps.start)?;
+        v.array(CRACK_SLOTS, &mut self.jumps.slots)
     }
 
     fn restored(&mut self, topology: &Topology<D>) {
@@ -168,7 +181,48 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
     }
 }
 
-/// The name of the array of the crack slots in a checkpoint: a row is added where a crack
-/// starts to open, so their number depends on the run so far (a checkpoint's reader takes its
-/// length from the file).
+impl<const D: usize> Cracks<D> {
+    /// The reference position of the neighbour of the bond of every slot.
+    fn slot_neighbours(&self, layout: &Outputs<'_, D>) -> Vec<Vector<D>> {
+        let bonds = layout.topology.bonds();
+        let x0 = &layout.particles.reference.x0;
+        let mut out = vec![Vector::<D>::zeros(); self.jumps.slots.len()];
+        for (i, &s) in self.jumps.start.iter().enumerate() {
+            if s == u32::MAX {
+                continue;
+            }
+            for (n, k) in bonds.row(i).enumerate() {
+                out[s as usize + n] = x0[bonds.neighbour[k] as usize];
+            }
+        }
+        out
+    }
+}
+
+/// The checkpoint's arrays of the faces, one entry per face, in the order of the faces' keys.
+pub const FACE_ARRAYS: [&str; 8] = [
+    "cracks.opening",
+    "cracks.opening_old",
+    "cracks.damage_opening",
+    "cracks.traction",
+    "cracks.cut",
+    "cracks.cut_time",
+    "cracks.direction",
+    "cracks.evaluated",
+];
+
+/// The checkpoint's array of the faces' global keys (`global lower particle x D + axis`).
+pub const FACE_KEYS: &str = "cracks.keys";
+
+/// The checkpoint's array of the slot of each particle's first bond (`u32::MAX` without).
+pub const SLOT_START: &str = "cracks.slot_start";
+
+/// The checkpoint's array of the crack slots: a row is added where a crack starts to open, so
+/// their number depends on the run so far (a checkpoint's reader takes its length from the
+/// file).
 pub const CRACK_SLOTS: &str = "cracks.slots";
+
+/// The checkpoint's array of the reference position of the neighbour of each slot's bond, by
+/// which a restart on other ranks finds a bond's slot (a particle's neighbours have distinct
+/// reference positions, the same in every layout).
+pub const SLOT_NEIGHBOURS: &str = "cracks.slot_neighbours";

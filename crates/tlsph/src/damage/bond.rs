@@ -407,11 +407,13 @@ impl<const D: usize> OpeningModel<D> for BondDamage {
         }))
     }
 
-    fn holds_more_than_particles(&self) -> bool {
-        true
+    /// The pair damage is indexed by pair, which a restart on other ranks does not remap (a
+    /// run over several ranks does not hold the seed's bond damage, `setup`).
+    fn redistributable(&self) -> bool {
+        false
     }
 
-    fn visit_state(&mut self, v: &mut dyn StateVisitor) -> Result<()> {
+    fn visit_state(&mut self, _layout: &Outputs<'_, D>, v: &mut dyn StateVisitor) -> Result<()> {
         v.array("bond_damage.pair_damage", &mut self.pair_damage)?;
         v.array("bond_damage.accumulated", &mut self.accumulated)?;
         v.array("bond_damage.failed", &mut self.failed)?;

@@ -253,16 +253,16 @@ impl<const D: usize> Damage<D> {
         move |i, j, b| tests.iter().any(|t| t(i, j, b))
     }
 
-    /// Whether some model's state holds more than values per particle and per plane (a restart
-    /// on another number of ranks cannot carry it).
-    pub fn holds_more_than_particles(&self) -> bool {
-        self.models.iter().any(|m| m.holds_more_than_particles())
+    /// Whether a restart on another number of ranks can carry every model's state.
+    pub fn redistributable(&self) -> bool {
+        self.models.iter().all(|m| m.redistributable())
     }
 
-    /// Visits the evolving state of every model, in their order.
-    pub fn visit_state(&mut self, v: &mut dyn StateVisitor) -> Result<()> {
+    /// Visits the evolving state of every model, in their order (`layout`: the rest of the
+    /// simulation).
+    pub fn visit_state(&mut self, layout: &Outputs<'_, D>, v: &mut dyn StateVisitor) -> Result<()> {
         for m in &mut self.models {
-            m.visit_state(v)?;
+            m.visit_state(layout, v)?;
         }
         Ok(())
     }

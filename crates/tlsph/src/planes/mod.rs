@@ -273,7 +273,7 @@ impl<const D: usize> OpeningModel<D> for Planes {
         }))
     }
 
-    fn visit_state(&mut self, v: &mut dyn StateVisitor) -> Result<()> {
+    fn visit_state(&mut self, _layout: &Outputs<'_, D>, v: &mut dyn StateVisitor) -> Result<()> {
         v.array("planes.opening", &mut self.opening)?;
         v.array("planes.opening_old", &mut self.opening_old)?;
         v.array("planes.traction", &mut self.traction)?;

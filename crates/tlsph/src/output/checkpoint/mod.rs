@@ -14,7 +14,7 @@ mod redistribute;
 
 pub use redistribute::read_any;
 
-use crate::cracks::CRACK_SLOTS;
+use crate::cracks::{CRACK_SLOTS, SLOT_NEIGHBOURS};
 use crate::error::{Error, Result};
 use crate::planes::Planes;
 use crate::simulation::Simulation;
@@ -154,8 +154,9 @@ impl StateVisitor for Reader<'_> {
             return Err(self.bad(format!("found array `{found}` where `{name}` belongs")));
         }
         let count = self.u64()?;
-        // The snapshot list and the crack slots are the arrays whose length only the file knows.
-        if name != SNAPSHOT_TIMES && name != CRACK_SLOTS {
+        // The snapshot list and the crack slots (with their bonds' neighbours) are the arrays
+        // whose length only the file knows.
+        if name != SNAPSHOT_TIMES && name != CRACK_SLOTS && name != SLOT_NEIGHBOURS {
             self.expect(&format!("the length of `{name}`"), v.len() as u64, count)?;
         }
         let count = count as usize;

@@ -6,7 +6,8 @@
 //! planes, the run driver) is the same in every file.
 
 use super::{read, state_arrays, DriverState, CHECKPOINT, MAGIC, SNAPSHOT_TIMES, VERSION};
-use crate::cracks::CRACK_SLOTS;
+use crate::cracks::{CRACK_SLOTS, FACE_ARRAYS, FACE_KEYS, SLOT_NEIGHBOURS, SLOT_START};
+use crate::dim::Vector;
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
 use crate::state::{Array, StateVisitor, INTERFACE_IDS, LAYOUT};
@@ -92,12 +93,13 @@ pub fn read_any<const D: usize>(
     if same || files.is_empty() {
         return read(&own, sim, case_hash);
     }
-    if sim.damage().holds_more_than_particles() {
+    if !sim.damage().redistributable() {
         return Err(Error::invalid(
             "restart",
             format!(
                 "the checkpoint was written by {} rank(s) and this restart runs on {ranks}; a \
-                 restart on another number of ranks does not carry pair damage or cell faces",
+                 restart on another number of ranks does not carry pair damage or embedded \
+                 cracks",
                 files.len()
             ),
         ));
@@ -263,6 +265,8 @@ fn redistribute<const D: usize>(
         .map(|p| Parsed::read(&p.path, counts, case_hash, false))
         .collect::<Result<_>>()?;
     let mut remap = Remap {
+        faces: FacePlan::of(sim),
+        slots: Vec::new(),
         files: &parsed,
         first: sim.halo().global_index(0),
         real: sim.len(),
@@ -285,8 +289,45 @@ fn redistribute<const D: usize>(
     Ok(driver)
 }
 
+/// What the faces' arrays of this rank's layout are: the faces' keys, and of each real
+/// particle its global index and the reference positions of its bonds' neighbours, in the order
+/// of its row; `particles` the length of the slots' row starts (real and ghosts).
+struct FacePlan {
+    dimension: usize,
+    keys: Vec<u64>,
+    rows: Vec<(usize, Vec<Vec<u64>>)>,
+    particles: usize,
+}
+
+impl FacePlan {
+    fn of<const D: usize>(sim: &Simulation<D>) -> Option<Self> {
+        let faces = sim.damage().faces()?;
+        let (bonds, x0) = (sim.topology().bonds(), &sim.particles().reference.x0);
+        let bits = |x: &Vector<D>| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
+        let rows = (0..sim.len())
+            .map(|i| {
+                let neighbours = bonds
+                    .row(i)
+                    .map(|k| bits(&x0[bonds.neighbour[k] as usize]))
+                    .collect();
+                (sim.halo().global_index(i), neighbours)
+            })
+            .collect();
+        Some(FacePlan {
+            dimension: D,
+            keys: faces.keys().to_vec(),
+            rows,
+            particles: sim.particles().len(),
+        })
+    }
+}
+
 /// Fills the arrays of this rank's layout from the files of another.
 struct Remap<'a> {
+    /// The faces of this layout, where there are faces.
+    faces: Option<FacePlan>,
+    /// The slots of this layout, built with their row starts for the array after them.
+    slots: Vec<u64>,
     files: &'a [Parsed],
     /// Global index of local particle 0, and the local real particles.
     first: usize,
@@ -327,10 +368,114 @@ impl Remap<'_> {
     }
 }
 
+impl Remap<'_> {
+    /// A face's array by the faces' keys, each from the file that owns the face (the owner of
+    /// its lower particle, `global key / D`).
+    fn face_array(&self, plan: &FacePlan, name: &str, v: &mut dyn Array) -> Result<()> {
+        let words = v.words();
+        for (f, &key) in plan.keys.iter().enumerate().take(v.len()) {
+            let (file, _) = self.owner(key as usize / plan.dimension);
+            let keys = file.array(FACE_KEYS).map_or(&[][..], |a| &a.2[..]);
+            let at = keys.binary_search(&key).map_err(|_| Error::Checkpoint {
+                path: file.path.display().to_string(),
+                reason: format!("it has no face of key {key}"),
+            })?;
+            v.set_element(f, Self::element(file, name, at, words)?);
+        }
+        Ok(())
+    }
+
+    /// The slots' row starts and the slots of this layout: a real particle has a row where it
+    /// had one in the file that owned it (with its whole neighbourhood), and each slot of its
+    /// row is that file's slot of the bond to the same neighbour (found by the neighbour's
+    /// reference position); the slots are kept for the array after the starts.
+    fn slot_rows(&mut self, plan: &FacePlan, slot_words: usize) -> Result<Vec<u64>> {
+        let mut start = vec![u64::from(u32::MAX); plan.particles];
+        let mut slots: Vec<u64> = Vec::new();
+        // Of each file, the start of every row, to find a row's end (the next start).
+        let ends: Vec<Vec<u64>> = self
+            .files
+            .iter()
+            .map(|p| {
+                let mut s: Vec<u64> = p
+                    .array(SLOT_START)
+                    .map_or(Vec::new(), |a| a.2.clone())
+                    .into_iter()
+                    .filter(|&s| s != u64::from(u32::MAX))
+                    .collect();
+                s.sort_unstable();
+                s
+            })
+            .collect();
+        for (i, (g, neighbours)) in plan.rows.iter().enumerate() {
+            let (file, k) = self.owner(*g);
+            let bad = |reason: String| Error::Checkpoint {
+                path: file.path.display().to_string(),
+                reason,
+            };
+            // A rank without faces of its own holds no row starts.
+            let s = file
+                .array(SLOT_START)
+                .and_then(|a| a.2.get(k).copied())
+                .unwrap_or(u64::from(u32::MAX));
+            if s == u64::from(u32::MAX) {
+                continue;
+            }
+            let f = self
+                .files
+                .iter()
+                .position(|p| std::ptr::eq(p, file))
+                .unwrap_or(0);
+            let all = file.array(CRACK_SLOTS).map_or(&[][..], |a| &a.2[..]);
+            let total = (all.len() / slot_words.max(1)) as u64;
+            let end = ends[f].iter().copied().find(|&e| e > s).unwrap_or(total);
+            let dimension = plan.dimension;
+            let theirs = file.array(SLOT_NEIGHBOURS).map_or(&[][..], |a| &a.2[..]);
+            start[i] = (slots.len() / slot_words.max(1)) as u64;
+            for n in neighbours {
+                let at = (s..end)
+                    .find(|&t| {
+                        let t = t as usize * dimension;
+                        theirs.get(t..t + dimension) == Some(&n[..])
+                    })
+                    .ok_or_else(|| bad(format!("it has no slot of a bond of particle {g}")))?;
+                let at = at as usize * slot_words;
+                let words = all
+                    .get(at..at + slot_words)
+                    .ok_or_else(|| bad(format!("`{CRACK_SLOTS}` is too short")))?;
+                slots.extend_from_slice(words);
+            }
+        }
+        self.slots = slots;
+        Ok(start)
+    }
+}
+
 impl StateVisitor for Remap<'_> {
     fn array(&mut self, name: &str, v: &mut dyn Array) -> Result<()> {
-        if name == LAYOUT || name == INTERFACE_IDS {
+        if name == LAYOUT || name == INTERFACE_IDS || name == FACE_KEYS || name == SLOT_NEIGHBOURS {
             return Ok(());
+        }
+        if let Some(plan) = self.faces.take() {
+            let done = if FACE_ARRAYS.contains(&name) {
+                self.face_array(&plan, name, v).map(|_| true)
+            } else if name == SLOT_START {
+                // A slot is its jump, its rate and its cut flag.
+                let slot_words = 2 * plan.dimension + 1;
+                self.slot_rows(&plan, slot_words).map(|start| {
+                    v.set(&start);
+                    true
+                })
+            } else if name == CRACK_SLOTS {
+                v.set(&self.slots);
+                Ok(true)
+            } else {
+                Ok(false)
+            };
+            self.faces = Some(plan);
+            if done? {
+                return Ok(());
+            }
         }
         let words = v.words();
         if PER_PARTICLE.contains(&name) {
@@ -359,7 +504,7 @@ impl StateVisitor for Remap<'_> {
         // whose length only the file knows, as they are).
         let file = &self.files[0];
         let count = file.array(name).map_or(0, |a| a.2.len() / words.max(1));
-        if name == SNAPSHOT_TIMES || name == CRACK_SLOTS {
+        if name == SNAPSHOT_TIMES {
             let all = file.array(name).map_or(&[][..], |a| &a.2[..count * words]);
             v.set(all);
             return Ok(());
