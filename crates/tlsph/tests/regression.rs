@@ -1,5 +1,6 @@
-//! Physics regression tests on the canonical cases (docs/validation.md section 2), in release mode:
-//! `cargo test --release`. Each figure is read with the feature definitions of docs/validation.md.
+//! Physics regression tests on the canonical cases (docs/validation.md section 2), optimised:
+//! `cargo test --profile test-release`. Each figure is read with the feature definitions of
+//! docs/validation.md.
 
 mod regression {
     pub mod cracks;
