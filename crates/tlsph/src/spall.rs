@@ -4,8 +4,11 @@
 //!
 //! **The pullback of a velocity trace** ([`pullback`]). `u_max` is the peak of the trace (its
 //! largest sample); the pullback minimum `u_min` is the lowest sample after the peak before the
-//! trace rises again, by a quarter of the drop `u_max - u_min` (the spall signal), with the drop
-//! at least 2 % of `u_max` (smaller wiggles of the release are not a pullback). The release slope
+//! trace rises again (the recompression, the spall signal) by a quarter of the drop
+//! `u_max - u_min` and by at least [`SIGNAL_FRACTION`] of `u_max`, with the drop also at least
+//! that fraction of `u_max` (smaller wiggles of the release, and noise, are not a pullback).
+//! Whether the body can spall at all is the caller's to say (a run's analysis,
+//! `output::analysis`, reads none where nothing can fail or nothing was damaged). The release slope
 //! `du/dt|_1` is the secant over the second half of the drop, from the last crossing of
 //! `u_min + delta_u/2` before the minimum to the minimum (the part of the release wave that
 //! loaded the spall plane); the slope of the spall pulse front `du/dt|_2` is the secant from the
@@ -71,6 +74,10 @@ pub struct Pullback {
     pub rebound_slope: Option<f64>,
 }
 
+/// The noise threshold of a spall signal, as a fraction of the peak: the drop to the pullback
+/// minimum and the recompression after it must each reach it.
+pub const SIGNAL_FRACTION: f64 = 0.02;
+
 /// When (by linear interpolation of `(t, u)` between samples `k - 1` and `k`) the
 /// trace crosses `level`.
 fn crossing(t: &[f64], u: &[f64], k: usize, level: f64) -> f64 {
@@ -105,8 +112,9 @@ pub fn pullback(time: &[f64], value: &[f64]) -> Result<Pullback, String> {
         if u[k] < u[k_min] {
             k_min = k;
         }
-        let drop = u_max - u[k_min];
-        if drop >= 0.02 * u_max && u[k] - u[k_min] > 0.25 * drop {
+        let (drop, rise) = (u_max - u[k_min], u[k] - u[k_min]);
+        let noise = SIGNAL_FRACTION * u_max;
+        if drop >= noise && rise > 0.25 * drop && rise >= noise {
             rebound = true;
             break;
         }
@@ -114,7 +122,7 @@ pub fn pullback(time: &[f64], value: &[f64]) -> Result<Pullback, String> {
     if !rebound {
         return Err(String::from(
             "no pullback: after its peak the trace does not rise again by a quarter of its \
-             drop (no spall signal)",
+             drop and by 2 % of its peak (no spall signal)",
         ));
     }
     let u_min = u[k_min];
@@ -430,6 +438,24 @@ mod tests {
         assert!(pullback(&t[..2], &u[..2])
             .unwrap_err()
             .contains("3 samples"));
+        // A 10 m/s dip of a 300 m/s record (3.3 % of the peak) that comes back by `rise`.
+        let dip = |rise: f64| -> Vec<f64> {
+            t.iter()
+                .map(|&t| match t * 1e6 {
+                    us if us < 0.2 => 300.0,
+                    us if us < 0.3 => 300.0 - 100.0 * (us - 0.2),
+                    us => 290.0 + (100.0 * (us - 0.3)).min(rise),
+                })
+                .collect()
+        };
+        // Back by 3 m/s: more than a quarter of the dip, but 1 % of the peak, under the noise
+        // threshold.
+        let e = pullback(&t, &dip(3.0)).unwrap_err();
+        assert!(e.contains("no pullback"), "{e}");
+        // Back by 7 m/s (2.3 % of the peak): a pullback.
+        let p = pullback(&t, &dip(7.0)).unwrap();
+        assert_eq!(p.u_max, 300.0);
+        assert!((p.u_min - 290.0).abs() < 1e-9, "{p:?}");
     }
 
     #[test]

@@ -1,11 +1,12 @@
 //! The crack outputs of 2D and 3D runs with facet damage: `cracks.pvd` + `cracks/*.vtu` read
 //! back against the faces of the simulation, and `damage_map.png` drawn by the run and by a
-//! redraw; a 1D run writes neither.
+//! redraw; a 1D run writes neither. The spall block of `summary.json`: a spall strength only
+//! where the sample can fail and was damaged, else `null` with a note that says why.
 
 use std::path::{Path, PathBuf};
 use tlsph::case::{self, Prepared};
 use tlsph::output::figures::draw_run;
-use tlsph::output::RunOptions;
+use tlsph::output::{RunOptions, Summary};
 
 fn out_dir(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tlsph-outputs-{}-{tag}", std::process::id()));
@@ -212,4 +213,79 @@ fn a_1d_run_writes_neither() {
         assert!(!dir.join(f).exists(), "{f}");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The canonical 1D case (`cases/NAME.toml`) run to its end at dx = 50 um with `set`, without
+/// figures: its spall block and note.
+fn spall_of(name: &str, text_edit: &dyn Fn(String) -> String, set: &[&str]) -> Summary {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../cases/{name}.toml"));
+    let text = text_edit(std::fs::read_to_string(path).unwrap());
+    let mut overrides = vec![String::from("discretisation.spacing=5e-5")];
+    overrides.extend(set.iter().map(|s| s.to_string()));
+    let loaded = case::load_str(&text, name, &overrides).unwrap();
+    let mut prepared = case::build(&loaded).unwrap();
+    let dir = out_dir(&format!("spall-{}", set.len()));
+    let opts = RunOptions {
+        out_dir: dir.clone(),
+        threads: 1,
+        plots: false,
+        restart: false,
+    };
+    let summary = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| true).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    summary
+}
+
+/// The note of a run without a spall block, which must name `why`.
+fn assert_no_spall(s: &Summary, why: &str) {
+    assert!(s.spall.is_none(), "a spall block: {:?}", s.spall);
+    let note = s.spall_note.as_deref().unwrap_or("");
+    assert!(note.contains(why), "note `{note}` does not say `{why}`");
+}
+
+#[test]
+fn a_spall_strength_is_read_only_where_the_sample_spalled() {
+    let same = |t: String| t;
+    // The control: the canonical case spalls, and its window gauge gives the spall strength,
+    // 1.53 GPa at this coarse spacing (1.40 GPa at 5 um, docs/spall-analysis.md) against the
+    // model's sigma_s = 1.4 GPa.
+    let s = spall_of("plate_impact_1d", &same, &[]);
+    let a = s.spall.as_ref().expect("the canonical case spalls");
+    assert!(s.spall_note.is_none());
+    assert!((a.spall_strength / 1.4e9 - 1.0).abs() < 0.15, "{a:?}");
+    // No damage model anywhere: its pullback (the full release and a reverberation) read
+    // 4.58 GPa.
+    assert_no_spall(
+        &spall_of("plate_impact_1d_nodamage", &same, &[]),
+        "no damage model",
+    );
+    // Tantalum without damage: no spall strength that reads as tantalum's.
+    let tantalum = |t: String| {
+        let start = t.find("density = 8930.0").unwrap();
+        let end = t.find("[material.pmma]").unwrap();
+        format!("{}preset = \"tantalum\"\n\n{}", &t[..start], &t[end..])
+    };
+    let s = spall_of("plate_impact_1d_nodamage", &tantalum, &[]);
+    assert_no_spall(&s, "no damage model");
+    // The flyer can fail, the sample cannot.
+    let intact_target = |t: String| {
+        t.replace(
+            "[material.pmma]",
+            "[material.intact]\npreset = \"copper_ofhc\"\n\n[material.pmma]",
+        )
+        .replacen(
+            "material = \"copper\"\nbox = { min = [0.0]",
+            "material = \"intact\"\nbox = { min = [0.0]",
+            1,
+        )
+    };
+    let s = spall_of("plate_impact_1d", &intact_target, &[]);
+    assert_no_spall(
+        &s,
+        "the sample, body `target` (material `intact`), has no damage model",
+    );
+    // The flyer moves away: nothing is shocked, and the record is round-off noise (it read
+    // 0.065 Pa).
+    let s = spall_of("plate_impact_1d", &same, &["body.flyer.velocity=[-304.0]"]);
+    assert_no_spall(&s, "nothing spalled");
 }

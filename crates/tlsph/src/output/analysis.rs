@@ -8,6 +8,13 @@
 //! `c0`, ambient longitudinal speed `c_l` and Hugoniot come from its material; the scab
 //! thickness of Kanel's correction is the distance from the free face to the nearest cut plane
 //! of the sample.
+//!
+//! A spall strength is read only where the run can show one (docs/spall-analysis.md): some
+//! body has a damage model, the sample is one of them, and some of the sample was damaged in
+//! the run (a plane or cell face opened, a bond or particle failed). Elsewhere a pullback of
+//! the record is the release of an intact body (a full release, a reverberation, round-off
+//! noise where nothing was shocked), and `summary.json` gives `spall: null` with a
+//! `spall_note` that says which condition failed.
 
 use super::files::read_csv;
 use crate::case::PreparedCase;
@@ -41,18 +48,69 @@ fn body_across<const D: usize>(p: &PreparedCase<D>, g: &Gauge<D>) -> Option<usiz
     (!found[0].is_nan()).then_some(found[0] as usize)
 }
 
+/// The largest damage of the particles of each body at the end of the run (collective over
+/// ranks).
+fn damage_by_body<const D: usize>(p: &PreparedCase<D>) -> Vec<f64> {
+    let sim = &p.sim;
+    let damage = sim.particle_damage();
+    let body = &sim.particles().reference.body;
+    sim.halo()
+        .fold_owned(&vec![0.0; sim.model().bodies().len()], |most, i| {
+            let b = body[i] as usize;
+            most[b] = most[b].max(damage[i]);
+        })
+}
+
+/// Why the sample `sample` cannot show a spall signal in this run, if it cannot: no body can
+/// fail, the sample cannot, or nothing of it was damaged (`damage`: [`damage_by_body`]).
+fn no_spall_possible<const D: usize>(
+    p: &PreparedCase<D>,
+    sample: usize,
+    damage: &[f64],
+) -> Option<String> {
+    let model = p.sim.model();
+    let material = |b: usize| model.bodies()[b].material;
+    let can_fail = |b: usize| model.materials()[material(b)].damage.is_some();
+    let name = &model.bodies()[sample].name;
+    let material_name = &model.material_names()[material(sample)];
+    if !(0..model.bodies().len()).any(can_fail) {
+        return Some(String::from(
+            "no damage model: nothing can fail, so the record shows no spall and no spall \
+             strength is read from it (its pullback is the release of intact material; give the \
+             sample's material a `damage` table, docs/case-format.md)",
+        ));
+    }
+    if !can_fail(sample) {
+        return Some(format!(
+            "the sample, body `{name}` (material `{material_name}`), has no damage model: it \
+             cannot spall, so no spall strength is read from its record"
+        ));
+    }
+    if !(damage[sample] > 0.0) {
+        return Some(format!(
+            "nothing spalled: no part of the sample, body `{name}`, was damaged in the run (its \
+             tension stayed below the spall strength, or no two bodies approach), so the \
+             record's pullback is no spall signal"
+        ));
+    }
+    None
+}
+
 /// The spall analysis of the run whose gauge histories are in `dir/gauges.csv`; `Err` says why
-/// there is none (no suitable gauge, or no pullback in its record), `Ok(None)` when the case has
-/// no gauge the analysis applies to. Over several ranks every rank calls it (the bodies across
-/// the gauges' faces are found from every rank's particles) and rank 0 alone reads the file and
-/// analyses; the others get `Ok(None)`.
+/// there is none (the run cannot show a spall signal, no suitable gauge, or no pullback in its
+/// record), `Ok(None)` when the case has no gauge the analysis applies to. Over several ranks
+/// every rank calls it (the bodies across the gauges' faces and the damage of each body are
+/// found from every rank's particles) and rank 0 alone reads the file and analyses; the others
+/// get `Ok(None)`.
 pub fn spall_of_run<const D: usize>(
     p: &PreparedCase<D>,
     dir: &Path,
 ) -> Result<Option<SpallAnalysis>, String> {
     let sim = &p.sim;
-    // The body across each gauge's face, first, while every rank is here (collective).
+    // The body across each gauge's face and the damage of each body, first, while every rank
+    // is here (collective).
     let across: Vec<Option<usize>> = p.gauges.iter().map(|g| body_across(p, g)).collect();
+    let damage = damage_by_body(p);
     let cut_x_planes = sim.cut_x_planes();
     if sim.halo().domain().is_some_and(|d| d.rank() != 0) {
         return Ok(None);
@@ -78,6 +136,13 @@ pub fn spall_of_run<const D: usize>(
     else {
         return Ok(None);
     };
+    let sample = match g.quantity {
+        Quantity::FreeSurfaceVelocity => Some(g.body),
+        _ => body_across(p, g),
+    };
+    if let Some(why) = sample.and_then(|s| no_spall_possible(p, s, &damage)) {
+        return Err(why);
+    }
     let (header, rows) = read_csv(&dir.join("gauges.csv")).map_err(|e| e.to_string())?;
     let column = header
         .iter()
