@@ -412,8 +412,22 @@ fn check_names_the_contact_interfaces_and_the_spall_planes_apart() {
     );
     let intact = check("plate_impact_1d_nodamage.toml");
     assert!(
-        intact.contains("  1 contact interface(s)") && !intact.contains("spall plane"),
+        intact.contains("  1 contact interface(s)")
+            && !intact.contains("spall plane")
+            && intact.contains("  no damage model: nothing can fail"),
         "{intact}"
+    );
+    assert!(!spall.contains("no damage model"), "{spall}");
+    // The time step with four significant digits, as a number.
+    let dt = intact
+        .split_once("first time step ")
+        .and_then(|(_, rest)| rest.split_once(" s;"))
+        .map(|(dt, _)| dt)
+        .unwrap_or_else(|| panic!("no time step in {intact}"));
+    let (mantissa, _) = dt.split_once('e').unwrap();
+    assert!(
+        mantissa.len() <= 5 && dt.parse::<f64>().is_ok_and(|v| v > 0.0),
+        "{dt}"
     );
     let literal = check("plate_impact_1d_seed_literal.toml");
     assert!(literal.contains("pairs with bond damage"), "{literal}");

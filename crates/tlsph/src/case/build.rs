@@ -337,7 +337,7 @@ fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
     out.push_str(&openable(s));
     out.push_str(&format!("  {}\n", p.memory.describe()));
     out.push_str(&format!(
-        "  {} gauge(s)\n  first time step {:e} s; end time {:e} s (about {} steps)\n",
+        "  {} gauge(s)\n  first time step {:.3e} s; end time {:e} s (about {} steps)\n",
         p.gauges.len(),
         dt,
         p.end_time,
@@ -400,8 +400,19 @@ fn openable<const D: usize>(s: &Simulation<D>) -> String {
              docs/cracks.md)\n"
         ));
     }
-    if out.is_empty() {
-        out.push_str("  nothing can open: no contact interface and no damageable body\n");
+    let model = s.model();
+    let can_fail = model
+        .bodies()
+        .iter()
+        .any(|b| model.materials()[b.material].damage.is_some());
+    if out.is_empty() && can_fail {
+        out.push_str("  nothing can open: no contact interface and no spall surface\n");
+    }
+    if !can_fail {
+        out.push_str(
+            "  no damage model: nothing can fail (a material spalls only with a `damage` table, \
+             docs/case-format.md)\n",
+        );
     }
     out
 }
