@@ -51,6 +51,10 @@ enum Command {
         /// Do not draw the figures at the end.
         #[arg(long)]
         no_plots: bool,
+        /// Keep `checkpoint.bin` when the run completes (by default a completed run removes
+        /// it; an interrupted run always keeps it for `--restart`).
+        #[arg(long)]
+        keep_checkpoint: bool,
         /// The memory the run may take, e.g. `64GB`, `48GiB` or bytes (default: what the
         /// machine has available, `MemAvailable` in /proc/meminfo); a case whose estimated
         /// peak memory exceeds it is refused before it is built.
@@ -75,14 +79,14 @@ enum Command {
     /// Spall strength from a measured free-surface velocity trace (the formulas of a run's
     /// `summary.json` spall block): u_max, u_min, the strain rate and sigma_sp in GPa.
     Spall {
-        /// The trace: two columns, time (us) and velocity (m/s); a header line and `#` comments
-        /// allowed.
+        /// The trace: two columns, time (us, or the unit its header names: `time_s`, `time
+        /// (ns)`) and velocity (m/s); a header line and `#` comments allowed.
         trace: PathBuf,
-        /// Reference density of the sample rho0 (kg/m^3).
-        #[arg(long, required_unless_present = "material")]
+        /// Reference density of the sample rho0 (kg/m^3); with --sound-speed, or --material.
+        #[arg(long)]
         density: Option<f64>,
-        /// Bulk sound speed of the sample c_b (m/s).
-        #[arg(long, required_unless_present = "material")]
+        /// Bulk sound speed of the sample c_b (m/s); with --density, or --material.
+        #[arg(long)]
         sound_speed: Option<f64>,
         /// A library material (`tlsph materials`) for rho0, c_b (its c0) and c_l; `--density`
         /// and `--sound-speed` replace its values.
@@ -332,6 +336,7 @@ fn execute(cli: Cli, ranks: &Ranks) -> Result<Outcome> {
             memory_limit,
         } => {
             let loaded = case::load(&case, &set)?;
+            warn(&loaded.warnings);
             let prepared = case::build_within(&loaded, limit(memory_limit), &mut |_| {})?;
             print!("{}", prepared.describe());
             println!("  outputs would go to {}", prepared.output_directory());
@@ -407,6 +412,7 @@ fn execute(cli: Cli, ranks: &Ranks) -> Result<Outcome> {
             restart,
             quiet,
             no_plots,
+            keep_checkpoint,
             memory_limit,
         } => {
             let (rank, _) = ranks.rank_and_size();
@@ -415,6 +421,7 @@ fn execute(cli: Cli, ranks: &Ranks) -> Result<Outcome> {
                 // Rank 0 speaks for a run over several ranks.
                 quiet: quiet || rank != 0,
                 no_plots,
+                keep_checkpoint,
                 memory: limit(memory_limit),
                 comm: ranks.communicator(),
             };
@@ -431,6 +438,13 @@ fn execute(cli: Cli, ranks: &Ranks) -> Result<Outcome> {
         }
     };
     done.map(|()| Outcome::Done)
+}
+
+/// Prints a case's warnings on stderr, one line each.
+fn warn(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("tlsph: warning: {w}");
+    }
 }
 
 /// Starts the global worker pool with `threads` (default: all cores).
@@ -544,7 +558,10 @@ fn spall(
     let rho0 = density.or(preset.map(|m| m.density));
     let c_b = sound_speed.or(preset.map(|m| m.eos.c0()));
     let (Some(rho0), Some(c_b)) = (rho0, c_b) else {
-        anyhow::bail!("give --density and --sound-speed, or --material PRESET");
+        anyhow::bail!(
+            "the sample's material is needed: give --material PRESET (a library material, \
+             `tlsph materials`), or --density and --sound-speed"
+        );
     };
     for (flag, v) in [("--density", rho0), ("--sound-speed", c_b)] {
         if !(v > 0.0 && v.is_finite()) {
@@ -605,6 +622,8 @@ struct How {
     quiet: bool,
     /// `--no-plots`.
     no_plots: bool,
+    /// `--keep-checkpoint`.
+    keep_checkpoint: bool,
     /// `--memory-limit`, or the machine's memory.
     memory: tlsph::memory::Limit,
     /// The ranks of a run decomposed over several processes.
@@ -622,6 +641,9 @@ fn run(
         anyhow::bail!("--threads must be at least 1");
     }
     let loaded = case::load(&case_path, &set)?;
+    if !how.quiet {
+        warn(&loaded.warnings);
+    }
     // The pool starts once the case's size is known, before the set-up (whose neighbour
     // search runs on it).
     let mut started = None;
@@ -692,6 +714,7 @@ fn run_prepared(
         threads,
         plots: !no_plots,
         restart,
+        keep_checkpoint: how.keep_checkpoint,
     };
     let stop = Arc::new(AtomicBool::new(false));
     {
@@ -735,18 +758,38 @@ fn run_prepared(
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
-    let summary = result.with_context(|| format!("outputs so far are in {}", out_dir.display()))?;
+    let interrupted = matches!(result, Err(tlsph::Error::Interrupted { .. }));
+    let summary = result.with_context(|| {
+        let dir = out_dir.display();
+        if interrupted {
+            format!(
+                "outputs so far are in {dir}; continue the run with `tlsph run --restart {dir}`"
+            )
+        } else {
+            format!("outputs so far are in {dir}")
+        }
+    })?;
     if !quiet {
+        let wall = if summary.wall_time_total_s > summary.wall_time_s {
+            format!(
+                "{:.2} s wall ({:.2} s since the restart)",
+                summary.wall_time_total_s, summary.wall_time_s
+            )
+        } else {
+            format!("{:.2} s wall", summary.wall_time_s)
+        };
         println!(
-            "{}: {} particles, {} steps, {:.2} s wall, {} broken bonds, energy error {:.2e} -> {}",
+            "{}: {} particles, {} steps, {wall}, {} broken bonds, energy error {:.2e} -> {}",
             case_path.display(),
             summary.particles,
             summary.steps,
-            summary.wall_time_s,
             summary.broken_bonds,
             summary.energy_error,
             out_dir.display()
         );
+        if summary.checkpoint == tlsph::output::CheckpointFate::Removed {
+            println!("  checkpoint.bin removed: the run completed (--keep-checkpoint keeps it)");
+        }
     }
     Ok(())
 }

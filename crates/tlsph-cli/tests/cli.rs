@@ -193,6 +193,15 @@ fn spall_reads_a_measured_trace() {
         };
         text.push_str(&format!("{us},{u}\n"));
     }
+    // The same trace with its time in s, as a run's gauges.csv holds it.
+    let in_s: String = text
+        .lines()
+        .skip(2)
+        .map(|l| {
+            let (t, u) = l.split_once(',').unwrap();
+            format!("{:e},{u}\n", t.parse::<f64>().unwrap() * 1e-6)
+        })
+        .collect();
     std::fs::write(&trace, text).unwrap();
     let path = trace.to_str().unwrap();
     let o = tlsph(&["spall", path, "--density", "8930", "--sound-speed", "3940"]);
@@ -221,7 +230,28 @@ fn spall_reads_a_measured_trace() {
     let stderr = String::from_utf8(o.stderr).unwrap();
     assert!(!o.status.success() && stderr.contains("line 3"), "{stderr}");
     let o = tlsph(&["spall", path]);
+    let stderr = String::from_utf8(o.stderr).unwrap();
     assert!(!o.status.success());
+    for option in ["--material", "--density", "--sound-speed"] {
+        assert!(stderr.contains(option), "{stderr}");
+    }
+    // A run's gauges.csv: its time is in s, which the header `time` does not say; refused,
+    // not read as us (which gave a strain rate of 7.5e10 1/s).
+    let gauges = dir.join("gauges.csv");
+    let run = format!("time,free_surface\n{in_s}");
+    std::fs::write(&gauges, &run).unwrap();
+    let g = gauges.to_str().unwrap();
+    let o = tlsph(&["spall", g, "--material", "copper_ofhc"]);
+    let stderr = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        !o.status.success() && stderr.contains("`time_s`"),
+        "{stderr}"
+    );
+    // With the unit in its header it reads as the trace in us did.
+    std::fs::write(&gauges, run.replacen("time,", "time_s,", 1)).unwrap();
+    let o = tlsph(&["spall", g, "--density", "8930", "--sound-speed", "3940"]);
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    assert!(stdout.contains("strain rate 2.538e4 1/s"), "{stdout}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

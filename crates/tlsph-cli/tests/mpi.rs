@@ -260,7 +260,15 @@ fn a_run_with_cracks_restarts_bit_for_bit_on_its_number_of_ranks_and_on_others()
     let out = root.join("ranks3");
     let o = mpirun(
         3,
-        &run_args(&case, &out, &["--set", "output.checkpoint_interval=3.6e-7"]),
+        &run_args(
+            &case,
+            &out,
+            &[
+                "--set",
+                "output.checkpoint_interval=3.6e-7",
+                "--keep-checkpoint",
+            ],
+        ),
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for r in 0..3 {
@@ -418,7 +426,12 @@ fn a_run_restarts_from_its_checkpoints_bit_for_bit_on_any_number_of_ranks() {
     // On 3 ranks the target's spall planes lie in rank 1's slab, so a restart on other ranks
     // takes their state from a file other than the first.
     let out = root.join("ranks3");
-    let mut args = run_args(&case, &out, &["--set", "output.checkpoint_interval=3.2e-7"]);
+    let keep = [
+        "--set",
+        "output.checkpoint_interval=3.2e-7",
+        "--keep-checkpoint",
+    ];
+    let mut args = run_args(&case, &out, &keep);
     args.extend(end);
     let o = mpirun(3, &args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -451,11 +464,7 @@ fn a_run_restarts_from_its_checkpoints_bit_for_bit_on_any_number_of_ranks() {
     restart(&out, "on1", Some(1));
     restart(&out, "single", None);
     let serial = root.join("serial");
-    let mut args = run_args(
-        &case,
-        &serial,
-        &["--set", "output.checkpoint_interval=3.2e-7"],
-    );
+    let mut args = run_args(&case, &serial, &keep);
     args.extend(end);
     let o = single(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -396,17 +396,7 @@ impl<const D: usize> Simulation<D> {
                                 (0..D).flat_map(move |k| [o.hi[k] - o.lo[k], o.lo[k] - origin[k]])
                             })
                             .collect();
-                        let hint = match crate::particles::dividing_spacings(&lengths, dx) {
-                            Some((below, Some(above))) => format!(
-                                "; the nearest spacings that divide every body are {below:.6e} \
-                                 and {above:.6e} m"
-                            ),
-                            Some((below, None)) => format!(
-                                "; the nearest spacing below it that divides every body is \
-                                 {below:.6e} m"
-                            ),
-                            None => String::new(),
-                        };
+                        let hint = crate::particles::dividing_hint(&lengths, dx);
                         Error::invalid(
                             format!("body.{}.box", b.name),
                             format!(

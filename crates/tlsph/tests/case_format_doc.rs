@@ -68,3 +68,49 @@ fn the_reference_lists_every_key_of_the_schema_and_no_other() {
         keys.len()
     );
 }
+
+/// The unit and example of every numeric key, which the messages of a value of the wrong type
+/// give (`tlsph::case::expected`): every number and list of numbers of the schema has one, its
+/// unit is the one docs/case-format.md gives, and its example is a value of that kind.
+#[test]
+fn every_numeric_key_has_the_unit_of_the_reference_and_an_example() {
+    use tlsph::case::expected::{numeric_key, NUMERIC_KEYS};
+    let doc = doc();
+    let rows = rows(&doc);
+    let keys = schema_keys();
+    let numeric = |k: &KeyKind| match k {
+        KeyKind::Float | KeyKind::Integer => true,
+        KeyKind::Array(e) => matches!(**e, KeyKind::Float),
+        _ => false,
+    };
+    for k in keys.iter().filter(|k| numeric(&k.kind)) {
+        let n =
+            numeric_key(&k.key).unwrap_or_else(|| panic!("`{}` has no unit and example", k.key));
+        let row = &rows.iter().find(|(key, _)| *key == k.key).unwrap().1;
+        let unit = row.split(" | ").nth(1).unwrap().trim();
+        assert_eq!(n.unit, unit, "unit of `{}`", k.key);
+        let parsed: toml::Value = format!("v = {}", n.example)
+            .parse::<toml::Table>()
+            .unwrap_or_else(|e| panic!("example of `{}`: {e}", k.key))["v"]
+            .clone();
+        let fits = match &k.kind {
+            KeyKind::Float => parsed.is_float(),
+            KeyKind::Integer => parsed.is_integer(),
+            _ => parsed
+                .as_array()
+                .is_some_and(|a| a.iter().all(toml::Value::is_float)),
+        };
+        assert!(
+            fits,
+            "example `{}` of `{}` is not a {:?}",
+            n.example, k.key, k.kind
+        );
+    }
+    for n in NUMERIC_KEYS {
+        assert!(
+            keys.iter().any(|k| k.key == n.key && numeric(&k.kind)),
+            "`{}` is no numeric key of the schema",
+            n.key
+        );
+    }
+}

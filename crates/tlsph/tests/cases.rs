@@ -31,6 +31,7 @@ fn every_case_parses_builds_and_steps() {
             threads: 1,
             plots: false,
             restart: false,
+            keep_checkpoint: false,
         };
         let mut steps = 0;
         let result = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| {
@@ -113,7 +114,10 @@ fn unknown_keys_and_values_get_a_suggestion_from_the_schema() {
         "{m}"
     );
     let m = message(&good.replace("c0 = 3940.0", "c0 = \"fast\""));
-    assert!(m.contains("`material.copper.eos.c0`: invalid type"), "{m}");
+    assert!(
+        m.contains("`material.copper.eos.c0`: expected a number in m/s"),
+        "{m}"
+    );
     let m = message(&good.replace("c0 = 3940.0, ", ""));
     assert!(
         m.contains("`material.copper.eos.c0`: required key is missing"),
@@ -174,6 +178,105 @@ fn non_physical_values_are_rejected() {
             "bodies = [\"flyer\", \"target\"]\nkind = \"bonded\"",
         ),
         "interface.0.kind",
+    );
+}
+
+/// A value of the wrong type is named with what its key takes: the kind of value, its unit and
+/// an example, and a number written with its unit gets the number to write.
+#[test]
+fn type_errors_say_the_unit_and_an_example() {
+    let good = canonical_text();
+    let message = |set: &str| {
+        case::load_str(&good, "t", &[set.into()])
+            .unwrap_err()
+            .to_string()
+    };
+    let m = message("time.end=fine");
+    assert!(
+        m.contains("`time.end`")
+            && m.contains("expected a number in s, e.g. 6e-6; got the string \"fine\""),
+        "{m}"
+    );
+    assert!(!m.contains("f64"), "{m}");
+    let m = message("time.end=6us");
+    assert!(m.contains("`6us` is 6e-6 s"), "{m}");
+    let m = message("material.copper.strength.yield_stress=0.12GPa");
+    assert!(
+        m.contains("`material.copper.strength.yield_stress`")
+            && m.contains("`0.12GPa` is 0.12e9 Pa"),
+        "{m}"
+    );
+    let m = message("body.flyer.velocity=304");
+    assert!(
+        m.contains("`body.flyer.velocity`")
+            && m.contains("expected a list [vx] in m/s, e.g. [304.0]; got the integer 304"),
+        "{m}"
+    );
+    assert!(!m.contains("sequence"), "{m}");
+}
+
+/// The spacing a box does not divide gets the nearest round spacings that divide every body.
+#[test]
+fn the_spacing_error_suggests_round_spacings() {
+    let e = build_error(&canonical_text().replace("spacing = 1.0e-5", "spacing = 3.0e-6"));
+    assert!(
+        e.contains("the nearest spacings that divide every body are 2.5e-6 and 4e-6 m"),
+        "{e}"
+    );
+}
+
+/// A preset whose every value the case replaces is named; a preset set with `--set` replaces
+/// the table's own values; bodies that never meet are named.
+#[test]
+fn warnings_and_the_switch_of_a_material() {
+    let good = canonical_text();
+    assert!(case::load_str(&good, "t", &[]).unwrap().warnings.is_empty());
+    let with_preset = good.replace(
+        "[material.copper]\n",
+        "[material.copper]\npreset = \"tantalum\"\n",
+    );
+    let loaded = case::load_str(&with_preset, "t", &[]).unwrap();
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(
+        loaded.warnings[0].contains("changes nothing"),
+        "{:?}",
+        loaded.warnings
+    );
+    assert_eq!(loaded.case.material["copper"].density, 8930.0);
+    // One `--set` switches the material: tantalum's values, and no warning.
+    let tantalum = tlsph::material::library::Preset::Tantalum
+        .entry()
+        .unwrap()
+        .material()
+        .unwrap();
+    for text in [&good, &with_preset] {
+        let loaded =
+            case::load_str(text, "t", &["material.copper.preset=tantalum".into()]).unwrap();
+        let ta = &loaded.case.material["copper"];
+        assert_eq!(
+            (ta.density, ta.eos, &ta.strength),
+            (tantalum.density, tantalum.eos, &tantalum.strength)
+        );
+        assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    }
+    // A key set next to the switch stays.
+    let loaded = case::load_str(
+        &good,
+        "t",
+        &[
+            "material.copper.density=16000".into(),
+            "material.copper.preset=tantalum".into(),
+        ],
+    )
+    .unwrap();
+    assert_eq!(loaded.case.material["copper"].density, 16000.0);
+    let loaded = case::load_str(&good, "t", &["body.flyer.velocity=[-304.0]".into()]).unwrap();
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(
+        loaded.warnings[0].contains("no two bodies approach")
+            && loaded.warnings[0].contains("`body.flyer.velocity` = [-304.0]"),
+        "{}",
+        loaded.warnings[0]
     );
 }
 
@@ -410,6 +513,7 @@ fn a_short_run_writes_every_output() {
         threads: 1,
         plots: true,
         restart: false,
+        keep_checkpoint: false,
     };
     let summary = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| true).unwrap();
     assert_eq!(summary.status, "completed");

@@ -71,6 +71,7 @@ fn run(text: &str, dir: &Path) -> Prepared {
         threads: 1,
         plots: true,
         restart: false,
+        keep_checkpoint: false,
     };
     tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| true).unwrap();
     prepared
@@ -230,6 +231,7 @@ fn spall_of(name: &str, text_edit: &dyn Fn(String) -> String, set: &[&str]) -> S
         threads: 1,
         plots: false,
         restart: false,
+        keep_checkpoint: false,
     };
     let summary = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| true).unwrap();
     let _ = std::fs::remove_dir_all(&dir);

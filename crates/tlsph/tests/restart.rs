@@ -40,6 +40,7 @@ fn run(
         threads: 2,
         plots: false,
         restart,
+        keep_checkpoint: true,
     };
     let mut steps = 0;
     let result = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| {
@@ -165,6 +166,7 @@ fn restarts_in_1d_with_spall_are_bitwise_identical() {
         threads: 1,
         plots: false,
         restart: true,
+        keep_checkpoint: false,
     };
     let err = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| true)
         .unwrap_err()
@@ -237,4 +239,66 @@ fn a_restart_with_cracks_on_a_turned_lattice_is_bitwise_identical() {
     for d in [whole, stopped] {
         let _ = std::fs::remove_dir_all(d);
     }
+}
+
+/// A run that completes removes its checkpoint unless asked to keep it, and after a restart
+/// `wall_time_total_s` counts both parts.
+#[test]
+fn a_completed_run_removes_its_checkpoint_and_counts_the_wall_time_of_every_part() {
+    let case = case_path("plate_impact_1d.toml");
+    let set: Vec<String> = ["discretisation.spacing=5e-5", "time.end=1e-6"]
+        .map(String::from)
+        .into();
+    let dir = out_dir("1d-checkpoint");
+    let go = |set: &[String], restart: bool, keep: bool, stop: Option<u64>| {
+        let loaded = if restart {
+            case::load(&dir.join("case.toml"), &[]).unwrap()
+        } else {
+            case::load(&case, set).unwrap()
+        };
+        let mut prepared = case::build(&loaded).unwrap();
+        let opts = RunOptions {
+            out_dir: dir.clone(),
+            threads: 1,
+            plots: false,
+            restart,
+            keep_checkpoint: keep,
+        };
+        let mut steps = 0;
+        let _ = tlsph::output::run_prepared(&mut prepared, &opts, &mut |_| {
+            steps += 1;
+            stop.is_none_or(|n| steps < n)
+        });
+        let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let checkpoint = dir.join("checkpoint.bin");
+    // Interrupted: the checkpoint is kept for the restart.
+    let first = go(&set, false, false, Some(50));
+    assert_eq!(first["status"], "interrupted");
+    assert_eq!(first["checkpoint"], "kept");
+    assert!(checkpoint.is_file());
+    // Continued to its end: removed, and the wall time of both parts counted.
+    let second = go(&[], true, false, None);
+    assert_eq!(second["status"], "completed");
+    assert_eq!(second["checkpoint"], "removed");
+    assert!(!checkpoint.exists());
+    let wall = |s: &serde_json::Value, k: &str| s[k].as_f64().unwrap();
+    assert_eq!(
+        wall(&second, "wall_time_total_s"),
+        wall(&first, "wall_time_s") + wall(&second, "wall_time_s")
+    );
+    // Kept on request; none without a checkpoint.
+    let mut periodic = set.clone();
+    periodic.push("output.checkpoint_interval=5e-7".into());
+    assert_eq!(go(&periodic, false, true, None)["checkpoint"], "kept");
+    assert!(checkpoint.is_file());
+    std::fs::remove_file(&checkpoint).unwrap();
+    let plain = go(&set, false, false, None);
+    assert_eq!(plain["checkpoint"], "none");
+    assert_eq!(
+        wall(&plain, "wall_time_total_s"),
+        wall(&plain, "wall_time_s")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

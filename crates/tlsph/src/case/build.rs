@@ -32,6 +32,8 @@ pub struct PreparedCase<const D: usize> {
     pub table: Table,
     /// The `--set` overrides it was loaded with ([`super::LoadedCase::overrides`]).
     pub overrides: Vec<String>,
+    /// Its warnings ([`super::LoadedCase::warnings`]).
+    pub warnings: Vec<String>,
     /// The estimate of its peak memory, made before it was built, and the limit it was checked
     /// against (`memory`).
     pub memory: Budget,
@@ -251,6 +253,7 @@ fn build_in<const D: usize>(
         title: c.title.clone(),
         table: loaded.table.clone(),
         overrides: loaded.overrides.clone(),
+        warnings: loaded.warnings.clone(),
         memory,
     })
 }

@@ -219,13 +219,13 @@ pub fn schema_keys() -> Vec<KeyInfo> {
 }
 
 /// [`schema_keys`], computed once.
-fn cached_keys() -> &'static [KeyInfo] {
+pub(crate) fn cached_keys() -> &'static [KeyInfo] {
     static KEYS: OnceLock<Vec<KeyInfo>> = OnceLock::new();
     KEYS.get_or_init(schema_keys)
 }
 
 /// Whether the schema key `pattern` (`NAME` and `N` match any segment) matches `key`.
-fn matches(pattern: &str, key: &[String]) -> bool {
+pub(crate) fn matches(pattern: &str, key: &[String]) -> bool {
     let p: Vec<&str> = pattern.split('.').collect();
     p.len() == key.len()
         && p.iter()

@@ -9,10 +9,12 @@
 //! [`build`] then makes the simulation; it holds the one `match dimension` of the code base.
 
 mod build;
+pub mod expected;
 pub mod keys;
 mod overrides;
 mod schema;
 mod validate;
+mod warnings;
 
 pub use build::{build, build_on, build_within, Prepared, PreparedCase};
 pub use overrides::{apply as apply_override, parse_assignment};
@@ -35,6 +37,10 @@ pub struct LoadedCase {
     /// (its leading `# --set KEY=VALUE` comment lines, [`OVERRIDE_COMMENT`]) followed by the
     /// ones given now. Kept in `summary.json` and in the figure titles.
     pub overrides: Vec<String>,
+    /// What the valid case may still get wrong (a preset that changes nothing, bodies that
+    /// never meet): printed by `tlsph check` and `tlsph run`, kept in the run's `case.toml` and
+    /// `summary.json`.
+    pub warnings: Vec<String>,
 }
 
 /// The prefix of the comment lines at the top of a run's `case.toml` that record the `--set`
@@ -70,20 +76,30 @@ pub fn load_str(text: &str, origin: &str, overrides: &[String]) -> Result<Loaded
             message: e.message().to_string(),
         }
     })?;
-    for o in overrides {
-        let (key, value) = parse_assignment(o)?;
+    let assignments = overrides
+        .iter()
+        .map(|o| parse_assignment(o))
+        .collect::<Result<Vec<_>>>()?;
+    // A preset set on the command line gives the material: the table's own values go first.
+    crate::material::library::switch_preset(
+        &mut table,
+        assignments.iter().map(|(k, _)| k.as_str()),
+    );
+    for (key, value) in assignments {
         apply_override(&mut table, &key, value)?;
     }
-    crate::material::library::expand_presets(&mut table)?;
+    let mut warnings = crate::material::library::expand_presets(&mut table)?;
     let case = deserialize(&table)?;
     keys::check_keys(&table)?;
     validate(&case)?;
+    warnings.extend(warnings::no_approach(&case));
     let mut recorded = recorded_overrides(text);
     recorded.extend(overrides.iter().cloned());
     Ok(LoadedCase {
         case,
         table,
         overrides: recorded,
+        warnings,
     })
 }
 
@@ -137,16 +153,51 @@ fn try_deserialize(table: &Table) -> std::result::Result<CaseFile, (String, Stri
     })
 }
 
-/// The key of the table at `at` whose value serde rejected: removing the culprit changes the
-/// error. Needed inside internally tagged tables (`eos = { model = ... }`), which serde reads
-/// as a whole and so reports at the table, not at the key.
+/// The value serde's `invalid type: string "x", expected ...` names, as TOML.
+fn rejected_value(message: &str) -> Option<Value> {
+    let got = message
+        .strip_prefix("invalid type: ")?
+        .rsplit_once(", expected ")?
+        .0;
+    if let Some(s) = got
+        .strip_prefix("string \"")
+        .and_then(|s| s.strip_suffix('"'))
+    {
+        return Some(Value::String(s.to_string()));
+    }
+    let (kind, text) = got.split_once(' ')?;
+    let text = text.trim_matches('`');
+    match kind {
+        "integer" => text.parse().ok().map(Value::Integer),
+        "floating" => text
+            .trim_start_matches("point ")
+            .trim_matches('`')
+            .parse()
+            .ok()
+            .map(Value::Float),
+        "boolean" => text.parse().ok().map(Value::Boolean),
+        _ => None,
+    }
+}
+
+/// The key of the table at `at` whose value serde rejected: the one key that holds the value
+/// the message names, else the key whose removal changes the error. Needed inside internally
+/// tagged tables (`eos = { model = ... }`), which serde reads as a whole and so reports at the
+/// table, not at the key (removing the tag `model` changes the error too).
 fn culprit(table: &Table, at: &[Segment], error: &(String, String)) -> Option<String> {
     let mut probe = table.clone();
-    let keys: Vec<String> = value_at_mut(&mut probe, at)?
-        .as_table()?
-        .keys()
-        .cloned()
-        .collect();
+    let inner = value_at_mut(&mut probe, at)?.as_table()?;
+    if let Some(v) = rejected_value(&error.1) {
+        let holding: Vec<&String> = inner
+            .iter()
+            .filter(|(_, x)| **x == v)
+            .map(|(k, _)| k)
+            .collect();
+        if let [k] = holding[..] {
+            return Some(k.clone());
+        }
+    }
+    let keys: Vec<String> = inner.keys().cloned().collect();
     keys.into_iter().find(|k| {
         let mut trial = table.clone();
         if let Some(t) = value_at_mut(&mut trial, at).and_then(Value::as_table_mut) {
@@ -181,6 +232,11 @@ fn deserialize(table: &Table) -> Result<CaseFile> {
         }
     }
     let key = named_path(table, &at);
+    if message.starts_with("invalid type: ") {
+        if let Some(r) = explain_type(table, &key, message) {
+            reason = r;
+        }
+    }
     Err(Error::invalid(
         if key.is_empty() {
             String::from("(top level)")
@@ -189,6 +245,26 @@ fn deserialize(table: &Table) -> Result<CaseFile> {
         },
         reason,
     ))
+}
+
+/// serde's `invalid type` at the dotted `key` (as [`named_path`] writes it) in the words of the
+/// case format: the kind of value, its unit and an example ([`expected`]).
+fn explain_type(table: &Table, key: &str, message: &str) -> Option<String> {
+    let whole = key.split('[').next().unwrap_or(key);
+    let segments: Vec<String> = whole.split('.').map(String::from).collect();
+    let info = keys::cached_keys()
+        .iter()
+        .find(|k| keys::matches(&k.key, &segments))?;
+    let dimension = table
+        .get("dimension")
+        .and_then(Value::as_integer)
+        .and_then(|d| usize::try_from(d).ok());
+    // An element of a list of numbers (`velocity[1]`) is one number.
+    let kind = match (&info.kind, whole.len() < key.len()) {
+        (keys::KeyKind::Array(element), true) => element.as_ref(),
+        (kind, _) => kind,
+    };
+    expected::explain_type(&info.key, kind, message, dimension)
 }
 
 /// Writes segments as a dotted key, elements of arrays of tables by their `name` where they

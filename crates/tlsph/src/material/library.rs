@@ -13,6 +13,12 @@
 //! The case as run (`case.toml` of a run) keeps `preset` and lists every value taken from it,
 //! so it reads the same with a later library.
 //!
+//! A preset whose every value the case's own keys replace, with other values, changes nothing:
+//! [`expand_presets`] says so ([`preset_overridden`]), and `tlsph check` and `tlsph run` print
+//! it. To switch a case's material in one `--set`, `--set material.NAME.preset=OTHER` replaces
+//! the table's own `density`, `eos` and `strength` by the preset's (its `damage` stays):
+//! [`switch_preset`], applied before the overrides.
+//!
 //! Sources of every value (docs/materials.md gives them per value, with what was checked):
 //! - `copper_ofhc`, `tantalum`, `aluminium_6061_t6`: density, Mie-Gruneisen and
 //!   Steinberg-Guinan parameters of Steinberg, *Equation of state and strength properties of
@@ -416,12 +422,61 @@ pub fn merge(base: &Table, over: &Table) -> Table {
     out
 }
 
+/// The keys of a material that a preset sets; `--set material.NAME.preset=...` removes the
+/// table's own ([`switch_preset`]).
+pub const PRESET_KEYS: [&str; 3] = ["density", "eos", "strength"];
+
+/// The override key that switches the material `name` to another preset.
+fn switches(key: &str) -> Option<&str> {
+    key.strip_prefix("material.")?.strip_suffix(".preset")
+}
+
+/// Before the `--set` overrides `keys` are applied: for every `material.NAME.preset` among
+/// them, removes the table's own [`PRESET_KEYS`] of `[material.NAME]`, so that the preset set
+/// on the command line gives the material (the keys set by other overrides, and `damage`,
+/// stay). Returns the materials switched.
+pub fn switch_preset<'a>(root: &mut Table, keys: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    let mut switched = Vec::new();
+    for name in keys.into_iter().filter_map(switches) {
+        let table = root
+            .get_mut("material")
+            .and_then(Value::as_table_mut)
+            .and_then(|m| m.get_mut(name))
+            .and_then(Value::as_table_mut);
+        if let Some(t) = table {
+            for k in PRESET_KEYS {
+                t.remove(k);
+            }
+            switched.push(name.to_string());
+        }
+    }
+    switched
+}
+
+/// Whether the case's table `given` replaces every value the preset's table `base` sets, each
+/// with another value (a table of another `model` counts as one value): then the preset changes
+/// nothing. A case as run (`case.toml`) lists the values it took from its preset, equal to the
+/// preset's, and so is not one.
+pub fn preset_overridden(base: &Table, given: &Table) -> bool {
+    base.iter()
+        .all(|(key, value)| match (value, given.get(key)) {
+            (_, None) => false,
+            (Value::Table(inner), Some(Value::Table(o))) if same_model(inner, o) => inner
+                .iter()
+                .filter(|(k, _)| *k != "model")
+                .all(|(k, v)| o.get(k).is_some_and(|x| x != v)),
+            (_, Some(over)) => over != value,
+        })
+}
+
 /// Replaces every `[material.NAME]` that names a `preset` by the preset merged with the
-/// case's own keys. An unknown preset is an error at `material.NAME.preset` with a
+/// case's own keys, and returns a warning for each preset that changes nothing
+/// ([`preset_overridden`]). An unknown preset is an error at `material.NAME.preset` with a
 /// suggestion.
-pub fn expand_presets(root: &mut Table) -> Result<()> {
+pub fn expand_presets(root: &mut Table) -> Result<Vec<String>> {
+    let mut warnings = Vec::new();
     let Some(Value::Table(materials)) = root.get_mut("material") else {
-        return Ok(());
+        return Ok(warnings);
     };
     for (name, material) in materials.iter_mut() {
         let Value::Table(given) = material else {
@@ -438,9 +493,19 @@ pub fn expand_presets(root: &mut Table) -> Result<()> {
         let entry = preset.entry().ok_or_else(|| {
             Error::invalid(key.clone(), "this preset has no entry in the library")
         })?;
-        *given = merge(&entry.parameters()?, given);
+        let base = entry.parameters()?;
+        if preset_overridden(&base, given) {
+            warnings.push(format!(
+                "`material.{name}`: its own keys replace every value of `preset = \"{}\"` \
+                 (density, eos and strength), so the preset changes nothing and the material is \
+                 the case's own; to switch the material, give the preset alone, or `--set \
+                 material.{name}.preset={}` (docs/case-format.md)",
+                entry.name, entry.name
+            ));
+        }
+        *given = merge(&base, given);
     }
-    Ok(())
+    Ok(warnings)
 }
 
 #[cfg(test)]
@@ -632,7 +697,7 @@ mod tests {
         "#
         .parse()
         .unwrap();
-        expand_presets(&mut root).unwrap();
+        assert!(expand_presets(&mut root).unwrap().is_empty());
         let cu = material(root["material"]["cu"].as_table().unwrap());
         assert_eq!(cu.density, 8960.0);
         assert_eq!(cu.eos.c0(), 3940.0);
@@ -651,10 +716,52 @@ mod tests {
         );
         assert_eq!(window.density, 1186.0);
         assert!(window.damage.is_none());
-        // Expanding the expanded table changes nothing (the case as run reads the same).
+        // Expanding the expanded table changes nothing (the case as run reads the same), and
+        // its keys, the preset's own values, are no warning.
         let once = root.clone();
-        expand_presets(&mut root).unwrap();
+        assert!(expand_presets(&mut root).unwrap().is_empty());
         assert_eq!(root, once);
+    }
+
+    #[test]
+    fn a_preset_whose_every_value_is_replaced_is_named_and_a_switch_replaces_the_table() {
+        let copper = r#"
+            [material.copper]
+            preset = "tantalum"
+            density = 8930.0
+            eos = { model = "mie_gruneisen", c0 = 3940.0, s = 1.49, gamma0 = 2.0 }
+            strength = { model = "von_mises", shear_modulus = 47.7e9, yield_stress = 0.12e9 }
+            damage = { model = "cochran_banner", spall_strength = 1.4e9, critical_opening = 5e-6 }
+        "#;
+        let mut root: Table = copper.parse().unwrap();
+        let warnings = expand_presets(&mut root).unwrap();
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(
+            warnings[0].contains("`material.copper`")
+                && warnings[0].contains("changes nothing")
+                && warnings[0].contains("--set material.copper.preset=tantalum"),
+            "{}",
+            warnings[0]
+        );
+        assert_eq!(
+            material(root["material"]["copper"].as_table().unwrap()).density,
+            8930.0
+        );
+        // One value left to the preset (its gamma0): no warning.
+        let mut root: Table = copper.replace(", gamma0 = 2.0", "").parse().unwrap();
+        assert!(expand_presets(&mut root).unwrap().is_empty());
+        // The switch drops the table's own values: the preset's come in, damage stays.
+        let mut root: Table = copper.parse().unwrap();
+        let switched = switch_preset(&mut root, ["material.copper.preset", "time.end"]);
+        assert_eq!(switched, ["copper"]);
+        assert!(expand_presets(&mut root).unwrap().is_empty());
+        let ta = material(root["material"]["copper"].as_table().unwrap());
+        let preset = Preset::Tantalum.entry().unwrap().material().unwrap();
+        assert_eq!(
+            (ta.density, ta.eos, ta.strength),
+            (preset.density, preset.eos, preset.strength)
+        );
+        assert!(ta.damage.is_some());
     }
 
     #[test]

@@ -241,7 +241,10 @@ fn hint(allowed: f64, r: &Resolution) -> String {
         rounded = dx;
     }
     let dividing = match (r.dividing)(rounded) {
-        Some(d) if fits(d) => format!(", e.g. {d:.4e} m, the nearest that divides every body"),
+        Some(d) if fits(d) => format!(
+            ", e.g. {} m, the nearest that divides every body",
+            crate::particles::format_spacing(d)
+        ),
         _ => String::new(),
     };
     format!(

@@ -13,4 +13,4 @@ pub mod run;
 pub mod snapshot;
 pub mod vtk;
 
-pub use run::{run, run_prepared, Progress, RunOptions, Summary};
+pub use run::{run, run_prepared, CheckpointFate, Progress, RunOptions, Summary};

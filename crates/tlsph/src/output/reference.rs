@@ -5,8 +5,11 @@
 //! gauge records are published), or, for `tlsph spall`, time in microseconds and velocity in
 //! m/s, one sample per line. Columns are separated by a comma, a
 //! semicolon, a tab or spaces. Lines that are empty or start with `#` are skipped, and so is a
-//! first line that is not two numbers (a header such as `time_us,stress_GPa`). At least two
-//! samples are needed; every value must be a finite number.
+//! first line that is not two numbers (a header such as `time_us,stress_GPa`). A header that
+//! names the time's unit (`time_us`, `time (s)`, `t [ns]`; `s`, `ms`, `us`, `µs`, `ns`, `ps`)
+//! sets it; without one the time is in us, and a time column that cannot be in us (the whole
+//! record shorter than 1 ns, as a column in s is: a run's `gauges.csv`) is refused. At least
+//! two samples are needed; every value must be a finite number.
 
 use crate::error::{Error, Result};
 use std::path::Path;
@@ -66,6 +69,28 @@ fn read_text(path: &Path) -> Result<String> {
     })
 }
 
+/// The unit of the time column named in a header's first field (`time_us`, `time (s)`,
+/// `t [ns]`): its name and its length in us. `None` where the header names no time unit.
+fn time_unit(header: &str) -> Option<(&'static str, f64)> {
+    // The first column's name: up to the first comma, semicolon or tab (a name may hold a
+    // space: `time (s)`).
+    let first = header.split([',', ';', '\t']).next()?.to_lowercase();
+    first
+        .split(|c: char| !c.is_alphanumeric())
+        .find_map(|word| match word {
+            "s" | "sec" => Some(("s", 1e6)),
+            "ms" => Some(("ms", 1e3)),
+            "us" | "µs" | "μs" => Some(("us", 1.0)),
+            "ns" => Some(("ns", 1e-3)),
+            "ps" => Some(("ps", 1e-6)),
+            _ => None,
+        })
+}
+
+/// A record shorter than this (in us) cannot be a plate-impact trace in us: its time column is
+/// in another unit (1 ns).
+const SHORTEST_RECORD_US: f64 = 1e-3;
+
 /// The two columns of a trace file; `columns` names them in errors.
 fn parse_columns(text: &str, path: &Path, columns: &str) -> Result<ReferenceTrace> {
     let bad = |line: usize, reason: String| Error::Reference {
@@ -81,6 +106,7 @@ fn parse_columns(text: &str, path: &Path, columns: &str) -> Result<ReferenceTrac
         stress_gpa: Vec::new(),
     };
     let mut first = true;
+    let mut unit = None;
     for (n, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
@@ -91,6 +117,7 @@ fn parse_columns(text: &str, path: &Path, columns: &str) -> Result<ReferenceTrac
         let is_header = first && numbers.is_none();
         first = false;
         if is_header {
+            unit = time_unit(line);
             continue;
         }
         match numbers.as_deref() {
@@ -119,6 +146,27 @@ fn parse_columns(text: &str, path: &Path, columns: &str) -> Result<ReferenceTrac
             ),
         ));
     }
+    match unit {
+        Some((_, us)) => trace.time_us.iter_mut().for_each(|t| *t *= us),
+        None => {
+            let (lo, hi) = trace
+                .time_us
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), &t| (a.min(t), b.max(t)));
+            if hi - lo < SHORTEST_RECORD_US {
+                return Err(bad(
+                    0,
+                    format!(
+                        "the time column runs from {lo:e} to {hi:e}: in us (the default) the \
+                         record would last {:.3e} ps, so its time is in another unit (s, as in \
+                         a run's gauges.csv?); name the unit in the header, e.g. `time_s` or \
+                         `time (s)`, or give the time in us",
+                        (hi - lo) * 1e6
+                    ),
+                ));
+            }
+        }
+    }
     Ok(trace)
 }
 
@@ -138,6 +186,25 @@ mod tests {
         assert_eq!(t.label, "shot12");
         assert_eq!(t.time_us, [0.0, 1.5, 2.0, 3.0]);
         assert_eq!(t.stress_gpa, [0.0, 0.98, 0.5, 0.1]);
+    }
+
+    #[test]
+    fn the_header_names_the_time_unit_and_a_time_in_s_is_not_read_as_us() {
+        let p = Path::new("gauges.csv");
+        let t = parse_reference("time (s),stress\n0,0\n2e-6,1.0\n", p).unwrap();
+        assert_eq!(t.time_us, [0.0, 2.0]);
+        let t = parse_reference("t_ns;s\n0;0\n1500;1.0\n", p).unwrap();
+        assert_eq!(t.time_us, [0.0, 1.5]);
+        let t = parse_reference("time_us,s\n0,0\n1.5,1.0\n", p).unwrap();
+        assert_eq!(t.time_us, [0.0, 1.5]);
+        // A run's gauges.csv: `time` in s, no unit named.
+        let e = parse_reference("time,free_surface\n0,0\n4e-6,300\n", p)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("another unit") && e.contains("`time (s)`"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -7,7 +7,9 @@
 //! interruption): `final.csv`, `cracks.csv`, `faces.csv`, `summary.json`; then the figures. `case.toml` is the case as run.
 //! `checkpoint.bin` (the latest) every `output.checkpoint_interval` and when the run is
 //! interrupted; a restart ([`RunOptions::restart`]) continues from it, cutting the histories
-//! back to its time and appending to them.
+//! back to its time and appending to them. A run that completes removes its checkpoint (it
+//! would only repeat the run's end) unless [`RunOptions::keep_checkpoint`]; `summary.json`'s
+//! `checkpoint` says which.
 
 use super::analysis::spall_of_run;
 use super::checkpoint::{self, DriverState};
@@ -46,6 +48,21 @@ pub struct RunOptions {
     /// Continue a stopped run from `out_dir/checkpoint.bin` (the case must be the one it ran,
     /// `out_dir/case.toml`).
     pub restart: bool,
+    /// Keep the checkpoint of a run that completes (by default it is removed).
+    pub keep_checkpoint: bool,
+}
+
+/// What became of the run's checkpoint (`summary.json`'s `checkpoint`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CheckpointFate {
+    /// None was written (no `output.checkpoint_interval`, not interrupted, not restarted).
+    None,
+    /// The run completed and its checkpoint was removed.
+    Removed,
+    /// The checkpoint is in the output directory: the run stopped early (interrupted:
+    /// `tlsph run --restart OUT_DIR` continues it), or it was kept on request.
+    Kept,
 }
 
 /// What the observer of a run sees after each step.
@@ -80,8 +97,12 @@ pub struct Summary {
     pub steps: u64,
     /// Simulated time (s).
     pub simulated_time: f64,
-    /// Wall-clock time of the stepping loop (s).
+    /// Wall-clock time of the stepping loop of this part of the run (s): of a restarted run,
+    /// since the restart.
     pub wall_time_s: f64,
+    /// Wall-clock time of the stepping loops of every part of the run (s): the parts before a
+    /// restart (from the `summary.json` they left) and this one.
+    pub wall_time_total_s: f64,
     /// Worker threads (of each rank).
     pub threads: usize,
     /// Processes the run was decomposed over (`mpirun -n`; 1 in one process).
@@ -118,6 +139,22 @@ pub struct Summary {
     pub spall: Option<SpallAnalysis>,
     /// Why there is no `spall` block where the case has a gauge it applies to.
     pub spall_note: Option<String>,
+    /// The case's warnings (`tlsph::case::LoadedCase::warnings`), also at the top of
+    /// `case.toml`.
+    pub warnings: Vec<String>,
+    /// What became of the checkpoint: `none`, `removed` or `kept`.
+    pub checkpoint: CheckpointFate,
+}
+
+/// The wall time of the parts of the run before this one: `wall_time_total_s` (else
+/// `wall_time_s`) of the `summary.json` in `dir`, 0 where there is none.
+fn earlier_wall_time(dir: &Path) -> f64 {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap_or_default();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+    ["wall_time_total_s", "wall_time_s"]
+        .iter()
+        .find_map(|k| json.get(k).and_then(serde_json::Value::as_f64))
+        .unwrap_or(0.0)
 }
 
 struct Recorder {
@@ -158,6 +195,7 @@ impl Recorder {
                 .iter()
                 .map(|o| format!("{}{o}\n", crate::case::OVERRIDE_COMMENT))
                 .collect();
+            text.extend(p.warnings.iter().map(|w| format!("# warning: {w}\n")));
             text.push_str(&case_text(p));
             write_atomic(&dir.join(CASE_COPY), text.as_bytes())?;
         }
@@ -354,6 +392,11 @@ pub fn run<const D: usize>(
             ..DriverState::default()
         }
     };
+    let earlier = if opts.restart {
+        earlier_wall_time(dir)
+    } else {
+        0.0
+    };
     let mut rec = if root {
         Some(Recorder::open(p, dir, opts.restart.then_some(&driver))?)
     } else {
@@ -457,6 +500,14 @@ pub fn run<const D: usize>(
     if let Some(Error::Interrupted { .. }) = failure {
         checkpoint::write(&checkpoint_path, &mut p.sim, &mut driver, hash)?;
     }
+    let checkpoint = match (checkpoint_path.is_file(), &failure) {
+        (false, _) => CheckpointFate::None,
+        (true, None) if !opts.keep_checkpoint => {
+            std::fs::remove_file(&checkpoint_path).map_err(|e| Error::io(&checkpoint_path, e))?;
+            CheckpointFate::Removed
+        }
+        (true, _) => CheckpointFate::Kept,
+    };
     let sim = &p.sim;
     let final_energy = sim.kinetic_energy() + sim.internal_energy();
     let steps = sim.steps() - steps0;
@@ -498,6 +549,7 @@ pub fn run<const D: usize>(
         steps: sim.steps(),
         simulated_time: sim.time(),
         wall_time_s: wall,
+        wall_time_total_s: earlier + wall,
         threads: opts.threads,
         ranks,
         communication_time_s: communication,
@@ -517,6 +569,8 @@ pub fn run<const D: usize>(
         overrides: p.overrides.clone(),
         spall: None,
         spall_note: None,
+        warnings: p.warnings.clone(),
+        checkpoint,
     };
     if failure.is_none() && sim.time() > 0.0 {
         snapshot(sim, &mut rec, driver.snapshot_times.len())?;

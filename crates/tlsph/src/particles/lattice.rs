@@ -86,9 +86,12 @@ impl<const D: usize> Lattice<D> {
 
 /// The spacings nearest `dx` below and above it that divide every one of `lengths` (m; the
 /// extents of the boxes and their offsets from the lattice origin, zeros ignored) a whole number
-/// of times: `G/n` for the common divisor `G` of the lengths, found on a grid of 1e-12 m (1 pm),
-/// with `n = ceil(G/dx)` and `floor(G/dx)`. `None` where no length is positive, or where the
-/// lengths share no divisor above 1 nm (they are not commensurate).
+/// of times, round ones first: `dx` itself where it divides them; else of the divisors `G/n` of
+/// the common divisor `G` of the lengths (found on a grid of 1e-12 m, 1 pm) within a factor of 2
+/// of `dx`, the nearest with at most two significant digits (2.5e-6, not 2.994012e-6), else
+/// with three, else the nearest `G/n` (`n = ceil(G/dx)` and `floor(G/dx)`). A round spacing is
+/// the nearest `f64` of its decimal. `None` where no length is positive, or where the lengths
+/// share no divisor above 1 nm (they are not commensurate).
 pub fn dividing_spacings(lengths: &[f64], dx: f64) -> Option<(f64, Option<f64>)> {
     fn gcd(a: u128, b: u128) -> u128 {
         if b == 0 {
@@ -97,19 +100,92 @@ pub fn dividing_spacings(lengths: &[f64], dx: f64) -> Option<(f64, Option<f64>)>
             gcd(b, a % b)
         }
     }
-    let g = lengths
+    let g_pm = lengths
         .iter()
         .map(|l| (l.abs() * 1e12).round() as u128)
         .filter(|&n| n > 0)
         .fold(0u128, gcd);
-    if g < 1000 {
+    if g_pm < 1000 {
         return None;
     }
-    let g = g as f64 * 1e-12;
+    let g = g_pm as f64 * 1e-12;
     let n = (g / dx).ceil().max(1.0);
-    let below = g / n;
-    let above = (n > 1.0).then(|| g / (n - 1.0));
-    Some((below, above.filter(|&a| a > dx)))
+    if (g / dx - (g / dx).round()).abs() <= 1e-9 * (g / dx) {
+        let above = round_divisor(g_pm, dx, false).or_else(|| {
+            let m = (g / dx).round();
+            (m > 1.0).then(|| g / (m - 1.0))
+        });
+        return Some((dx, above.filter(|&a| a > dx)));
+    }
+    let below = round_divisor(g_pm, dx, true).unwrap_or(g / n);
+    let above = round_divisor(g_pm, dx, false)
+        .or_else(|| (n > 1.0).then(|| g / (n - 1.0)))
+        .filter(|&a| a > dx);
+    Some((below, above))
+}
+
+/// The divisor of `g_pm` (pm) with at most two, else three, significant digits nearest `dx`
+/// (m), below it (`below`) or above it, within a factor of 2; as the nearest `f64` of its
+/// decimal.
+fn round_divisor(g_pm: u128, dx: f64, below: bool) -> Option<f64> {
+    let in_range = |v: f64| {
+        if below {
+            v < dx && v >= 0.5 * dx
+        } else {
+            v > dx && v <= 2.0 * dx
+        }
+    };
+    (2..=3).find_map(|digits: i32| {
+        // Candidates m 10^e with m < 10^digits over the decades of dx/2 to 2 dx.
+        let top = (2.0 * dx).log10().floor() as i32;
+        let mut best: Option<f64> = None;
+        for e in (top - digits)..=top {
+            // The candidate in pm must be a whole number to divide g exactly.
+            let Some(scale) = u32::try_from(e + 12)
+                .ok()
+                .and_then(|p| 10u128.checked_pow(p))
+            else {
+                continue;
+            };
+            for m in 1..10u128.pow(digits as u32) {
+                let pm = m * scale;
+                let v: f64 = format!("{m}e{e}").parse().ok()?;
+                if in_range(v)
+                    && g_pm % pm == 0
+                    && best.is_none_or(|b| (v - dx).abs() < (b - dx).abs())
+                {
+                    best = Some(v);
+                }
+            }
+        }
+        best
+    })
+}
+
+/// A spacing as people write it: the shortest decimal of at most 7 significant digits that is
+/// the same `f64` (`2.5e-6`), else 7 digits (`2.994012e-6`).
+pub fn format_spacing(dx: f64) -> String {
+    (0..7)
+        .map(|p| format!("{dx:.p$e}"))
+        .find(|s| s.parse::<f64>() == Ok(dx))
+        .unwrap_or_else(|| format!("{dx:.6e}"))
+}
+
+/// The hint of a box that is not a whole number of spacings: the nearest spacings that divide
+/// every body ([`dividing_spacings`]), or nothing where there are none.
+pub fn dividing_hint(lengths: &[f64], dx: f64) -> String {
+    match dividing_spacings(lengths, dx) {
+        Some((below, Some(above))) => format!(
+            "; the nearest spacings that divide every body are {} and {} m",
+            format_spacing(below),
+            format_spacing(above)
+        ),
+        Some((below, None)) => format!(
+            "; the nearest spacing below it that divides every body is {} m",
+            format_spacing(below)
+        ),
+        None => String::new(),
+    }
 }
 
 /// Reference positions of the sites of a turned lattice that fall in the box `[lo, hi)`, in
@@ -195,15 +271,43 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_nearest_dividing_spacings_divide_every_length() {
-        // 2.5, 5 and 12 mm share 0.5 mm: around 3 um lie 0.5 mm / 167 and 0.5 mm / 166.
-        let (below, above) =
-            dividing_spacings(&[2.5e-3, 5e-3, 12e-3, 2.5e-3, 7.5e-3], 3e-6).unwrap();
-        assert!((below - 0.5e-3 / 167.0).abs() < 1e-18, "{below}");
-        assert!((above.unwrap() - 0.5e-3 / 166.0).abs() < 1e-18, "{above:?}");
+    fn the_nearest_dividing_spacings_are_round_and_divide_every_length() {
+        // 2.5, 5 and 12 mm share 0.5 mm: around 3 um the round divisors are 2.5 um
+        // (0.5 mm / 200) and 4 um (/ 125), where the nearest are 0.5 mm / 167 and / 166.
+        let lengths = [2.5e-3, 5e-3, 12e-3, 2.5e-3, 7.5e-3];
+        assert_eq!(
+            dividing_spacings(&lengths, 3e-6),
+            Some((2.5e-6, Some(4e-6)))
+        );
+        assert_eq!(
+            dividing_hint(&lengths, 3e-6),
+            "; the nearest spacings that divide every body are 2.5e-6 and 4e-6 m"
+        );
+        // A spacing that divides is kept; above it the nearest with two digits is 10 um
+        // (6.25 um, nearer, has three).
+        assert_eq!(dividing_spacings(&lengths, 5e-6), Some((5e-6, Some(1e-5))));
+        // Without a round divisor near dx, the nearest G/n: 2.333333 and 4.666666 um share
+        // G = 2.333333 um; around 1 um lie G/3 and G/2.
+        let g = 2.333333e-6;
+        let (below, above) = dividing_spacings(&[g, 2.0 * g], 1e-6).unwrap();
+        assert!((below - g / 3.0).abs() < 1e-18, "{below}");
+        assert!((above.unwrap() - g / 2.0).abs() < 1e-18, "{above:?}");
+        assert_eq!(format_spacing(g / 3.0), "7.777777e-7");
         let (below, above) = dividing_spacings(&[1e-3], 2e-3).unwrap();
         assert_eq!((below, above), (1e-3, None));
         assert_eq!(dividing_spacings(&[0.0], 1e-6), None);
+        for (dx, l) in [(3e-6, &lengths[..]), (7e-7, &[1e-3, 3.3e-3][..])] {
+            let (b, a) = dividing_spacings(l, dx).unwrap();
+            for v in std::iter::once(b).chain(a) {
+                for len in l {
+                    let n = len / v;
+                    assert!(
+                        (n - n.round()).abs() < 1e-6 * n,
+                        "{v} does not divide {len}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

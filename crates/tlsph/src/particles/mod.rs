@@ -8,7 +8,10 @@
 
 mod lattice;
 
-pub use lattice::{dividing_spacings, fill_box, fill_box_turned, integer_points, Lattice};
+pub use lattice::{
+    dividing_hint, dividing_spacings, fill_box, fill_box_turned, format_spacing, integer_points,
+    Lattice,
+};
 
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::material::PointState;
