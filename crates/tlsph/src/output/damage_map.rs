@@ -12,9 +12,10 @@
 //! damaged extent (at least 10 dx) on each side, clipped to the bodies, and is drawn to scale;
 //! where the damaged region is so long and thin that to scale it would fill less than a third
 //! of the plot's height (or width), the short axis is stretched, and the title says by how
-//! much. When the zoom shows less than the whole body, a strip above the map shows the whole
-//! slice (not to scale; the largest damage of the particles in each bin) with the zoomed
-//! window outlined.
+//! much; a widened side stays within the bodies (it is moved off the space past them and is at
+//! most as wide as they are). When the map shows less than the whole slice, a strip above it
+//! shows the whole slice (not to scale; the largest damage of the particles in each bin) with
+//! the map's window outlined.
 //!
 //! **3D.** The map is the slice through the impact axis: the particles within `dx/2` of the
 //! plane `z = z_s`, where `z_s` is the Z of the particle layer nearest a symmetry plane with
@@ -215,21 +216,34 @@ fn extent(points: impl Iterator<Item = (f64, f64)>, pad: f64) -> (Range<f64>, Ra
 }
 
 /// Widens the short side of the window `(x, y)` so that it is drawn to scale in a plot of
-/// `px` pixels, or stretched at most [`MAX_WIDEN`] times; returns the stretch of y against
-/// x (1 to scale).
-fn fit(x: &mut Range<f64>, y: &mut Range<f64>, px: (f64, f64)) -> f64 {
+/// `px` pixels, or stretched at most [`MAX_WIDEN`] times, and never beyond the bodies' extent
+/// `bounds` (a widened side is shifted off the empty space past the bodies, and is at most as
+/// wide as they are); returns the stretch of y against x (1 to scale).
+fn fit(
+    x: &mut Range<f64>,
+    y: &mut Range<f64>,
+    px: (f64, f64),
+    bounds: (&Range<f64>, &Range<f64>),
+) -> f64 {
     let (w, h) = (x.end - x.start, y.end - y.start);
-    let widen = |r: &mut Range<f64>, to: f64| {
+    let widen = |r: &mut Range<f64>, to: f64, b: &Range<f64>| {
+        let to = to.min(b.end - b.start).max(r.end - r.start);
         let c = 0.5 * (r.start + r.end);
-        *r = (c - 0.5 * to)..(c + 0.5 * to);
+        let (mut lo, mut hi) = (c - 0.5 * to, c + 0.5 * to);
+        if lo < b.start {
+            (lo, hi) = (b.start, b.start + to);
+        } else if hi > b.end {
+            (lo, hi) = (b.end - to, b.end);
+        }
+        *r = lo..hi;
     };
     let scale = (px.0 / w, px.1 / h);
     if scale.0 < scale.1 {
         let h_eq = w * px.1 / px.0;
-        widen(y, h_eq.min(MAX_WIDEN * h));
+        widen(y, h_eq.min(MAX_WIDEN * h), bounds.1);
     } else {
         let w_eq = h * px.0 / px.1;
-        widen(x, w_eq.min(MAX_WIDEN * w));
+        widen(x, w_eq.min(MAX_WIDEN * w), bounds.0);
     }
     (px.1 / (y.end - y.start)) / (px.0 / (x.end - x.start))
 }
@@ -250,8 +264,10 @@ fn title_lines(
         head.push_str(&format!(", slice Z = {z:.3} mm"));
     }
     head.push_str(&format!("; black: {} cut faces", s.faces.len()));
-    if (stretch - 1.0).abs() > 1e-3 {
-        head.push_str(&format!("; Y stretched x{stretch:.2}"));
+    if stretch > 1.0 + 1e-3 {
+        head.push_str(&format!("; Y stretched {stretch:.1}x"));
+    } else if stretch < 1.0 - 1e-3 {
+        head.push_str(&format!("; Y compressed {:.1}x", 1.0 / stretch));
     }
     wrapped(head, suffix, &case.title)
 }
@@ -316,7 +332,6 @@ pub fn draw_damage_map(run: &Path, into: &Path, suffix: &str) -> Result<Option<P
         || x.end < bx.end - 0.5 * dx
         || y.start > by.start + 0.5 * dx
         || y.end < by.end - 0.5 * dx;
-    let window = (x.clone(), y.clone());
     let time = end_time(run);
     let path = into.join(DAMAGE_MAP);
     let err = |e: &dyn std::fmt::Display| Error::Plot {
@@ -328,8 +343,7 @@ pub fn draw_damage_map(run: &Path, into: &Path, suffix: &str) -> Result<Option<P
     root.fill(&WHITE).map_err(|e| err(&e))?;
     // The title band (its lines are known once the stretch is), the overview, the map.
     let title_height = |n: usize| 20 + 28 * n as u32;
-    let overview = if zoomed { OVERVIEW_HEIGHT } else { 0 };
-    let plot_px = |lines: usize| {
+    let plot_px = |lines: usize, overview: u32| {
         let h = SIZE.1 - title_height(lines) - overview;
         (
             f64::from(SIZE.0 - BAR_WIDTH - 2 * MARGIN - Y_LABELS),
@@ -338,7 +352,23 @@ pub fn draw_damage_map(run: &Path, into: &Path, suffix: &str) -> Result<Option<P
     };
     // The number of title lines does not depend on the stretch.
     let line_count = title_lines(&case, &s, time, 1.0, suffix).len();
-    let stretch = fit(&mut x, &mut y, plot_px(line_count));
+    let zoom = (x.clone(), y.clone());
+    let mut overview = if zoomed { OVERVIEW_HEIGHT } else { 0 };
+    let mut stretch = fit(&mut x, &mut y, plot_px(line_count, overview), (&bx, &by));
+    // Widened to the whole slice, the map is its own overview.
+    let whole = |x: &Range<f64>, y: &Range<f64>| {
+        x.start <= bx.start + 0.5 * dx
+            && x.end >= bx.end - 0.5 * dx
+            && y.start <= by.start + 0.5 * dx
+            && y.end >= by.end - 0.5 * dx
+    };
+    if overview > 0 && whole(&x, &y) {
+        overview = 0;
+        (x, y) = zoom;
+        stretch = fit(&mut x, &mut y, plot_px(line_count, overview), (&bx, &by));
+    }
+    // The overview outlines the window the map shows.
+    let window = (x.clone(), y.clone());
     let lines = title_lines(&case, &s, time, stretch, suffix);
     let (band, rest) = root.split_vertically(title_height(lines.len()));
     for (k, line) in lines.iter().enumerate() {
@@ -352,7 +382,7 @@ pub fn draw_damage_map(run: &Path, into: &Path, suffix: &str) -> Result<Option<P
     }
     let (top, rest) = rest.split_vertically(overview);
     let (main, bar) = rest.split_horizontally(SIZE.0 - BAR_WIDTH);
-    if zoomed {
+    if overview > 0 {
         draw_overview(&top, &s, dx, (bx, by), &window).map_err(|e| err(&e))?;
     }
     draw_map(&main, &s, &case, (x, y)).map_err(|e| err(&e))?;
@@ -480,7 +510,7 @@ mod tests {
 
     #[test]
     fn long_overrides_wrap_instead_of_running_off_the_figure() {
-        let head = "Damage at t = 2.500 us; black: 3678 cut faces; Y stretched x0.40".to_string();
+        let head = "Damage at t = 2.500 us; black: 3678 cut faces; Y compressed 2.5x".to_string();
         let suffix = " (--set discretisation.spacing=5e-5, time.end=2.5e-6, \
                       body.window.box.max=[9e-3, 15e-3], output.snapshot_interval=5e-7)";
         let title = "Cu flyer at 304 m/s on Cu target, PMMA window, 2D plates 30 mm wide";
@@ -508,20 +538,34 @@ mod tests {
     }
 
     #[test]
-    fn the_window_is_to_scale_unless_too_thin() {
+    fn the_window_is_to_scale_unless_too_thin_and_stays_on_the_bodies() {
+        let wide = (-100.0..100.0, -100.0..100.0);
+        let bounds = (&wide.0, &wide.1);
         // 2 x 1 in a 800 x 400 plot: already to scale.
         let (mut x, mut y) = (0.0..2.0, 0.0..1.0);
-        assert_eq!(fit(&mut x, &mut y, (800.0, 400.0)), 1.0);
+        assert_eq!(fit(&mut x, &mut y, (800.0, 400.0), bounds), 1.0);
         assert_eq!((x, y), (0.0..2.0, 0.0..1.0));
         // 2 x 1 in a 400 x 400 plot: y widened about its centre to 2.
         let (mut x, mut y) = (0.0..2.0, 0.0..1.0);
-        assert!((fit(&mut x, &mut y, (400.0, 400.0)) - 1.0).abs() < 1e-12);
+        assert!((fit(&mut x, &mut y, (400.0, 400.0), bounds) - 1.0).abs() < 1e-12);
         assert_eq!(y, -0.5..1.5);
         // 30 x 0.5 in a 800 x 400 plot: to scale would be 15 high; y stretched instead.
         let (mut x, mut y) = (0.0..30.0, 0.0..0.5);
-        let stretch = fit(&mut x, &mut y, (800.0, 400.0));
+        let stretch = fit(&mut x, &mut y, (800.0, 400.0), bounds);
         assert!((y.end - y.start - 1.5).abs() < 1e-12, "{y:?}");
         assert!((stretch - 10.0).abs() < 1e-9, "{stretch}");
+        // A damaged band at X = 0 to 7.5 mm across plates 30 mm high from X = -2.5 to 17 mm,
+        // in a square plot: X is widened to the bodies' 19.5 mm, not to 22.5 mm about the band
+        // (which left empty space past the flyer); Y compressed 1/0.65 x.
+        let (bx, by) = (-2.5..17.0, -15.0..15.0);
+        let (mut x, mut y) = (0.0..7.5, -15.0..15.0);
+        let stretch = fit(&mut x, &mut y, (600.0, 600.0), (&bx, &by));
+        assert_eq!(x, -2.5..17.0);
+        assert!((stretch - 0.65).abs() < 1e-12, "{stretch}");
+        // Widened past the bodies' edge: shifted onto them.
+        let (mut x, mut y) = (0.0..1.0, 0.0..0.1);
+        fit(&mut x, &mut y, (400.0, 400.0), (&(0.0..1.0), &(0.0..0.2)));
+        assert_eq!(y, 0.0..0.2);
     }
 
     #[test]

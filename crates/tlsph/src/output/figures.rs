@@ -13,15 +13,20 @@
 //! * `damage_map.png`: 2D and 3D runs, the damage at the end in the reference X-Y plane (the
 //!   slice through the axis in 3D) with the cut cell faces (`super::damage_map`).
 //!
-//! The x-t stress map's colour range is the 99th percentile of |stress|, so that a one-sample
-//! impact spike does not set it. For one run, the titles name the `--set` overrides the run
+//! The x-t stress map's colour scale has a half for each sign, compression (red) to the 99th
+//! percentile of the compressive stress and tension (blue) to that of the tensile stress, so
+//! that a one-sample impact spike does not set it and a spall tension a quarter of the impact
+//! stress shows in full colour; the spall strengths of the case's damage models are marked on
+//! its colour bar. For one run, the titles name the `--set` overrides the run
 //! was made with (recorded in its `case.toml`), and the figure that shows the gauge of the
 //! spall analysis (`summary.json`'s `spall` block) carries its values, with the peak and the
 //! pullback minimum circled.
 
 use super::damage_map::draw_damage_map;
 use super::files::read_csv;
-use super::plot::{plot_lines, plot_lines_noted, plot_map, ColourMap, Notes, Series};
+use super::plot::{
+    plot_lines, plot_lines_noted, plot_map, plot_map_marked, ColourMap, Notes, Series,
+};
 use super::reference::ReferenceTrace;
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -55,19 +60,35 @@ fn gauge_quantities(run: &Path) -> Vec<(String, String)> {
         .unwrap_or_default()
 }
 
+/// The spall strengths of the damage models in the run's `case.toml` (Pa), each once.
+fn spall_strengths(run: &Path) -> Vec<f64> {
+    let text = std::fs::read_to_string(run.join(super::files::CASE_COPY)).unwrap_or_default();
+    let table: toml::Table = text.parse().unwrap_or_default();
+    let mut out: Vec<f64> = table
+        .get("material")
+        .and_then(toml::Value::as_table)
+        .into_iter()
+        .flat_map(|m| m.values())
+        .filter_map(|m| {
+            let s = m.get("damage")?.get("spall_strength")?;
+            s.as_float().or_else(|| s.as_integer().map(|i| i as f64))
+        })
+        .filter(|s| *s > 0.0)
+        .collect();
+    out.sort_by(f64::total_cmp);
+    out.dedup();
+    out
+}
+
 /// The `--set` overrides recorded at the top of the run's `case.toml`, as a suffix for the
-/// figure titles (`""` without overrides; long lists are cut at 80 characters).
+/// figure titles (`""` without overrides; the titles wrap).
 fn overrides_suffix(run: &Path) -> String {
     let text = std::fs::read_to_string(run.join(super::files::CASE_COPY)).unwrap_or_default();
     let list = crate::case::recorded_overrides(&text);
     if list.is_empty() {
         return String::new();
     }
-    let mut joined = list.join(", ");
-    if joined.chars().count() > 80 {
-        joined = joined.chars().take(77).collect::<String>() + "...";
-    }
-    format!(" (--set {joined})")
+    format!(" (--set {})", list.join(", "))
 }
 
 /// The spall block of the run's `summary.json` as figure notes for the gauge it analysed:
@@ -105,7 +126,23 @@ fn spall_notes(run: &Path) -> Option<(String, Notes)> {
         (f("peak_time")? * 1e6, peak),
         (f("minimum_time")? * 1e6, minimum),
     ];
-    Some((gauge, Notes { lines, points }))
+    // A velocity record rises from rest to a peak that the pullback takes a fifth of: the y axis
+    // shows the pullback, from a drop below the minimum to above the peak.
+    let y_range = velocity.then(|| {
+        let drop = peak - minimum;
+        lines.push(String::from(
+            "y axis zoomed on the pullback (the rise from rest is cut at the frame)",
+        ));
+        (minimum - drop)..(peak + 0.5 * drop)
+    });
+    Some((
+        gauge,
+        Notes {
+            lines,
+            points,
+            y_range,
+        },
+    ))
 }
 
 /// Draws every figure of one run into its directory; returns the files written.
@@ -265,16 +302,17 @@ fn draw_run_maps(first: &Path, into: &Path) -> Result<Vec<PathBuf>> {
                 .flat_map(|r| r[1..].iter().map(|v| -v * 1e-9))
                 .collect();
             let path = into.join("xt_stress.png");
-            plot_map(
+            let marks: Vec<(f64, String)> = spall_strengths(first)
+                .into_iter()
+                .map(|s| (-s * 1e-9, String::from("spall")))
+                .collect();
+            plot_map_marked(
                 &path,
                 &format!("Longitudinal stress (compression positive){suffix}"),
-                "reference position X [mm]",
-                "time [us]",
-                "stress [GPa]",
-                &x,
-                &t,
-                &values,
+                ("reference position X [mm]", "time [us]", "stress [GPa]"),
+                (&x, &t, &values),
                 ColourMap::Diverging,
+                &marks,
             )
             .map_err(plot_err(&path))?;
             written.push(path);

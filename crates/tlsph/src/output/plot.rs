@@ -51,9 +51,10 @@ pub struct Series {
 /// Colour scale of a [`plot_map`] figure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColourMap {
-    /// Blue-white-red, symmetric about zero over `±m` with `m` the 99th
-    /// percentile of `|v|` (larger values get the end colours): for signed
-    /// quantities such as stress or velocity.
+    /// Blue-white-red, white at zero: the red half over `(0, m+)` and the blue half over
+    /// `(-m-, 0)`, with `m+` and `m-` the 99th percentiles of the positive and of the negative
+    /// values' magnitudes (larger values get the end colours), so that a tension a quarter of
+    /// the compression shows in full colour: for signed quantities such as stress.
     Diverging,
     /// White to dark red over `(min, max)`: for non-negative quantities such
     /// as damage in `0..1`.
@@ -248,6 +249,98 @@ pub struct Notes {
     pub lines: Vec<String>,
     /// Points `(x, y)` to mark with a circle (e.g. a peak and a minimum).
     pub points: Vec<(f64, f64)>,
+    /// The y range to show instead of the data's (e.g. zoomed on a pullback); the curves are
+    /// cut at the frame.
+    pub y_range: Option<Range<f64>>,
+}
+
+/// The part of the segment `a`-`b` inside the box `x` by `y` (Liang-Barsky), if any.
+fn clip_segment(
+    a: (f64, f64),
+    b: (f64, f64),
+    x: &Range<f64>,
+    y: &Range<f64>,
+) -> Option<[(f64, f64); 2]> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - x.start),
+        (dx, x.end - a.0),
+        (-dy, a.1 - y.start),
+        (dy, y.end - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then_some([
+        (a.0 + t0 * dx, a.1 + t0 * dy),
+        (a.0 + t1 * dx, a.1 + t1 * dy),
+    ])
+}
+
+/// `title` in lines that fit `width` pixels in `font`, broken at spaces (a word longer than a
+/// line stands alone).
+pub(super) fn wrap_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    font: &TextStyle,
+    width: u32,
+) -> Vec<String> {
+    let fits = |t: &str| {
+        area.estimate_text_size(t, font)
+            .is_ok_and(|(w, _)| w <= width)
+    };
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in title.split_whitespace() {
+        let candidate = if line.is_empty() {
+            word.to_string()
+        } else {
+            format!("{line} {word}")
+        };
+        if line.is_empty() || fits(&candidate) {
+            line = candidate;
+        } else {
+            lines.push(std::mem::replace(&mut line, word.to_string()));
+        }
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// Draws `title` wrapped and centred at the top of `area` and returns the area below it.
+pub(super) fn draw_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let font: TextStyle = (FONT, TITLE_SIZE).into();
+    let (width, _) = area.dim_in_pixel();
+    let lines = wrap_title(area, title, &font, width.saturating_sub(40));
+    let line_height = TITLE_SIZE + 6;
+    let band = 10 + line_height * lines.len() as u32;
+    let (top, rest) = area.split_vertically(band);
+    for (k, line) in lines.iter().enumerate() {
+        let (w, _) = top.estimate_text_size(line, &font)?;
+        let x = (width.saturating_sub(w) / 2) as i32;
+        top.draw(&Text::new(
+            line.as_str(),
+            (x, 8 + (k as u32 * line_height) as i32),
+            font.clone(),
+        ))?;
+    }
+    Ok(rest)
 }
 
 /// [`plot_lines`] with annotations. When every corner of the data holds points, the y range
@@ -269,84 +362,111 @@ pub fn plot_lines_noted(
         )));
     }
     let runs: Vec<Vec<Vec<(f64, f64)>>> = series.iter().map(finite_runs).collect();
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for &(x, y) in runs.iter().flatten().flatten() {
-        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-    }
-    if x0 > x1 {
+    if runs.iter().all(Vec::is_empty) {
         return Err(PlotError::NoData(format!(
             "'{title}': no finite points in {} series",
             series.len()
         )));
     }
-    let (xr, mut yr) = (padded(x0, x1), padded(y0, y1));
-    let mut corner = legend_corner(&runs, &xr, &yr);
-    if corner_points(&runs, &xr, &yr, &corner) > 0 {
+    let err = draw_err(path);
+    let strip = notes_strip(notes);
+    let figure = BitMapBackend::new(path, (SIZE.0, SIZE.1 + strip)).into_drawing_area();
+    draw_lines(&figure, title, x_label, y_label, series, &runs, notes).map_err(&err)?;
+    figure.present().map_err(&err)
+}
+
+/// The pixels of a plotting area: its columns and its rows.
+type PixelRange = (Range<i32>, Range<i32>);
+
+/// Height of the strip of the notes' lines below the chart (px).
+fn notes_strip(notes: &Notes) -> u32 {
+    if notes.lines.is_empty() {
+        0
+    } else {
+        (TICK_SIZE + 8) * notes.lines.len() as u32 + 20
+    }
+}
+
+/// Draws the figure of [`plot_lines_noted`] (with `runs` the finite runs of each series, not
+/// all empty) on `figure`, and returns the pixel range of its plotting area: every curve is
+/// drawn as segments cut at the frame, so it stays inside it.
+fn draw_lines<DB: DrawingBackend>(
+    figure: &DrawingArea<DB, Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    runs: &[Vec<Vec<(f64, f64)>>],
+    notes: &Notes,
+) -> Result<PixelRange, DrawingAreaErrorKind<DB::ErrorType>> {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, y) in runs.iter().flatten().flatten() {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    let xr = padded(x0, x1);
+    let mut yr = notes.y_range.clone().unwrap_or_else(|| padded(y0, y1));
+    let mut corner = legend_corner(runs, &xr, &yr);
+    if corner_points(runs, &xr, &yr, &corner) > 0 {
         // Headroom for the legend (and the notes) above the curves.
         let rows = series.len();
         yr.end += (yr.end - yr.start) * (0.12 + 0.05 * rows as f64).min(0.8);
         corner = SeriesLabelPosition::UpperRight;
     }
 
-    let err = draw_err(path);
+    figure.fill(&WHITE)?;
     // The notes go in a strip below the chart, where they cover nothing.
     let line_height = TICK_SIZE + 8;
-    let strip = if notes.lines.is_empty() {
-        0
-    } else {
-        line_height * notes.lines.len() as u32 + 20
-    };
-    let figure = BitMapBackend::new(path, (SIZE.0, SIZE.1 + strip)).into_drawing_area();
-    figure.fill(&WHITE).map_err(&err)?;
     let (root, below) = figure.split_vertically(SIZE.1);
     for (k, line) in notes.lines.iter().enumerate() {
-        below
-            .draw(&Text::new(
-                line.clone(),
-                (140, 5 + (k as u32 * line_height) as i32),
-                (FONT, TICK_SIZE + 2),
-            ))
-            .map_err(&err)?;
+        below.draw(&Text::new(
+            line.clone(),
+            (140, 5 + (k as u32 * line_height) as i32),
+            (FONT, TICK_SIZE + 2),
+        ))?;
     }
+    let root = draw_title(&root, title)?;
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, (FONT, TITLE_SIZE))
         .margin(20)
         .x_label_area_size(70)
         .y_label_area_size(120)
-        .build_cartesian_2d(xr.clone(), yr.clone())
-        .map_err(&err)?;
-    draw_axes(&mut chart, x_label, y_label, true).map_err(&err)?;
+        .build_cartesian_2d(xr.clone(), yr.clone())?;
+    draw_axes(&mut chart, x_label, y_label, true)?;
 
     let legend = series.len() > 1 || series.iter().any(|s| !s.label.is_empty());
-    for (i, (s, runs)) in series.iter().zip(&runs).enumerate() {
+    for (i, (s, runs)) in series.iter().zip(runs).enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
         let style = colour.stroke_width(3);
-        for (k, run) in runs.iter().enumerate() {
-            let drawn = chart
-                .draw_series(LineSeries::new(run.iter().copied(), style))
-                .map_err(&err)?;
-            if legend && k == 0 {
-                let label = if s.label.is_empty() {
-                    format!("series {}", i + 1)
-                } else {
-                    s.label.clone()
-                };
-                drawn.label(label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 30, y)], colour.stroke_width(3))
-                });
-            }
+        // Segment by segment: a polyline of width 3 is joined with mitres, whose spikes at the
+        // sharp turns of a noisy record reach far outside the frame.
+        let segments: Vec<[(f64, f64); 2]> = runs
+            .iter()
+            .flat_map(|run| run.windows(2).map(|w| (w[0], w[1])))
+            .filter_map(|(a, b)| clip_segment(a, b, &xr, &yr))
+            .collect();
+        let drawn = chart.draw_series(
+            segments
+                .iter()
+                .map(|seg| PathElement::new(seg.to_vec(), style)),
+        )?;
+        if legend && !runs.is_empty() {
+            let label = if s.label.is_empty() {
+                format!("series {}", i + 1)
+            } else {
+                s.label.clone()
+            };
+            drawn.label(label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 30, y)], colour.stroke_width(3))
+            });
         }
     }
-    if !notes.points.is_empty() {
-        chart
-            .draw_series(
-                notes
-                    .points
-                    .iter()
-                    .map(|&p| Circle::new(p, 9, BLACK.stroke_width(2))),
-            )
-            .map_err(&err)?;
-    }
+    let inside = |&&(x, y): &&(f64, f64)| xr.contains(&x) && yr.contains(&y);
+    chart.draw_series(
+        notes
+            .points
+            .iter()
+            .filter(inside)
+            .map(|&p| Circle::new(p, 9, BLACK.stroke_width(2))),
+    )?;
     if legend {
         chart
             .configure_series_labels()
@@ -354,10 +474,9 @@ pub fn plot_lines_noted(
             .label_font((FONT, TICK_SIZE))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.4))
-            .draw()
-            .map_err(&err)?;
+            .draw()?;
     }
-    figure.present().map_err(&err)
+    Ok(chart.plotting_area().get_pixel_range())
 }
 
 /// Colour of `t` in `[0, 1]` on a piecewise-linear scale through `stops`.
@@ -374,6 +493,7 @@ impl ColourMap {
     /// Value range shown for finite data spanning `(lo, hi)`; never empty.
     fn range(self, lo: f64, hi: f64) -> (f64, f64) {
         match self {
+            ColourMap::Diverging if lo < 0.0 && hi > 0.0 => (lo, hi),
             ColourMap::Diverging => {
                 let m = lo.abs().max(hi.abs());
                 let m = if m > 0.0 { m } else { 1.0 };
@@ -385,12 +505,22 @@ impl ColourMap {
         }
     }
 
-    /// Colour of `v` on the scale `(lo, hi)`; grey for non-finite values.
+    /// Colour of `v` on the scale `(lo, hi)`; grey for non-finite values. The diverging scale
+    /// is white at zero, each half linear to its end.
     pub(super) fn colour(self, v: f64, (lo, hi): (f64, f64)) -> RGBColor {
         if !v.is_finite() {
             return NAN_COLOUR;
         }
-        let t = (v - lo) / (hi - lo);
+        let t = match self {
+            ColourMap::Diverging if lo < 0.0 && hi > 0.0 => {
+                if v < 0.0 {
+                    0.5 - 0.5 * v / lo
+                } else {
+                    0.5 + 0.5 * v / hi
+                }
+            }
+            _ => (v - lo) / (hi - lo),
+        };
         match self {
             // RdBu (reversed): dark blue, blue, white, red, dark red.
             ColourMap::Diverging => interpolate(
@@ -428,12 +558,17 @@ impl ColourMap {
     }
 }
 
-/// The 99th percentile of `|v|` over the finite values (0 if none): the half-range of the
+/// The 99th percentile of `|v|` over the finite values (0 if none): a half-range of the
 /// diverging colour scale.
 fn robust_magnitude(values: &[f64]) -> f64 {
+    robust_magnitude_of(values, |_| true)
+}
+
+/// [`robust_magnitude`] of the values that `keep` selects.
+fn robust_magnitude_of(values: &[f64], keep: impl Fn(f64) -> bool) -> f64 {
     let mut a: Vec<f64> = values
         .iter()
-        .filter(|v| v.is_finite())
+        .filter(|v| v.is_finite() && keep(**v))
         .map(|v| v.abs())
         .collect();
     if a.is_empty() {
@@ -500,6 +635,26 @@ pub fn plot_map(
     values: &[f64],
     colour_map: ColourMap,
 ) -> Result<(), PlotError> {
+    plot_map_marked(
+        path,
+        title,
+        (x_label, y_label, colour_label),
+        (x, y, values),
+        colour_map,
+        &[],
+    )
+}
+
+/// [`plot_map`] with `marks` on the colour bar: a value and its label each (e.g. the spall
+/// strength on a stress scale), the scale widened to show them.
+pub fn plot_map_marked(
+    path: &Path,
+    title: &str,
+    (x_label, y_label, colour_label): (&str, &str, &str),
+    (x, y, values): (&[f64], &[f64], &[f64]),
+    colour_map: ColourMap,
+    marks: &[(f64, String)],
+) -> Result<(), PlotError> {
     check_axis("x", x)?;
     check_axis("y", y)?;
     if values.len() != x.len() * y.len() {
@@ -515,18 +670,24 @@ pub fn plot_map(
         (lo, hi) = (lo.min(v), hi.max(v));
     }
     if colour_map == ColourMap::Diverging {
-        // A robust range: the 99th percentile of |v|, so that a few samples (an impact
-        // spike) do not set the scale; larger values get the end colours.
+        // A robust range of each sign: the 99th percentile of its magnitudes, so that a few
+        // samples (an impact spike) do not set the scale; larger values get the end colours.
         let m = robust_magnitude(values);
+        let above = robust_magnitude_of(values, |v| v > 0.0);
+        let below = robust_magnitude_of(values, |v| v < 0.0);
         if m > 0.0 {
-            (lo, hi) = (-m, m);
+            let side = |s: f64| if s > 0.0 { s } else { m };
+            (lo, hi) = (-side(below), side(above));
         }
     }
-    let scale = if lo <= hi {
+    let mut scale = if lo <= hi {
         colour_map.range(lo, hi)
     } else {
         colour_map.range(0.0, 0.0)
     };
+    for (v, _) in marks.iter().filter(|(v, _)| v.is_finite()) {
+        scale = (scale.0.min(1.15 * v), scale.1.max(1.15 * v));
+    }
 
     let cols = subsample(x.len(), MAX_MAP_COLS);
     let rows = subsample(y.len(), MAX_MAP_ROWS);
@@ -535,9 +696,9 @@ pub fn plot_map(
     let (xe, ye) = (cell_edges(&xs), cell_edges(&ys));
 
     let err = draw_err(path);
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(&err)?;
-    let root = root.titled(title, (FONT, TITLE_SIZE)).map_err(&err)?;
+    let figure = BitMapBackend::new(path, SIZE).into_drawing_area();
+    figure.fill(&WHITE).map_err(&err)?;
+    let root = draw_title(&figure, title).map_err(&err)?;
     let (main, bar) = root.split_horizontally(SIZE.0 - 190);
 
     let mut chart = ChartBuilder::on(&main)
@@ -555,8 +716,8 @@ pub fn plot_map(
     chart.draw_series(cells).map_err(&err)?;
     draw_axes(&mut chart, x_label, y_label, false).map_err(&err)?;
 
-    draw_colour_bar(&bar, colour_label, colour_map, scale).map_err(&err)?;
-    root.present().map_err(&err)
+    draw_colour_bar_marked(&bar, colour_label, colour_map, scale, marks).map_err(&err)?;
+    figure.present().map_err(&err)
 }
 
 /// Draws a vertical colour bar for `scale` with its axis on the right.
@@ -564,7 +725,19 @@ pub(super) fn draw_colour_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     label: &str,
     colour_map: ColourMap,
+    scale: (f64, f64),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    draw_colour_bar_marked(area, label, colour_map, scale, &[])
+}
+
+/// [`draw_colour_bar`] with `marks`: a black line across the bar at each value, its label on
+/// the bar.
+fn draw_colour_bar_marked<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    label: &str,
+    colour_map: ColourMap,
     (lo, hi): (f64, f64),
+    marks: &[(f64, String)],
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let range = lo..hi;
     let mut bar = ChartBuilder::on(area)
@@ -595,6 +768,22 @@ pub(super) fn draw_colour_bar<DB: DrawingBackend>(
         [(0.0, lo), (1.0, hi)],
         BLACK.stroke_width(1),
     )))?;
+    for (v, text) in marks.iter().filter(|(v, _)| (lo..=hi).contains(v)) {
+        bar.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, *v), (1.0, *v)],
+            BLACK.stroke_width(3),
+        )))?;
+        // The label on the bar, in the colour that reads on the bar's colour there.
+        let behind = colour_map.colour(*v, (lo, hi));
+        let light = u32::from(behind.0) + u32::from(behind.1) + u32::from(behind.2) > 3 * 128;
+        let ink = if light { BLACK } else { WHITE };
+        let above = *v + 0.025 * (hi - lo);
+        bar.draw_series(std::iter::once(Text::new(
+            text.clone(),
+            (0.08, above),
+            (FONT, TICK_SIZE - 4).into_font().color(&ink),
+        )))?;
+    }
     Ok(())
 }
 
@@ -648,6 +837,109 @@ mod tests {
         plot_lines(&path, "Velocity", "time [s]", "velocity [m/s]", &series).unwrap();
         assert_png(&path, 10_000);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Whether the pixel at `(x, y)` of an RGB buffer of width `w` has the colour `c`.
+    fn is(buffer: &[u8], w: u32, (x, y): (u32, u32), c: RGBColor) -> bool {
+        let k = 3 * (y * w + x) as usize;
+        buffer[k..k + 3] == [c.0, c.1, c.2]
+    }
+
+    #[test]
+    fn every_curve_stays_inside_its_frame() {
+        // Round-off noise of a record where nothing happens: spikes of 1e-11 between flat
+        // stretches, whose mitred corners reached outside the frame and across the title.
+        let x: Vec<f64> = (0..1200).map(|k| k as f64 * 5e-3).collect();
+        let y: Vec<f64> = (0..1200u64)
+            .map(|k| match k % 37 {
+                0 => 1.3e-11,
+                1 => -1.0e-11,
+                _ => 3e-13 * ((k / 37) % 5) as f64,
+            })
+            .collect();
+        let noisy = line("gauge", x.clone(), y);
+        let (w, h) = SIZE;
+        for notes in [
+            Notes::default(),
+            Notes {
+                y_range: Some(-2e-12..2e-12),
+                ..Notes::default()
+            },
+        ] {
+            let mut buffer = vec![0u8; (3 * w * h) as usize];
+            let range = {
+                let figure = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+                let runs = vec![finite_runs(&noisy)];
+                let title = "Gauge stress (compression positive) (--set discretisation.spacing=1e-5, body.flyer.velocity=[-304.0], time.end=6e-6)";
+                let r = draw_lines(
+                    &figure,
+                    title,
+                    "time [us]",
+                    "stress [GPa]",
+                    std::slice::from_ref(&noisy),
+                    &runs,
+                    &notes,
+                )
+                .unwrap();
+                figure.present().unwrap();
+                r
+            };
+            // The curve's colour: inside the plotting area (its frame and the line width's
+            // 2 px around it) and in the legend's sample only.
+            let (px, py) = (
+                range.0.start - 2..range.0.end + 2,
+                range.1.start - 2..range.1.end + 2,
+            );
+            let mut outside = 0;
+            let mut inside = 0;
+            for yy in 0..h {
+                for xx in 0..w {
+                    if is(&buffer, w, (xx, yy), PALETTE[0]) {
+                        if px.contains(&(xx as i32)) && py.contains(&(yy as i32)) {
+                            inside += 1;
+                        } else {
+                            outside += 1;
+                        }
+                    }
+                }
+            }
+            assert!(inside > 1000, "{inside} pixels of the curve");
+            assert_eq!(
+                outside, 0,
+                "{outside} pixels of the curve outside its frame"
+            );
+        }
+    }
+
+    #[test]
+    fn a_long_title_is_wrapped_to_the_figure() {
+        let (w, h) = SIZE;
+        let mut buffer = vec![0u8; (3 * w * h) as usize];
+        let figure = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        let font: TextStyle = (FONT, TITLE_SIZE).into();
+        let title = "Gauge stress (compression positive) (--set discretisation.spacing=1e-5, --set material.copper.preset=tantalum, body.flyer.velocity=[250.0])";
+        let lines = wrap_title(&figure, title, &font, w - 40);
+        assert!(lines.len() >= 2, "{lines:?}");
+        assert_eq!(lines.join(" "), title);
+        for l in &lines {
+            let (lw, _) = figure.estimate_text_size(l, &font).unwrap();
+            assert!(lw <= w - 40, "`{l}` is {lw} px wide");
+        }
+        assert_eq!(wrap_title(&figure, "Energy", &font, w - 40), ["Energy"]);
+    }
+
+    #[test]
+    fn segments_are_cut_at_the_frame() {
+        let (x, y) = (0.0..1.0, 0.0..1.0);
+        assert_eq!(
+            clip_segment((0.5, 0.5), (0.5, 2.0), &x, &y),
+            Some([(0.5, 0.5), (0.5, 1.0)])
+        );
+        assert_eq!(clip_segment((2.0, 0.0), (3.0, 1.0), &x, &y), None);
+        assert_eq!(
+            clip_segment((-1.0, 0.5), (2.0, 0.5), &x, &y),
+            Some([(0.0, 0.5), (1.0, 0.5)])
+        );
     }
 
     #[test]
@@ -763,7 +1055,8 @@ mod tests {
     #[test]
     fn colour_maps_and_ranges() {
         let d = ColourMap::Diverging;
-        assert_eq!(d.range(-1.0, 3.0), (-3.0, 3.0));
+        assert_eq!(d.range(-1.0, 3.0), (-1.0, 3.0));
+        assert_eq!(d.range(0.0, 3.0), (-3.0, 3.0));
         assert_eq!(d.range(0.0, 0.0), (-1.0, 1.0));
         let white = d.colour(0.0, (-3.0, 3.0));
         assert!(white.0 > 240 && white.1 > 240 && white.2 > 240);
@@ -790,6 +1083,20 @@ mod tests {
         let every_other: Vec<usize> = (0..1500).step_by(2).collect();
         assert_eq!(subsample(1500, 800), every_other);
         assert_eq!(subsample(5, 800), vec![0, 1, 2, 3, 4]);
+    }
+
+    #[test]
+    fn the_diverging_scale_gives_tension_and_compression_their_own_half() {
+        let d = ColourMap::Diverging;
+        // -1.4 on (-1.5, 5.7): nearly the darkest blue, where the symmetric +-5.7 gave a pale
+        // blue.
+        let tension = d.colour(-1.4, (-1.5, 5.7));
+        let pale = d.colour(-1.4, (-5.7, 5.7));
+        assert!(tension.0 < 30 && tension.2 > 100, "{tension:?}");
+        assert!(pale.0 > 150, "{pale:?}");
+        assert_eq!(d.colour(0.0, (-1.5, 5.7)), RGBColor(247, 247, 247));
+        assert_eq!(d.colour(5.7, (-1.5, 5.7)), RGBColor(103, 0, 31));
+        assert_eq!(d.colour(-1.5, (-1.5, 5.7)), RGBColor(5, 48, 97));
     }
 
     #[test]

@@ -189,8 +189,8 @@ pub fn write(report: &Report, dir: &Path) -> Result<Vec<PathBuf>> {
         plot_lines_noted(
             &path,
             &f.title,
-            "time (us)",
-            "stress (GPa, compression positive)",
+            "time [us]",
+            "stress [GPa] (compression positive)",
             &f.series,
             &f.notes,
         )

@@ -285,6 +285,7 @@ fn shock_group(
                     "RMS 20 vs 10 um {d1:.4} GPa; 10 vs 5 um {d2:.4} GPa"
                 )],
                 points: vec![],
+                y_range: None,
             },
         });
     }
@@ -841,6 +842,7 @@ fn shock_figure(run: &str, r: &ShockRecord, file: &str) -> Figure {
                 f.arrival_us, f.plateau, f.release_us
             )],
             points: vec![(f.arrival_us, 0.5 * f.plateau), (f.release_us, f.plateau - 0.03)],
+            y_range: None,
         },
     }
 }
@@ -872,6 +874,7 @@ fn spall_figure(run: &str, r: &SpallRecord, file: &str) -> Figure {
                 r.cuts.first().map_or(f64::NAN, |c| c.0 * 1e3)
             )],
             points: vec![(f.pullback_min_us, f.pullback_min)],
+            y_range: None,
         },
     }
 }
@@ -907,6 +910,7 @@ fn against_1d_figure(run: &str, gauge: &Trace, one: &SpallRecord, file: &str) ->
                 100.0 * rms / plateau
             )],
             points: vec![],
+            y_range: None,
         },
     }
 }
