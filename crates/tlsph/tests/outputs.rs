@@ -86,6 +86,24 @@ fn attr<'t>(tag: &'t str, key: &str) -> &'t str {
 /// One array of a VTU: name, little-endian 8-byte words, raw bytes.
 type Array = (String, Vec<u64>, Vec<u8>);
 
+/// One zlib-compressed array at the start of `data` (`vtkZLibDataCompressor`: the `UInt64`
+/// words `[blocks, block size, partial last block, compressed sizes]`, then the blocks): its
+/// raw bytes.
+fn decompress(data: &[u8]) -> Vec<u8> {
+    use std::io::Read;
+    let word = |k: usize| u64::from_le_bytes(data[8 * k..8 * k + 8].try_into().unwrap()) as usize;
+    let mut at = 8 * (3 + word(0));
+    let mut raw = Vec::new();
+    for b in 0..word(0) {
+        let size = word(3 + b);
+        flate2::read::ZlibDecoder::new(&data[at..at + size])
+            .read_to_end(&mut raw)
+            .unwrap();
+        at += size;
+    }
+    raw
+}
+
 /// A VTU of the project's writer read back: `NumberOfCells`, and each array by name as raw
 /// little-endian words.
 fn read_vtu(path: &Path) -> (usize, Vec<Array>) {
@@ -101,8 +119,7 @@ fn read_vtu(path: &Path) -> (usize, Vec<Array>) {
         .map(|(i, _)| {
             let tag = &header[i..i + header[i..].find("/>").unwrap()];
             let offset: usize = attr(tag, "offset").parse().unwrap();
-            let count = u64::from_le_bytes(data[offset..offset + 8].try_into().unwrap()) as usize;
-            let bytes = data[offset + 8..offset + 8 + count].to_vec();
+            let bytes = decompress(&data[offset..]);
             let words = bytes
                 .chunks_exact(8)
                 .map(|c| u64::from_le_bytes(c.try_into().unwrap()))

@@ -39,6 +39,9 @@ pub struct CsvTable {
     out: BufWriter<File>,
     /// The line buffer of [`CsvTable::row`].
     line: String,
+    /// Significant digits of the values after the first column (the time, always in full);
+    /// `None`: every value in full.
+    digits: Option<usize>,
 }
 
 impl CsvTable {
@@ -49,6 +52,7 @@ impl CsvTable {
             path: path.to_path_buf(),
             out: BufWriter::new(file),
             line: String::new(),
+            digits: None,
         };
         t.write_line(&header.join(","))?;
         Ok(t)
@@ -79,11 +83,21 @@ impl CsvTable {
             path: path.to_path_buf(),
             out: BufWriter::new(file),
             line: String::new(),
+            digits: None,
         })
     }
 
-    /// Appends one row of numbers (full precision), formatted into one line buffer kept from
-    /// row to row (the x-t tables write hundreds of numbers a row, hundreds of rows a run).
+    /// The table with its values after the first column rounded to `digits` significant
+    /// digits (at least 1), each written as the shortest number that reads back as the
+    /// rounded value (`-1.23457e9`; zero as `0`).
+    pub fn with_significant_digits(mut self, digits: usize) -> Self {
+        self.digits = Some(digits.max(1));
+        self
+    }
+
+    /// Appends one row of numbers (full precision, or the values after the first rounded to
+    /// [`CsvTable::with_significant_digits`]), formatted into one line buffer kept from row to
+    /// row (the x-t tables write hundreds of numbers a row, hundreds of rows a run).
     pub fn row(&mut self, values: &[f64]) -> Result<()> {
         use std::fmt::Write as _;
         let mut line = std::mem::take(&mut self.line);
@@ -93,7 +107,20 @@ impl CsvTable {
                 line.push(',');
             }
             // Writing into a `String` cannot fail.
-            let _ = write!(line, "{v:e}");
+            match self.digits.filter(|_| k > 0 && v.is_finite()) {
+                Some(d) => {
+                    let rounded: f64 = format!("{v:.p$e}", p = d - 1).parse().unwrap_or(*v);
+                    // Zero, the most frequent value of the damage history, in one character.
+                    if rounded == 0.0 {
+                        line.push('0');
+                    } else {
+                        let _ = write!(line, "{rounded:e}");
+                    }
+                }
+                None => {
+                    let _ = write!(line, "{v:e}");
+                }
+            }
         }
         let written = self.write_line(&line);
         self.line = line;
@@ -152,4 +179,28 @@ pub fn peak_memory_bytes() -> u64 {
                 .and_then(|l| l.split_whitespace().nth(1)?.parse::<u64>().ok())
         })
         .map_or(0, |kb| kb * 1024)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounded_tables_keep_the_time_in_full_and_six_digits_of_the_rest() {
+        let dir = std::env::temp_dir().join(format!("tlsph-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("xt.csv");
+        let header = ["time", "a", "b", "c"].map(String::from);
+        let mut t = CsvTable::create(&path, &header)
+            .unwrap()
+            .with_significant_digits(6);
+        t.row(&[1.2345678901234e-7, -1.234567890123e9, 0.0, f64::NAN])
+            .unwrap();
+        drop(t);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text, "time,a,b,c\n1.2345678901234e-7,-1.23457e9,0,NaN\n");
+        let (_, rows) = read_csv(&path).unwrap();
+        assert!((rows[0][1] / -1.234567890123e9 - 1.0).abs() < 5e-6);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -35,6 +35,9 @@ const SNAPSHOTS_PVD: &str = "particles.pvd";
 const SNAPSHOTS_DIR: &str = "snapshots";
 /// At most this many columns in the x-t history.
 const XT_COLUMNS: usize = 600;
+/// Significant digits of the values of the x-t histories (`xt_stress.csv`, `xt_damage.csv`;
+/// the time in full).
+const XT_DIGITS: usize = 6;
 
 /// How to run.
 #[derive(Debug, Clone)]
@@ -221,8 +224,10 @@ impl Recorder {
                 sim.topology().lattice().origin[0] + centre * sim.topology().lattice().spacing
             )
         }));
-        let xt = table("xt_stress.csv", &xt_header)?;
-        let xt_damage = table("xt_damage.csv", &xt_header)?;
+        // The x-t histories with six significant digits, ample for their figures and half
+        // the size of the full precision.
+        let xt = table("xt_stress.csv", &xt_header)?.with_significant_digits(XT_DIGITS);
+        let xt_damage = table("xt_damage.csv", &xt_header)?.with_significant_digits(XT_DIGITS);
         let series = |pvd_name: &str, subdir: &str| -> Result<PvdSeries> {
             let pvd = |e| Error::io(dir.join(pvd_name), e);
             let series = PvdSeries::new(dir, pvd_name, subdir).map_err(pvd)?;

@@ -5,9 +5,10 @@
 //! data; a surface ([`write_cells_vtu`]) has cells of one shape (`VTK_LINE`
 //! or `VTK_QUAD`) and cell data. All arrays (points, cells, point and cell
 //! data) are stored as appended raw binary in a single
-//! `<AppendedData encoding="raw">` block: little-endian, `header_type="UInt64"`
-//! (each array is preceded by its byte count as a `u64`), `Float64` points and
-//! fields, `Int64` connectivity and offsets, `UInt8` cell types.
+//! `<AppendedData encoding="raw">` block, compressed with zlib
+//! (`compressor="vtkZLibDataCompressor"`, [`compressed`]: lossless, a fifth of the
+//! size): little-endian, `header_type="UInt64"`, `Float64` points and fields,
+//! `Int64` connectivity and offsets, `UInt8` cell types.
 //!
 //! A [`PvdSeries`] collects snapshots into a ParaView `.pvd` collection that
 //! is rewritten atomically after every snapshot, so it can be opened at any
@@ -19,6 +20,8 @@
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Component, Path, PathBuf};
+
+pub mod compressed;
 
 /// VTK cell type of a single-point cell.
 const VTK_VERTEX: u8 = 1;
@@ -94,9 +97,15 @@ impl Payload<'_> {
         }
     }
 
-    /// Writes the UInt64 byte count followed by the little-endian values.
+    /// The values, little-endian.
+    fn bytes(&self) -> io::Result<Vec<u8>> {
+        let mut out = Vec::with_capacity(self.byte_len());
+        self.write_to(&mut out)?;
+        Ok(out)
+    }
+
+    /// Writes the little-endian values.
     fn write_to<W: Write>(&self, w: &mut W) -> io::Result<()> {
-        w.write_all(&(self.byte_len() as u64).to_le_bytes())?;
         match *self {
             Payload::F64(d) => d.iter().try_for_each(|v| w.write_all(&v.to_le_bytes())),
             Payload::I64(d) => d.iter().try_for_each(|v| w.write_all(&v.to_le_bytes())),
@@ -205,7 +214,7 @@ struct Topology<'a> {
 /// Every point becomes a `VTK_VERTEX` cell (type 1). Points and fields are
 /// stored as `Float64`, connectivity and offsets as `Int64`, cell types as
 /// `UInt8`, all in one appended raw binary block (`header_type="UInt64"`,
-/// little-endian). The file is written to `<path>.tmp` and renamed to `path`,
+/// little-endian), each array compressed with zlib ([`compressed`]). The file is written to `<path>.tmp` and renamed to `path`,
 /// so `path` is either absent, the previous version or complete.
 ///
 /// # Errors
@@ -313,6 +322,10 @@ fn write_grid(
         Array::new("UInt8", "types", None, topology.types),
     ]);
 
+    let blocks = arrays
+        .iter()
+        .map(|a| compressed::block(&a.payload.bytes()?))
+        .collect::<io::Result<Vec<_>>>()?;
     // The binary blocks are stored in the reverse of the tags' document
     // order. meshio converts raw offsets to base64 offsets one block at a
     // time, looking each raw offset up as the first tag (in document order)
@@ -321,14 +334,14 @@ fn write_grid(
     // converted tag comes after the one being looked up.
     let mut tags = vec![String::new(); arrays.len()];
     let mut offset = 0usize;
-    for (tag, array) in tags.iter_mut().zip(&arrays).rev() {
+    for ((tag, array), block) in tags.iter_mut().zip(&arrays).zip(&blocks).rev() {
         *tag = format!("        <DataArray {} offset=\"{offset}\"/>\n", array.attrs);
-        offset += 8 + array.payload.byte_len();
+        offset += block.len();
     }
     let (np, nc) = (point_fields.len(), point_fields.len() + cell_fields.len());
     let xml = format!(
         "<?xml version=\"1.0\"?>
-<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">
+<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" compressor=\"{}\">
   <UnstructuredGrid>
     <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{cells}\">
       <PointData>\n{}      </PointData>
@@ -339,6 +352,7 @@ fn write_grid(
   </UnstructuredGrid>
   <AppendedData encoding=\"raw\">
    _",
+        compressed::COMPRESSOR,
         tags[..np].concat(),
         tags[np..nc].concat(),
         tags[nc],
@@ -347,8 +361,8 @@ fn write_grid(
 
     write_atomically(path, |w| {
         w.write_all(xml.as_bytes())?;
-        for array in arrays.iter().rev() {
-            array.payload.write_to(w)?;
+        for block in blocks.iter().rev() {
+            w.write_all(block)?;
         }
         // The newline before the closing tag is required by meshio, which
         // drops everything after the last newline of the appended block.

@@ -27,8 +27,9 @@ fn attr<'t>(tag: &'t str, key: &str) -> Option<&'t str> {
 type Array = (String, String, usize, Vec<u8>);
 
 /// Splits a `.vtu` into its XML header (up to the `AppendedData` tag),
-/// the DataArray offsets in document order and the arrays, checking the
-/// framing: `_` first, contiguous UInt64-counted blocks, proper closing.
+/// the DataArray offsets in document order and the arrays (decompressed),
+/// checking the framing: `_` first, contiguous compressed blocks, proper
+/// closing.
 fn parse(path: &Path) -> (String, Vec<usize>, Vec<Array>) {
     let raw = fs::read(path).unwrap();
     let marker = b"<AppendedData encoding=\"raw\">";
@@ -57,11 +58,11 @@ fn parse(path: &Path) -> (String, Vec<usize>, Vec<Array>) {
         let (tag, at) = (tags[i], offsets[i]);
         assert_eq!(at, next, "arrays must be contiguous");
         assert_eq!(attr(tag, "format"), Some("appended"));
-        let count = u64::from_le_bytes(data[at..at + 8].try_into().unwrap()) as usize;
-        next = at + 8 + count;
+        let (raw, used) = compressed::read_block(&data[at..]);
+        next = at + used;
         let comps = attr(tag, "NumberOfComponents").map_or(1, |c| c.parse().unwrap());
         let (name, ty) = (attr(tag, "Name").unwrap(), attr(tag, "type").unwrap());
-        arrays.push((name.into(), ty.into(), comps, data[at + 8..next].to_vec()));
+        arrays.push((name.into(), ty.into(), comps, raw));
     }
     assert_eq!(
         &data[next..],
@@ -107,6 +108,7 @@ fn vtu_round_trips_header_framing_and_values() {
     assert!(header.starts_with("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\""));
     for needle in [
         "header_type=\"UInt64\"",
+        "compressor=\"vtkZLibDataCompressor\"",
         "byte_order=\"LittleEndian\"",
         "<Piece NumberOfPoints=\"3\" NumberOfCells=\"3\">",
         "Name=\"a&lt;b&amp;&quot;c&quot;\"",
