@@ -123,7 +123,7 @@ enum Command {
     /// report.html and their figures; exit status 2 if a check fails.
     Validate {
         /// 1D without damage at dx = 10 um, with damage at 20 um, and a narrow 2D slab against
-        /// 1D (about a minute); without it, the sections at their documented resolutions.
+        /// 1D (seconds); without it, the sections at their documented resolutions.
         #[arg(long)]
         quick: bool,
         /// Run only this part of the suite (may be given more than once); the columns compare
@@ -132,6 +132,23 @@ enum Command {
         only: Vec<Group>,
         /// Where to write the report and its figures.
         #[arg(long, default_value = "out/validate")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Run the three canonical 1D cases as their files are and write the numbers the documents
+    /// quote from them (README.md, cases/README.md, docs/spall-analysis.md, where marked
+    /// `<!--n KEY-->`); with --check compare instead, exit status 2 on a difference.
+    Numbers {
+        /// The repository's root, where README.md is.
+        #[arg(long, default_value = ".")]
+        root: PathBuf,
+        /// Compare the documents with the runs and change nothing.
+        #[arg(long)]
+        check: bool,
+        /// Where the runs write their outputs.
+        #[arg(long, default_value = "out/numbers")]
         out: PathBuf,
         /// Worker threads (default: all cores).
         #[arg(long)]
@@ -330,6 +347,12 @@ fn execute(cli: Cli, ranks: &Ranks) -> Result<Outcome> {
             out,
             threads,
         } => return validate(quick, &only, &out, threads),
+        Command::Numbers {
+            root,
+            check,
+            out,
+            threads,
+        } => return numbers(&root, check, &out, threads),
         Command::Check {
             case,
             set,
@@ -524,6 +547,84 @@ fn validate_on_pool(quick: bool, only: &[Group], out: &std::path::Path) -> Resul
         Outcome::Done
     } else {
         Outcome::ChecksFailed
+    })
+}
+
+/// `tlsph numbers`: the canonical runs' numbers written into (or, with `check`, compared with)
+/// the documents under `root`.
+fn numbers(
+    root: &std::path::Path,
+    check: bool,
+    out: &std::path::Path,
+    threads: Option<usize>,
+) -> Result<Outcome> {
+    use tlsph::validation::numbers::{differences, marks, measure, rewrite, DOCUMENTS};
+    start_threads(threads)?;
+    let texts = DOCUMENTS
+        .iter()
+        .map(|d| {
+            let path = root.join(d);
+            std::fs::read_to_string(&path)
+                .with_context(|| {
+                    format!(
+                        "{} (give the repository's root with --root)",
+                        path.display()
+                    )
+                })
+                .map(|t| (path, t))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let started = Instant::now();
+    let numbers = on_pool(|| {
+        measure(out, &mut |case| {
+            eprintln!(
+                "numbers: {case} (at {:.0} s)",
+                started.elapsed().as_secs_f64()
+            )
+        })
+    })?;
+    let mut failed = false;
+    for (path, text) in &texts {
+        if check {
+            let d = differences(text, &numbers);
+            for line in &d {
+                eprintln!("{}: {line}", path.display());
+            }
+            failed |= !d.is_empty();
+            println!(
+                "{}: {} numbers, {} differ",
+                path.display(),
+                marks(text).len(),
+                d.len()
+            );
+        } else {
+            let (new, unknown) = rewrite(text, &numbers);
+            if !unknown.is_empty() {
+                anyhow::bail!(
+                    "{}: marks of no number: {}",
+                    path.display(),
+                    unknown.join(", ")
+                );
+            }
+            let changed = marks(text)
+                .iter()
+                .zip(marks(&new))
+                .filter(|(a, b)| text[a.span.clone()] != new[b.span.clone()])
+                .count();
+            if new != *text {
+                std::fs::write(path, &new).with_context(|| path.display().to_string())?;
+            }
+            println!(
+                "{}: {} numbers, {changed} rewritten",
+                path.display(),
+                marks(text).len()
+            );
+        }
+    }
+    Ok(if failed {
+        Outcome::ChecksFailed
+    } else {
+        Outcome::Done
     })
 }
 

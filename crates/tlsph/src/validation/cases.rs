@@ -9,6 +9,9 @@ use crate::error::{Error, Result};
 pub const NODAMAGE_1D: &str = "plate_impact_1d_nodamage.toml";
 /// `cases/plate_impact_1d.toml`: the canonical 1D impact with Cochran-Banner spall.
 pub const DAMAGE_1D: &str = "plate_impact_1d.toml";
+/// `cases/plate_impact_1d_free_surface.toml`: the canonical 1D impact with damage and a free
+/// rear surface (no window).
+pub const FREE_SURFACE_1D: &str = "plate_impact_1d_free_surface.toml";
 /// `cases/plate_impact_2d.toml`: the plane-strain slab with symmetry planes.
 pub const SLAB_2D: &str = "plate_impact_2d.toml";
 /// `cases/plate_impact_3d.toml`: the square column with symmetry planes.
@@ -19,7 +22,7 @@ pub const TURNED_2D: &str = "plate_impact_2d_turned.toml";
 pub const TURNED_3D: &str = "plate_impact_3d_turned.toml";
 
 /// Every case file the validation reads: its name in `cases/` and its text.
-const CASES: [(&str, &str); 6] = [
+const CASES: [(&str, &str); 7] = [
     (
         NODAMAGE_1D,
         include_str!("../../../../cases/plate_impact_1d_nodamage.toml"),
@@ -27,6 +30,10 @@ const CASES: [(&str, &str); 6] = [
     (
         DAMAGE_1D,
         include_str!("../../../../cases/plate_impact_1d.toml"),
+    ),
+    (
+        FREE_SURFACE_1D,
+        include_str!("../../../../cases/plate_impact_1d_free_surface.toml"),
     ),
     (
         SLAB_2D,

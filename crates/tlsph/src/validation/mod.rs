@@ -15,6 +15,7 @@ pub mod cases;
 pub mod check;
 pub mod column;
 pub mod features;
+pub mod numbers;
 pub mod report;
 pub mod shocked;
 pub mod spalled;
