@@ -107,6 +107,7 @@ fn parse_columns(text: &str, path: &Path, columns: &str) -> Result<ReferenceTrac
     };
     let mut first = true;
     let mut unit = None;
+    let mut header_line = 1;
     for (n, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
@@ -118,6 +119,7 @@ fn parse_columns(text: &str, path: &Path, columns: &str) -> Result<ReferenceTrac
         first = false;
         if is_header {
             unit = time_unit(line);
+            header_line = n + 1;
             continue;
         }
         match numbers.as_deref() {
@@ -155,10 +157,10 @@ fn parse_columns(text: &str, path: &Path, columns: &str) -> Result<ReferenceTrac
                 .fold((f64::MAX, f64::MIN), |(a, b), &t| (a.min(t), b.max(t)));
             if hi - lo < SHORTEST_RECORD_US {
                 return Err(bad(
-                    0,
+                    header_line,
                     format!(
                         "the time column runs from {lo:e} to {hi:e}: in us (the default) the \
-                         record would last {:.3e} ps, so its time is in another unit (s, as in \
+                         record would last {:.3} ps, so its time is in another unit (s, as in \
                          a run's gauges.csv?); name the unit in the header, e.g. `time_s` or \
                          `time (s)`, or give the time in us",
                         (hi - lo) * 1e6
