@@ -426,7 +426,7 @@ fn check_names_the_contact_interfaces_and_the_spall_planes_apart() {
     let check = |name: &str| check_with(name, &[]);
     let spall = check("plate_impact_1d.toml");
     assert!(
-        spall.contains("  1 contact interface(s) between bodies")
+        spall.contains("  1 contact cell face(s) between bodies")
             && spall.contains("  1498 spall cell face(s)")
             && !spall.contains("spall plane")
             && !spall.contains("pairs"),
@@ -437,12 +437,14 @@ fn check_names_the_contact_interfaces_and_the_spall_planes_apart() {
         &["--set", "material.copper.damage.variant=opening"],
     );
     assert!(
-        planes.contains("  1498 spall plane(s)") && !planes.contains("cell face"),
+        planes.contains("  1498 spall plane(s)")
+            && planes.contains("  1 contact cell face(s) between bodies")
+            && !planes.contains("spall cell face"),
         "{planes}"
     );
     let intact = check("plate_impact_1d_nodamage.toml");
     assert!(
-        intact.contains("  1 contact interface(s)")
+        intact.contains("  1 contact cell face(s)")
             && !intact.contains("spall plane")
             && intact.contains("  no damage model: nothing can fail"),
         "{intact}"

@@ -422,7 +422,7 @@ fn a_run_restarts_from_its_checkpoints_bit_for_bit_on_any_number_of_ranks() {
     let o = single(&run_args(&case, &one, &end));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // One checkpoint, at 0.32 us: the restart runs through the spall planes' cuts (0.34-0.37
-    // us) and the flyer's separation at the contact plane.
+    // us) and the flyer's separation at the contact faces.
     // On 3 ranks the target's spall planes lie in rank 1's slab, so a restart on other ranks
     // takes their state from a file other than the first.
     let out = root.join("ranks3");

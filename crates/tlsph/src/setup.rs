@@ -174,7 +174,7 @@ fn symmetry_planes<const D: usize>(
             return Err(Error::invalid(
                 key("normal"),
                 "must be normal to y or z: symmetry planes are the lateral faces of the \
-                 column (along x the bodies end in free faces or contact planes)",
+                 column (along x the bodies end in free faces or in contact)",
             ));
         }
         let ax = AXES[axis];
@@ -320,13 +320,68 @@ fn periods<const D: usize>(
     Ok(out)
 }
 
+/// Whether the point `c` of the plane normal to `axis` between two bodies lies within the
+/// cross-section of body `b`: inside its box along every other axis and within its radius. A
+/// point beyond a symmetry plane is taken back to its image first, a periodic axis is spanned
+/// by every body; the box is closed at a symmetry plane (the body continues in its image) and
+/// open at a free edge, so that a segment through the edge of the shared face counts as
+/// outside.
+fn shared_face<const D: usize>(
+    b: &BodySetup<D>,
+    axis: usize,
+    symmetry: &[SymmetryPlane],
+    periods: &[Period],
+    c: &Vector<D>,
+    tol: f64,
+) -> bool {
+    let mut c = *c;
+    for k in (0..D).filter(|&k| k != axis) {
+        if periods.iter().any(|p| p.axis == k) {
+            continue;
+        }
+        let planes: Vec<f64> = symmetry
+            .iter()
+            .filter(|s| s.axis == k)
+            .map(|s| s.position)
+            .collect();
+        // Reflections until the point lies on the bodies' side of every plane (at most one
+        // plane a side, so twice each suffices).
+        for _ in 0..2 * planes.len() {
+            for &p in &planes {
+                let above = b.lo[k] >= p - tol;
+                if (above && c[k] < p) || (!above && c[k] > p) {
+                    c[k] = 2.0 * p - c[k];
+                }
+            }
+        }
+        let mirrored = |x: f64| planes.iter().any(|&p| (p - x).abs() <= tol);
+        let inside_lo = if mirrored(b.lo[k]) {
+            c[k] >= b.lo[k] - tol
+        } else {
+            c[k] > b.lo[k] + tol
+        };
+        let inside_hi = if mirrored(b.hi[k]) {
+            c[k] <= b.hi[k] + tol
+        } else {
+            c[k] < b.hi[k] - tol
+        };
+        if !(inside_lo && inside_hi) {
+            return false;
+        }
+    }
+    match (b.radius, D, axis) {
+        (Some(r), 3, 0) => c[1] * c[1] + c[2] * c[2] < r * r,
+        _ => true,
+    }
+}
+
 fn overlaps<const D: usize>(a: &BodySetup<D>, b: &BodySetup<D>, tol: f64) -> bool {
     (0..D).all(|k| a.lo[k].max(b.lo[k]) < a.hi[k].min(b.hi[k]) - tol)
 }
 
 impl<const D: usize> Simulation<D> {
     /// Builds a simulation: fills the bodies, sorts the particles by layer, finds the bonds,
-    /// computes the correction matrices and sets up the contact planes.
+    /// computes the correction matrices and sets up what opens between particles.
     pub fn new(setup: Setup<D>) -> Result<Self> {
         Self::build(setup, None)
     }
@@ -456,58 +511,41 @@ impl<const D: usize> Simulation<D> {
             layer_start[k + 1] += layer_start[k];
         }
 
-        // Which bodies touch, and the planes of their interfaces.
+        // Which bodies touch, the planes of their interfaces, and which of them are in contact.
         let nb = setup.bodies.len();
         let mut connected = vec![false; nb * nb];
         let mut contact_axis: Vec<Option<usize>> = vec![None; nb * nb];
-        let mut plane_kind = vec![PlaneKind::Solid; layers.saturating_sub(1)];
+        let mut interface_plane: Vec<Option<(usize, f64)>> = vec![None; nb * nb];
         for a in 0..nb {
             connected[a * nb + a] = true;
             for b in a + 1..nb {
                 let (ba, bb) = (&setup.bodies[a], &setup.bodies[b]);
-                let Some((axis, same)) = touching(ba, bb, tol) else {
+                let Some((axis, _)) = touching(ba, bb, tol) else {
                     continue;
                 };
                 connected[a * nb + b] = true;
                 connected[b * nb + a] = true;
+                let position = if (ba.hi[axis] - bb.lo[axis]).abs() < tol {
+                    ba.hi[axis]
+                } else {
+                    bb.hi[axis]
+                };
+                interface_plane[a * nb + b] = Some((axis, position));
+                interface_plane[b * nb + a] = Some((axis, position));
                 let kind = setup
                     .interfaces
                     .iter()
                     .find(|f| f.bodies == [a, b] || f.bodies == [b, a])
                     .map_or(InterfaceKind::Contact, |f| f.kind);
-                if kind == InterfaceKind::Bonded {
-                    continue;
-                }
-                let key = format!("interface.{}.{}", ba.name, bb.name);
-                if turned {
-                    // Contact on the faces of the cells between the two bodies (`cracks`).
+                if kind == InterfaceKind::Contact {
+                    // Contact on the faces of the cells between the two bodies (`cracks`), on
+                    // any lattice and over any part of a face the bodies share.
                     contact_axis[a * nb + b] = Some(axis);
                     contact_axis[b * nb + a] = Some(axis);
-                    continue;
                 }
-                if axis != 0 {
-                    return Err(Error::invalid(
-                        key,
-                        "a contact interface must be normal to x (bodies touching along y or z \
-                         can only be `bonded`)",
-                    ));
-                }
-                if !same {
-                    return Err(Error::invalid(
-                        key,
-                        "a contact interface needs both bodies to have the same cross-section \
-                         (contact acts on whole lattice planes)",
-                    ));
-                }
-                let plane_x = if (ba.hi[0] - bb.lo[0]).abs() < tol {
-                    ba.hi[0]
-                } else {
-                    bb.hi[0]
-                };
-                let k = ((plane_x - origin[0]) / dx).round() as usize - 1;
-                plane_kind[k] = PlaneKind::Contact;
             }
         }
+        let mut plane_kind = vec![PlaneKind::Solid; layers.saturating_sub(1)];
 
         // The symmetry planes (their mirror images follow the real particles, below).
         let symmetry = symmetry_planes(&setup, &origin, tol)?;
@@ -636,8 +674,28 @@ impl<const D: usize> Simulation<D> {
             .iter()
             .map(|&m| setup.materials[m as usize].density * cell_volume)
             .collect();
+        // A bond between two bodies only where its reference segment crosses the face they
+        // share inside both bodies' cross-sections: a flyer narrower than its target has no
+        // bonds from its corner to the target beyond its edge, through the empty space beside
+        // it (`shared_face`).
+        let within = |b: usize, axis: usize, c: &Vector<D>| {
+            shared_face(&setup.bodies[b], axis, &symmetry, &periods, c, tol)
+        };
         let may_bond = |i: usize, j: usize| {
-            (i < real || j < real) && connected[body_of[i] as usize * nb + body_of[j] as usize]
+            let (a, b) = (body_of[i] as usize, body_of[j] as usize);
+            if !((i < real || j < real) && connected[a * nb + b]) {
+                return false;
+            }
+            let Some((axis, p)) = interface_plane[a * nb + b] else {
+                return true;
+            };
+            let (xi, xj) = (&x0[i], &x0[j]);
+            if (xj[axis] - xi[axis]).abs() < tol {
+                return false;
+            }
+            let t = (p - xi[axis]) / (xj[axis] - xi[axis]);
+            let c = xi + (xj - xi) * t;
+            within(a, axis, &c) && within(b, axis, &c)
         };
         // The pairs (and the pair index of a bond) exist for the seed's literal bond damage
         // only; every other model keeps its state on particles and planes.
@@ -675,7 +733,7 @@ impl<const D: usize> Simulation<D> {
             }
         }
         // The faces that can open: inside bodies with the facet variant of Cochran-Banner
-        // damage, and between bodies in contact on a turned lattice.
+        // damage, and between bodies in contact (on any lattice).
         let facet_law = |b: usize| {
             let damage = setup.materials[setup.bodies[b].material].damage.as_ref()?;
             damage.facet_law()
@@ -736,20 +794,12 @@ impl<const D: usize> Simulation<D> {
         let mut correction =
             compute_correction_with(&x0, &volume0, &bonds, &bond_kernels, |_, _| true);
         mirror(&mut correction);
-        // A bond within a material, or across a contact plane; a particle with any other bond
+        // A bond within a material, or across a contact face; a particle with any other bond
         // sits at a bonded material interface.
-        let crosses_contact = |i: usize, j: usize| {
-            let (a, b) = (
-                layer[i].min(layer[j]) as usize,
-                layer[i].max(layer[j]) as usize,
-            );
-            (a..b).any(|k| plane_kind[k] == PlaneKind::Contact)
-        };
-        let own_side = |i: usize, j: usize| {
-            material_of[i] == material_of[j]
-                || crosses_contact(i, j)
-                || contact_pairs.contains(&(i, j))
-        };
+        let crosses_contact =
+            |i: usize, j: usize| contact_pairs.contains(&(i, j)) || contact_pairs.contains(&(j, i));
+        let own_side =
+            |i: usize, j: usize| material_of[i] == material_of[j] || crosses_contact(i, j);
         // A rank books the interface work of its own particles only.
         let booked = domain.as_ref().map_or(0..real, |d| d.owned.clone());
         let interface_particles: Vec<usize> = booked

@@ -640,7 +640,7 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
         "{} faces",
         p.sim.damage().faces().expect("cell faces").len()
     );
-    // The one plane left is the contact plane between flyer and target.
+    // No spall plane: the faces are the default.
     let cohesive = |planes: &tlsph::planes::Planes| {
         planes
             .active
@@ -672,6 +672,12 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
     );
     assert_ne!(opening, column);
     let p = build_2d(&opening);
-    assert!(p.sim.damage().faces().is_none());
+    // The faces left are the contact between flyer and target: no cohesive face.
+    let faces = p.sim.damage().faces().expect("the contact faces");
+    assert!(!faces.is_empty());
+    assert!(faces
+        .kind
+        .iter()
+        .all(|k| matches!(k, tlsph::cracks::FaceKind::Contact)));
     assert!(p.sim.damage().planes().map_or(0, cohesive) > 100);
 }

@@ -284,9 +284,13 @@ fn a_completed_run_removes_its_checkpoint_and_counts_the_wall_time_of_every_part
     assert_eq!(second["checkpoint"], "removed");
     assert!(!checkpoint.exists());
     let wall = |s: &serde_json::Value, k: &str| s[k].as_f64().unwrap();
-    assert_eq!(
-        wall(&second, "wall_time_total_s"),
-        wall(&first, "wall_time_s") + wall(&second, "wall_time_s")
+    // To the last bits of the numbers as read back (serde_json's parse of a float is not
+    // correctly rounded in its last bit).
+    let total = wall(&second, "wall_time_total_s");
+    let parts = wall(&first, "wall_time_s") + wall(&second, "wall_time_s");
+    assert!(
+        (total - parts).abs() <= 1e-12 * total,
+        "{total} against {parts}"
     );
     // Kept on request; none without a checkpoint.
     let mut periodic = set.clone();

@@ -357,7 +357,6 @@ fn openable<const D: usize>(s: &Simulation<D>) -> String {
     let count = |kind: fn(&PlaneKind) -> bool| {
         planes.map_or(0, |p| p.kind.iter().filter(|k| kind(k)).count())
     };
-    let contact_planes = count(|k| matches!(k, PlaneKind::Contact));
     let spall_planes = count(|k| matches!(k, PlaneKind::Cohesive { .. }));
     let cracks = s.damage().model::<Cracks<D>>();
     let embedded = cracks.map_or(0, |c| c.embedded.iter().filter(|&&e| e).count());
@@ -372,16 +371,10 @@ fn openable<const D: usize>(s: &Simulation<D>) -> String {
     };
     let (contact_faces, spall_faces) = (faces(true), faces(false));
     let mut out = String::new();
-    if contact_planes > 0 {
-        out.push_str(&format!(
-            "  {contact_planes} contact interface(s) between bodies, each a lattice plane cut from \
-             the start (carries compression, opens freely in tension)\n"
-        ));
-    }
     if contact_faces > 0 {
         out.push_str(&format!(
-            "  {contact_faces} contact cell face(s) between bodies on the turned lattice, cut from \
-             the start (carry compression, open freely in tension)\n"
+            "  {contact_faces} contact cell face(s) between bodies, cut from the start (carry \
+             compression, open freely in tension)\n"
         ));
     }
     if spall_planes > 0 {

@@ -243,6 +243,62 @@ pub struct Cracks<const D: usize> {
     step_tangent: HashMap<u32, f64>,
 }
 
+/// The real particles whose bonds may cross one of the faces with the sides `sides`, or `None`
+/// where the faces are in most cells (then every particle's bonds are searched). A bond from
+/// `i` crosses a face where it passes between two cells `c`, `c_up` of particles (real or
+/// ghost) whose sources are the face's sides; `c` lies within `reach` lattice steps of `i` on
+/// every axis: on a grid of cells at least that wide, in the cell of `i` or one beside it. The
+/// cells are marked from every particle whose source is a side, ghosts included, so that a bond
+/// through a periodic or mirror image of a face is found. Where the faces lie on a few planes
+/// (the contact faces between bodies), the bonds of the other particles are not searched at
+/// all.
+fn near_faces<const D: usize>(
+    lattice: &Lattice<D>,
+    g: &CrackGeometry<'_, D>,
+    sides: &[[u32; 2]],
+    reach: i64,
+) -> Option<Vec<bool>> {
+    if 2 * sides.len() >= g.real {
+        return None;
+    }
+    let width = (reach as f64 + 2.0) * lattice.spacing * (D as f64).sqrt();
+    let cell =
+        |x: &Vector<D>| -> [i64; D] { std::array::from_fn(|a| (x[a] / width).floor() as i64) };
+    let source = |k: usize| {
+        if k < g.real {
+            k
+        } else {
+            g.ghost_source[k - g.real] as usize
+        }
+    };
+    let mut side = vec![false; g.real];
+    for &[p, q] in sides {
+        side[p as usize] = true;
+        side[source(q as usize)] = true;
+    }
+    let occupied: std::collections::HashSet<[i64; D]> = (0..g.x0.len())
+        .filter(|&k| side[source(k)])
+        .map(|k| cell(&g.x0[k]))
+        .collect();
+    let neighbours = 3usize.pow(D as u32);
+    Some(
+        (0..g.real)
+            .map(|i| {
+                let c = cell(&g.x0[i]);
+                (0..neighbours).any(|m| {
+                    let mut rest = m;
+                    let around: [i64; D] = std::array::from_fn(|a| {
+                        let d = (rest % 3) as i64 - 1;
+                        rest /= 3;
+                        c[a] + d
+                    });
+                    occupied.contains(&around)
+                })
+            })
+            .collect(),
+    )
+}
+
 /// Integer lattice coordinates of a site.
 fn site_of<const D: usize>(lattice: &Lattice<D>, x: &Vector<D>) -> [i64; D] {
     let u = lattice.rotation.transpose() * (x - lattice.origin) / lattice.spacing;
@@ -411,7 +467,8 @@ impl<const D: usize> Cracks<D> {
         // contact face, bonds an embedded crack may cut).
         let mut owns = vec![false; g.real];
         let mut has = vec![false; g.real];
-        for i in 0..g.real {
+        let near = near_faces(lattice, g, &cracks.sides[..faces], reach);
+        for i in (0..g.real).filter(|&i| near.as_ref().is_none_or(|n| n[i])) {
             for k in g.bonds.row(i) {
                 let j = g.bonds.neighbour[k] as usize;
                 let Some(o) = lattice.offset_of(&(g.x0[j] - g.x0[i])) else {

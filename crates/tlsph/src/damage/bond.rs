@@ -1,10 +1,10 @@
 //! The seed's Cochran-Banner bond damage, applied literally (`variant = "seed_literal"`,
 //! docs/physics.md 3.2-3.5). It is kept for comparison: in 1D it does not cut clean spall planes
-//! and gives a pullback of the wrong shape (docs/physics.md 3.6); the default variant is the plane
-//! opening of `planes` and `contact`.
+//! and gives a pullback of the wrong shape (docs/physics.md 3.6); the default variant is the
+//! opening of the cell faces (`cracks`).
 //!
 //! Per pair `ij` of a damageable body (both particles of one material with this variant, the
-//! pair not crossing a contact plane):
+//! pair not crossing a contact face):
 //!
 //! ```text
 //! |A_ij| = V0_i V0_j |W'(R_ij)|                                     (Pairs::area, TL form)

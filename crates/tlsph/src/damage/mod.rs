@@ -2,10 +2,10 @@
 //! one interface (`opening::OpeningModel`), registered by the builder (`setup`) in the order the
 //! step runs their hooks:
 //!
-//! 1. the lattice planes normal to x (`planes`): contact planes on an unturned lattice and the
-//!    plane variant of Cochran-Banner spall (`variant = "opening"`);
+//! 1. the lattice planes normal to x (`planes`): the plane variant of Cochran-Banner spall
+//!    (`variant = "opening"`), kept for comparison;
 //! 2. the faces of the lattice's cells (`cracks`): Cochran-Banner openings in any direction
-//!    (`variant = "facets"`, the default) and contact on a turned lattice;
+//!    (`variant = "facets"`, the default) and the contact between bodies, on any lattice;
 //! 3. the seed's literal bond damage ([`bond`], `variant = "seed_literal"`);
 //! 4. particle failure ([`particle_failure`]).
 //!

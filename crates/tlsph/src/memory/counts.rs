@@ -25,7 +25,9 @@
 //!   (`n_a - 1` per line of sites along each axis, plus the face to the image above a bounded
 //!   upper face), the crossings (each face of `crossed_faces(o)` of the bonds that stay within
 //!   the body and its images, where it is a face of the body) and the bond slots of the jumps
-//!   (every bond of the body's particles);
+//!   (every bond of the body's particles); in a body without them, the slots of the particles
+//!   within the kernel's reach of a face in contact with another body (the contact faces,
+//!   `cracks`, give them slots from the start);
 //! - the pairs of the seed's literal bond damage, the particles whose start-of-step state is
 //!   kept (bodies with spall planes or cell faces) and those of a body with embedded cracks;
 //! - the lattice layers along x (the planes normal to x), over the bodies' extent.
@@ -398,6 +400,9 @@ pub fn count<const D: usize>(setup: &Setup<D>) -> Counts {
             }
         });
         let mut side = [[Side::Free; 2]; D];
+        // The faces of the box in contact with another body: its contact faces' crossings
+        // give the particles within the kernel's reach of them rows of slots from the start.
+        let mut contact: Vec<usize> = Vec::new();
         for (oi, other) in setup.bodies.iter().enumerate() {
             if oi == bi {
                 continue;
@@ -405,6 +410,13 @@ pub fn count<const D: usize>(setup: &Setup<D>) -> Counts {
             if let Some((axis, _)) = touching(b, other, tol) {
                 let s = usize::from((b.hi[axis] - other.lo[axis]).abs() < tol);
                 side[axis][s] = Side::Joined;
+                let bonded = setup.interfaces.iter().any(|f| {
+                    (f.bodies == [bi, oi] || f.bodies == [oi, bi])
+                        && f.kind == crate::setup::InterfaceKind::Bonded
+                });
+                if !bonded {
+                    contact.push(axis);
+                }
             }
         }
         for s in &setup.symmetry {
@@ -466,6 +478,14 @@ pub fn count<const D: usize>(setup: &Setup<D>) -> Counts {
             .materials
             .get(b.material)
             .and_then(|m| m.damage.as_ref());
+        if damage.and_then(DamageModel::facet_law).is_none() {
+            // The layers whose particles' bonds reach across a contact face (their centres
+            // within the reach), a share of the body's bonds each.
+            let layers = (reach - 0.5).ceil().max(0.0);
+            for &axis in &contact {
+                c.slots += bonds * layers.min(n[axis]) / n[axis].max(1.0);
+            }
+        }
         if damage.and_then(DamageModel::facet_law).is_some() {
             c.faces += share * block.faces();
             c.crossings += share

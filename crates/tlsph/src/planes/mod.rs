@@ -1,4 +1,6 @@
-//! Lattice planes normal to x that can open: contact interfaces and spall planes.
+//! Lattice planes normal to x that can open: the plane model of Cochran-Banner spall
+//! (`variant = "opening"`, docs/physics.md 3.7), kept for comparison with the cell faces
+//! (`cracks`) where a plane normal to x spans the column.
 //!
 //! Plane `k` lies between lattice layers `k` and `k + 1` and spans the whole cross-section of
 //! the column. It carries an opening `delta_k >= 0` (m): a jump of the x displacement across the
@@ -8,11 +10,11 @@
 //! layer; a bond's solid separation is then `xi_j - xi_i`, which subtracts exactly the openings
 //! the bond crosses.
 //!
-//! A plane of kind [`PlaneKind::Contact`] is cut from the start: it transmits compression
-//! through the ordinary bonds while closed and opens freely under tension, which is contact
-//! without switching any bond (docs/physics.md 3.7 item 1). A [`PlaneKind::Cohesive`] plane (inside
-//! a body whose material has Cochran-Banner damage) carries tension up to `sigma_s (1 - delta/D_c)`
-//! and is cut once `delta` reaches `D_c`. [`PlaneKind::Solid`] planes never open.
+//! A [`PlaneKind::Cohesive`] plane (inside a body whose material has the plane variant of
+//! Cochran-Banner damage) carries tension up to `sigma_s (1 - delta/D_c)` and is cut once
+//! `delta` reaches `D_c`; once cut it carries compression only and opens freely in tension.
+//! [`PlaneKind::Solid`] planes never open. (Contact between bodies is on the cell faces,
+//! `cracks`, on every lattice.)
 //!
 //! The return map of the openings and their work (`return_map`) and the outputs reach the step
 //! through the interface of every model of what opens between particles (`opening`).
@@ -31,10 +33,8 @@ use std::ops::Range;
 /// What a lattice plane can do.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PlaneKind {
-    /// Never opens (inside a body without damage, or a bonded interface).
+    /// Never opens (outside the bodies with the plane variant of damage).
     Solid,
-    /// Cut from the start: compression only (an interface of kind `contact`).
-    Contact,
     /// Cochran-Banner spall plane inside a damageable body.
     Cohesive {
         /// Spall strength `sigma_s` (Pa).
@@ -141,10 +141,10 @@ impl Planes {
         out[from..].fill(sum);
     }
 
-    /// Whether the plane is cut (carries no tension): a contact plane, or a spall plane whose
-    /// opening has reached `D_c`.
+    /// Whether the plane is cut (carries no tension): a spall plane whose opening has reached
+    /// `D_c`.
     pub fn is_cut(&self, k: usize) -> bool {
-        self.kind[k] == PlaneKind::Contact || self.cut[k]
+        self.cut[k]
     }
 
     /// Tension the plane can carry at its current opening (Pa): 0 once cut, infinite for a
@@ -152,7 +152,6 @@ impl Planes {
     pub fn tension_limit(&self, k: usize) -> f64 {
         match self.kind[k] {
             PlaneKind::Solid => f64::INFINITY,
-            PlaneKind::Contact => 0.0,
             PlaneKind::Cohesive {
                 spall_strength,
                 critical_opening,
@@ -168,7 +167,7 @@ impl Planes {
         }
     }
 
-    /// Damage of a plane in [0, 1]: `delta / D_c`, 1 once cut (0 for solid and contact planes).
+    /// Damage of a plane in [0, 1]: `delta / D_c`, 1 once cut (0 for solid planes).
     pub fn damage(&self, k: usize) -> f64 {
         match self.kind[k] {
             PlaneKind::Cohesive {
@@ -268,7 +267,6 @@ impl<const D: usize> OpeningModel<D> for Planes {
                 layer[i].min(layer[j]) as usize,
                 layer[i].max(layer[j]) as usize,
             );
-            // Cut by damage: the contact planes, cut from the start, do not count.
             (lo..hi).any(|k| self.cut[k])
         }))
     }
@@ -303,13 +301,14 @@ mod tests {
         };
         let kinds = vec![
             PlaneKind::Solid,
-            PlaneKind::Contact,
+            cohesive,
             cohesive,
             PlaneKind::Solid,
             cohesive,
             PlaneKind::Solid,
         ];
         let mut planes = Planes::new(kinds.clone(), vec![1.0; kinds.len()]);
+        planes.mark_cut(1, 0.0);
         let check = |planes: &Planes| {
             let layers = if planes.kind.is_empty() {
                 0

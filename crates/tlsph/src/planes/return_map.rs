@@ -1,15 +1,14 @@
 //! The return map of the openable lattice planes: contact between bodies and Cochran-Banner
 //! spall planes.
 //!
-//! A plane of kind `Contact` carries no tension. After the trial stress update, each such
-//! plane with traction `T > 0` or opening `delta > 0` gets a Newton correction
-//! `delta <- max(0, delta + T / K)`, with `K = -dT/d delta` from the tangents of the particles
-//! whose bonds cross the plane, and those particles are updated again from the start of the
-//! step with the new opening. This repeats until no opening changes (at most
-//! `Numerics::opening_iterations` sweeps). The result: compression passes through the ordinary
-//! bonds with a full kernel on both sides (no one-sided face particles, no penalty spring, so
-//! no stress halving and no contact ringing), tension opens the plane, an open plane closes
-//! first under compression.
+//! A cohesive plane carries tension up to `sigma_s (1 - delta/D_c)`, a cut one none. After the
+//! trial stress update, each plane with traction above its limit or an opening `delta > 0` gets
+//! a Newton correction `delta <- max(0, delta + (T - T_lim) / K)`, with `K = -dT/d delta` from
+//! the tangents of the particles whose bonds cross the plane, and those particles are updated
+//! again from the start of the step with the new opening. This repeats until no opening changes
+//! (at most `Numerics::opening_iterations` sweeps). Compression passes through the ordinary
+//! bonds with a full kernel on both sides, tension opens the plane, an open plane closes first
+//! under compression.
 //!
 //! The traction across plane `k` is the sum of the pair stress forces of the bonds that cross
 //! it, per unit area of the plane:

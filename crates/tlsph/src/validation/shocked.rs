@@ -38,10 +38,10 @@ pub struct ShockRecord {
     pub precursor_x: [f64; 2],
     /// Precursor level ahead of the shock at 0.8 us (Pa).
     pub precursor_level: f64,
-    /// sigma_xx of the two particles on either side of the flyer/target contact plane at
+    /// sigma_xx of the two particles on either side of the flyer/target contact at
     /// 0.5 us (compression positive) (Pa).
     pub contact_face_stress: [f64; 2],
-    /// The mean of sigma_xx over 0.2-0.5 mm either side of the contact plane at 0.5 us (Pa).
+    /// The mean of sigma_xx over 0.2-0.5 mm either side of the contact at 0.5 us (Pa).
     pub contact_bulk_stress: f64,
     /// Odd-even mode in the copper behind the shock at 0.8 us (fraction of dx).
     pub odd_even_cu: f64,

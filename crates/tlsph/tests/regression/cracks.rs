@@ -14,7 +14,8 @@
 //!   energy drift below 1e-3; no two particles closer than 0.5 dx across a cut face;
 //!
 //! and the same rows for the 3D column turned about z by atan(1/2); and the free-edge plate in
-//! a size that fits CI (dx = 100 um) against 1D at the same dx.
+//! a size that fits CI (dx = 100 um) against 1D at the same dx, and a flyer a third as wide on
+//! it (contact on the cell faces over part of the target's face) against the plate.
 
 use super::features::{one_d, prepare, rms_difference, Trace};
 use super::plate_impact_damage::at;
@@ -361,16 +362,16 @@ history_interval = 1.0e-8
 /// that release arrives hangs on ns-level timing (the plate's cuts lead 1D's by 6-7 ns here;
 /// its 2.0 mm row stops at damage 0.42, docs/cracks.md). (The study at dx = 20 um is in
 /// docs/cracks.md, "The free-edge plate".)
-#[test]
-fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
-    const END: f64 = 2.5e-6;
-    let dx = 1.0e-4;
+/// A 2D plate case of `cases/` at dx = 100 um with its window shortened to 4 mm, run to `end`:
+/// its centre gauge every 5 ns, the simulation at the end and its total energy drift.
+fn plate_at_100um(name: &str, end: f64) -> (Trace, tlsph::case::PreparedCase<2>, f64) {
+    let end_set = format!("time.end={end:e}");
     let sets = [
         "discretisation.spacing=1e-4",
-        "time.end=2.5e-6",
+        end_set.as_str(),
         "body.window.box.max=[9e-3, 15e-3]",
     ];
-    let Prepared::Two(p) = prepare("plate_impact_2d_plate.toml", &sets) else {
+    let Prepared::Two(p) = prepare(name, &sets) else {
         panic!("a 2D case");
     };
     let mut p = *p;
@@ -383,7 +384,7 @@ fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
     let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
     let mut trace = Trace::default();
     let mut next = 0.0;
-    while p.sim.time() < END {
+    while p.sim.time() < end {
         p.sim.step().expect("stable run");
         if p.sim.time() >= next {
             trace.t.push(p.sim.time());
@@ -393,6 +394,15 @@ fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
     }
     let s = &p.sim;
     let energy_error = (s.kinetic_energy() + s.internal_energy()) / e0 - 1.0;
+    (trace, p, energy_error)
+}
+
+#[test]
+fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
+    const END: f64 = 2.5e-6;
+    let dx = 1.0e-4;
+    let (trace, p, energy_error) = plate_at_100um("plate_impact_2d_plate.toml", END);
+    let s = &p.sim;
     let one = record_spall(one_d(prepare(
         "plate_impact_1d.toml",
         &["discretisation.spacing=1e-4", "time.end=2.5e-6"],
@@ -455,6 +465,83 @@ fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
     assert!(
         rows.values().all(|&n| n == across),
         "rows not whole: {rows:?}"
+    );
+    assert!(energy_error.abs() < 1e-3, "energy drift {energy_error}");
+}
+
+/// A flyer narrower than its target on the unturned lattice: `cases/plate_impact_2d_narrow_flyer.toml`
+/// (a flyer 10 mm wide on the 30 mm target of the free-edge plate), at dx = 100 um with the
+/// window shortened to 4 mm, against the free-edge plate at the same dx. The contact between
+/// flyer and target is on the cell faces over the third of the target's face the flyer covers.
+/// The centre gauge (over the central 2 mm) follows the plate's within 1 % RMS of its plateau
+/// until the release from the flyer's edges can reach the gauge's spot, `d / c_l`, with `d`
+/// from the edge of the flyer's impact face to the spot's edge on the gauge plane and `c_l`
+/// copper's longitudinal speed at rest; 0.3 us after it the narrow flyer's gauge has fallen at
+/// least 10 % below the plate's. The target cracks under the flyer only: no face of the target
+/// beyond the flyer's edges is cut.
+#[test]
+fn a_narrow_flyer_gauges_like_the_plate_until_its_edge_release_arrives() {
+    const END: f64 = 2.0e-6;
+    let (plate, _, _) = plate_at_100um("plate_impact_2d_plate.toml", END);
+    let (narrow, p, energy_error) = plate_at_100um("plate_impact_2d_narrow_flyer.toml", END);
+    let s = &p.sim;
+    let model = s.model();
+    let bodies = model.bodies();
+    let flyer = bodies
+        .iter()
+        .find(|b| b.name == "flyer")
+        .expect("a body named `flyer`");
+    let gauge = p
+        .gauges
+        .iter()
+        .find(|g| g.name == "gauge")
+        .expect("a gauge named `gauge`");
+    let half = flyer.hi[1];
+    let spot = gauge.region.expect("a centre spot");
+    let d = (gauge.position[0].powi(2) + (half - spot).powi(2)).sqrt();
+    let copper = &model.materials()[flyer.material];
+    let arrival = d / copper.longitudinal_speed0();
+    let plateau = plate.features().plateau;
+    let rms = rms_difference(&narrow, &plate, arrival);
+    let at = |t: &Trace, time: f64| {
+        let k = t.t.partition_point(|&x| x < time).min(t.t.len() - 1);
+        t.gpa[k]
+    };
+    let later = arrival + 0.3e-6;
+    let (narrow_later, plate_later) = (at(&narrow, later), at(&plate, later));
+    // The target's cut faces, and the farthest of them from the axis.
+    let c = s.damage().faces().expect("cell faces");
+    let x0 = &s.particles().reference.x0;
+    let centres: Vec<_> = (0..c.len())
+        .filter(|&f| c.cut[f])
+        .map(|f| {
+            let [a, b] = c.sides[f].map(|i| x0[i as usize]);
+            (a + b) * 0.5
+        })
+        .filter(|m| m[0] > 0.0 && m[0] < 5e-3)
+        .collect();
+    let widest = centres.iter().map(|m| m[1].abs()).fold(0.0, f64::max);
+    eprintln!(
+        "narrow flyer at dx = 100 um: edge release at the gauge's spot after {:.3} us; centre \
+         gauge RMS against the plate {rms:.4} GPa = {:.2} % of its plateau ({plateau:.3} GPa) \
+         until then; at {:.3} us {narrow_later:.3} GPa against the plate's {plate_later:.3}; \
+         {} cut faces in the target, the farthest {:.2} mm from the axis; energy error \
+         {energy_error:.2e}",
+        arrival * 1e6,
+        100.0 * rms / plateau,
+        later * 1e6,
+        centres.len(),
+        widest * 1e3
+    );
+    assert!(rms < 0.01 * plateau, "RMS {rms} GPa against {plateau}");
+    assert!(
+        narrow_later < 0.9 * plate_later,
+        "no edge release: {narrow_later} GPa against the plate's {plate_later}"
+    );
+    assert!(!centres.is_empty(), "the target did not crack");
+    assert!(
+        widest < half,
+        "a face {widest} m from the axis is cut, beyond the flyer"
     );
     assert!(energy_error.abs() < 1e-3, "energy drift {energy_error}");
 }

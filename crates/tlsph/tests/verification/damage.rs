@@ -4,7 +4,7 @@
 //! * T15 uses the seed's literal bond damage (`variant = "seed_literal"`): the increment
 //!   `dD_ij = dt (V_i + V_j) tr(eps_dot) / (2 |A_ij|)` under a uniform expansion rate, a failed
 //!   bond carrying no force, and a fully cut plane (the literal variant's, and the default
-//!   model's contact plane) letting the two halves separate with zero traction.
+//!   contact faces) letting the two halves separate with zero traction.
 //! * T16 uses the literal variant's neighbour criteria on a bond broken by hand.
 //! * T17 uses a stress cut-off on an elastic (acoustic) copper: particle failure, and the
 //!   default plane model with `D_c = 0` (an instant cut).
@@ -247,7 +247,7 @@ fn t15_fully_cut_plane_lets_halves_separate() {
     sim.step_by(1e-15).unwrap();
     assert_eq!(removed(&sim), vec![(18, 20), (19, 20), (19, 21)]);
     check_halves_separate(sim, 20.0 * DX, "literal variant");
-    // Default model: a contact plane (cut from the start) between two bodies.
+    // Default model: contact (cell faces cut from the start) between two bodies.
     let sim = Simulation::new(setup1(
         DX,
         vec![copper_elastic()],
@@ -259,7 +259,7 @@ fn t15_fully_cut_plane_lets_halves_separate() {
         Numerics::default(),
     ))
     .unwrap();
-    check_halves_separate(sim, 20.0 * DX, "contact plane");
+    check_halves_separate(sim, 20.0 * DX, "contact faces");
 }
 
 /// T16: a bond broken by hand, then one step: the rules remove exactly the listed bonds.

@@ -4,7 +4,7 @@
 //!
 //! The run: a small 3D column (PMMA backing 3 + Cu flyer 3 + Cu target 12 layers, 5 x 5
 //! across between symmetry planes, 450 particles, 138 steps) with a bonded Cu/PMMA interface (one-sided kinematics and
-//! the gap control), a contact plane (flyer/target) and Cochran-Banner spall planes in the
+//! the gap control), a contact (flyer/target, on the cell faces) and Cochran-Banner spall planes in the
 //! target with a low spall strength, so that the release waves open some of them (damage up to
 //! 0.6); every particle's position, velocity, stress and energy, every plane's opening and the
 //! total energy are compared bit for bit.
