@@ -5,8 +5,11 @@
 //! block here (its whole byte length), none where it is empty.
 //!
 //! Lossless: the arrays read back to the bit. A particle snapshot of the 1D canonical case
-//! shrinks to a fifth (the damage, body and cell arrays to almost nothing, the stress tensor of
-//! a 1D run, mostly zeros, to an eighth).
+//! shrinks to a fourth (the damage, body and cell arrays to almost nothing, the stress tensor of
+//! a 1D run, mostly zeros, to an eighth). zlib's fastest level: its default level made the
+//! snapshots of the 1D case 8 % smaller (11 against 12 MB for 62) and the whole run 17 % slower
+//! (16.3 against 14.0 s), the fastest costs nothing measurable (wall 0.997 of the uncompressed
+//! run's, four alternated pairs).
 
 use flate2::write::ZlibEncoder;
 use flate2::Compression;
@@ -20,7 +23,7 @@ pub fn block(raw: &[u8]) -> io::Result<Vec<u8>> {
     if raw.is_empty() {
         return Ok([0u64, 0, 0].iter().flat_map(|w| w.to_le_bytes()).collect());
     }
-    let mut z = ZlibEncoder::new(Vec::with_capacity(raw.len() / 4), Compression::default());
+    let mut z = ZlibEncoder::new(Vec::with_capacity(raw.len() / 4), Compression::fast());
     z.write_all(raw)?;
     let data = z.finish()?;
     let header = [1u64, raw.len() as u64, 0, data.len() as u64];
