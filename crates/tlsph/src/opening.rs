@@ -43,12 +43,9 @@ pub struct Outputs<'a, const D: usize> {
 /// Whether a model broke the undirected bond `(i, j, b)` ([`OpeningModel::broken_bonds`]).
 pub type BrokenBond<'a> = Box<dyn Fn(usize, usize, usize) -> bool + 'a>;
 
-/// A model of what opens and closes between particles (module docs). Every hook has a default
-/// that does nothing, so that a model implements only what it has.
-pub trait OpeningModel<const D: usize>: std::fmt::Debug + Send + Sync {
-    /// The model's name, the prefix of its arrays in a checkpoint.
-    fn name(&self) -> &'static str;
-
+/// What every model is as an object: a copy of itself, and itself as `Any`. Given to every
+/// [`OpeningModel`] that is `Clone` (a model does not write it).
+pub trait ModelObject<const D: usize> {
     /// A copy of the model.
     fn boxed_clone(&self) -> Box<dyn OpeningModel<D>>;
 
@@ -57,6 +54,27 @@ pub trait OpeningModel<const D: usize>: std::fmt::Debug + Send + Sync {
 
     /// The model itself, to change (tests that fail a bond by hand).
     fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+impl<const D: usize, T: OpeningModel<D> + Clone + 'static> ModelObject<D> for T {
+    fn boxed_clone(&self) -> Box<dyn OpeningModel<D>> {
+        Box::new(self.clone())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+/// A model of what opens and closes between particles (module docs). Every hook has a default
+/// that does nothing, so that a model implements only what it has.
+pub trait OpeningModel<const D: usize>: ModelObject<D> + std::fmt::Debug + Send + Sync {
+    /// The model's name, the prefix of its arrays in a checkpoint.
+    fn name(&self) -> &'static str;
 
     /// The particles whose start-of-step point state the return map needs (it may update
     /// them again from the start of the step), as the hull of their indices.

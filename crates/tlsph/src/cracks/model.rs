@@ -10,7 +10,6 @@ use crate::host::StepHost;
 use crate::opening::{BrokenBond, OpeningModel, Outputs};
 use crate::state::StateVisitor;
 use crate::topology::Topology;
-use std::any::Any;
 use std::collections::BTreeMap;
 use std::ops::Range;
 
@@ -32,18 +31,6 @@ impl<const D: usize> Cracks<D> {
 impl<const D: usize> OpeningModel<D> for Cracks<D> {
     fn name(&self) -> &'static str {
         "cracks"
-    }
-
-    fn boxed_clone(&self) -> Box<dyn OpeningModel<D>> {
-        Box::new(self.clone())
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 
     fn restressed(&self, _topology: &Topology<D>) -> Range<usize> {

@@ -53,7 +53,6 @@ use crate::opening::{BrokenBond, OpeningModel, Outputs};
 use crate::state::StateVisitor;
 use nalgebra::Vector3;
 use rayon::prelude::*;
-use std::any::Any;
 
 /// No entry.
 const NONE: u32 = u32::MAX;
@@ -353,18 +352,6 @@ impl BondDamage {
 impl<const D: usize> OpeningModel<D> for BondDamage {
     fn name(&self) -> &'static str {
         "bond_damage"
-    }
-
-    fn boxed_clone(&self) -> Box<dyn OpeningModel<D>> {
-        Box::new(self.clone())
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 
     fn view<'a>(&'a self, view: &mut RowView<'a, D>) {

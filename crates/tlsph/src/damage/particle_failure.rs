@@ -6,7 +6,6 @@
 //! and for a lattice plane the larger failed fraction of the two layers beside it.
 
 use crate::opening::{OpeningModel, Outputs};
-use std::any::Any;
 
 /// The outputs of particle failure.
 #[derive(Debug, Clone, Copy, Default)]
@@ -15,18 +14,6 @@ pub struct ParticleFailure;
 impl<const D: usize> OpeningModel<D> for ParticleFailure {
     fn name(&self) -> &'static str {
         "particle_failure"
-    }
-
-    fn boxed_clone(&self) -> Box<dyn OpeningModel<D>> {
-        Box::new(*self)
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 
     fn particle_damage(&self, state: &Outputs<'_, D>, out: &mut [f64]) {

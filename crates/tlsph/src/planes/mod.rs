@@ -27,7 +27,6 @@ use crate::host::StepHost;
 use crate::opening::{BrokenBond, OpeningModel, Outputs};
 use crate::state::StateVisitor;
 use crate::topology::Topology;
-use std::any::Any;
 use std::ops::Range;
 
 /// What a lattice plane can do.
@@ -189,18 +188,6 @@ impl Planes {
 impl<const D: usize> OpeningModel<D> for Planes {
     fn name(&self) -> &'static str {
         "planes"
-    }
-
-    fn boxed_clone(&self) -> Box<dyn OpeningModel<D>> {
-        Box::new(self.clone())
-    }
-
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
-
-    fn as_any_mut(&mut self) -> &mut dyn Any {
-        self
     }
 
     fn restressed(&self, topology: &Topology<D>) -> Range<usize> {
