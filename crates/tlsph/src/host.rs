@@ -4,7 +4,7 @@
 
 use crate::bond_state::RowView;
 use crate::bonds::Bonds;
-use crate::dim::{det, Tensor3, Vector};
+use crate::dim::{det, Tensor, Tensor3, Vector};
 use crate::halo::Halo;
 use crate::model::Model;
 use crate::particles::Particles;
@@ -115,6 +115,20 @@ impl<'a, const D: usize> StepHost<'a, D> {
         let j = self.topology.bonds().neighbour[k] as usize;
         let g = self.topology.kernels().bond(k, &r.x0, i, j).grad_w0;
         (pk[i] + pk[j]) * g * (r.volume0[i] * r.volume0[j])
+    }
+
+    /// The neighbour `j` of bond `k` of particle `i` and `V0_i V0_j grad_w0`: the pair force
+    /// is `(P_i + P_j)` times it (`StepHost::pair_force`).
+    pub fn pair_gradient(&self, k: usize, i: usize) -> (usize, Vector<D>) {
+        let r = &self.particles.reference;
+        let j = self.topology.bonds().neighbour[k] as usize;
+        let g = self.topology.kernels().bond(k, &r.x0, i, j).grad_w0;
+        (j, g * (r.volume0[i] * r.volume0[j]))
+    }
+
+    /// Nominal stress `P` of particle `i` (ghosts included).
+    pub fn nominal_stress(&self, i: usize) -> &Tensor<D> {
+        &self.particles.deformation.pk[i]
     }
 
     /// `V0_i V0_j K_i^T grad_w0` of bond `k` of particle `i`.

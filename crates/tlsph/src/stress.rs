@@ -147,14 +147,21 @@ pub fn update_rows<const D: usize>(
     only: Option<&[u32]>,
 ) {
     if let Some(list) = only {
-        // A stencil of a plane or a face is a handful of particles: not worth a parallel
-        // dispatch.
         let from = start.range.start;
-        for &i in list {
+        let update = |&i: &u32| {
+            let k = i as usize - from;
+            update_particle(inp, i as usize, &start.state[k], &start.stress[k])
+        };
+        // A stencil of a plane or a few faces is a handful of particles, not worth a parallel
+        // dispatch; the particles of a crack's faces are computed on every thread, then
+        // written in place.
+        let updates: Vec<_> = if list.len() < 64 {
+            list.iter().map(update).collect()
+        } else {
+            list.par_iter().with_min_len(16).map(update).collect()
+        };
+        for (&i, (f_new, f_dot, u, pk_new)) in list.iter().zip(updates) {
             let i = i as usize;
-            let k = i - from;
-            let (f_new, f_dot, u, pk_new) =
-                update_particle(inp, i, &start.state[k], &start.stress[k]);
             d.f[i] = f_new;
             d.f_dot[i] = f_dot;
             d.pk[i] = pk_new;

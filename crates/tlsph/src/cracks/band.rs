@@ -35,6 +35,7 @@
 //! `2 r - 1` lattice steps of it is open or cut.
 
 use crate::dim::Vector;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// The geometry of the band rule: the faces' centres and the periodic axes.
@@ -209,13 +210,12 @@ impl<const D: usize> Band<D> {
                 grid.insert(&self.centre[g], g as u32);
             }
         }
-        let mut near = Vec::new();
         faces
-            .iter()
-            .map(|&f| {
+            .par_iter()
+            .map_init(Vec::new, |near, &f| {
                 let f_ = f as usize;
                 let n = direction[f_];
-                self.near(&grid, f_, &mut near);
+                self.near(&grid, f_, near);
                 // Of each side: the distance to its comb neighbour and that neighbour.
                 let mut closest: [Option<(f64, usize)>; 2] = [None, None];
                 for &g in near.iter().filter(|&&g| g != f) {
@@ -268,12 +268,12 @@ impl<const D: usize> Band<D> {
             excess.insert(c.face, c.excess);
         }
         let mut ranked: Vec<(f64, f64, u32)> = candidates
-            .iter()
-            .map(|c| {
+            .par_iter()
+            .map_init(Vec::new, |near, c| {
                 let f = c.face as usize;
-                self.near(&pending, f, &mut near);
+                self.near(&pending, f, near);
                 let (mut sum, mut count) = (0.0, 0usize);
-                for &g in &near {
+                for &g in near.iter() {
                     let g_ = g as usize;
                     let (within, separated) = self.relation(g_, &normal[g_], f, &direction[f]);
                     if within && separated {

@@ -41,8 +41,10 @@
 //! times the fraction of `D_c` opened in one step). With `kappa > 1` the law of a step is
 //! increasing in `delta_f`, the problem of a step is strongly monotone and has one solution,
 //! which the coupled Newton iteration of `return_map` converges to (projected Gauss-Seidel on
-//! the linearised coupling, Anderson-accelerated across iterations; in face order, so also
-//! independent of the thread count).
+//! the linearised coupling, Anderson-accelerated across iterations). The active faces fall
+//! into independent clusters, faces coupled through a particle of their stencils (`clusters`):
+//! each cluster is solved on its own, to its own tolerance, the clusters at once on the
+//! threads, each in face order, so that the result depends on no thread or rank count.
 //!
 //! **One opening per band.** Two faces stacked along a crack's normal within the bonds' reach
 //! are crossed by nearly the same bonds, so the kinematics cannot tell their openings apart;
@@ -79,6 +81,7 @@
 
 mod anderson;
 mod band;
+mod clusters;
 mod embedded;
 mod faces;
 mod law;
@@ -238,9 +241,6 @@ pub struct Cracks<const D: usize> {
     spacing: f64,
     /// The band rule of the faces' initiation (`band`).
     band: Band<D>,
-    /// The largest stiffness `tangent / V0` of each particle in the Newton iterations of the
-    /// current step (see `Cracks::resolve`).
-    step_tangent: HashMap<u32, f64>,
 }
 
 /// The real particles whose bonds may cross one of the faces with the sides `sides`, or `None`

@@ -10,10 +10,12 @@
 //! - each rank finds the candidates and active faces it owns and sends their [`Record`]s (the
 //!   law, openings, direction, traction) to every rank; the band's choice of the candidates
 //!   runs on every rank over all of them (with the open faces where there are candidates);
+//! - the clusters of the active faces (`clusters`) are found on every rank from the stencils
+//!   of the faces, gathered from their owners by global particle index;
 //! - in each Newton iteration each rank computes the tractions and the rows of the coupling
-//!   matrix of its owned active faces (from its halo, which holds every particle they touch),
-//!   and every rank runs the projected Gauss-Seidel and the Anderson mixing on the whole
-//!   system, in face order;
+//!   matrix of its owned active faces of the clusters still iterating (from its halo, which
+//!   holds every particle they touch), and every rank runs the projected Gauss-Seidel and the
+//!   Anderson mixing of each such cluster, in face order;
 //! - every rank applies the openings to the faces it holds, restresses its owned particles and
 //!   exchanges the halo where a changed face's particles reach it;
 //! - the opening work of a face is computed by its owner and booked by each rank to its owned
@@ -41,6 +43,8 @@ pub(super) struct FaceRanks {
     pub particles: Range<usize>,
     /// The global index (in the order of one process) of the first owned face.
     pub base: usize,
+    /// The global index of the first local particle (a local particle's is this plus its own).
+    pub first: usize,
     /// Of each face: whether a particle its bonds cross is held by another rank too (in a halo
     /// or sent to one), so that a change of its opening needs a halo exchange.
     pub boundary: Vec<bool>,
@@ -136,6 +140,7 @@ impl<const D: usize> Cracks<D> {
             owned: start..end,
             particles: owned,
             base: below,
+            first,
             boundary,
         });
     }

@@ -3,12 +3,14 @@
 
 use super::anderson::Anderson;
 use super::band::Candidate;
+use super::clusters::Clusters;
 use super::law::Law;
 use super::ranks::{self, Record};
 use super::{bound, principal, Cracks, Crossing, FaceKind, MIN_PROJECTION};
 use crate::bond_state::RowView;
-use crate::dim::Vector;
+use crate::dim::{Tensor, Vector};
 use crate::host::StepHost;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// The depth of the Anderson mixing of the faces' Newton iteration (`anderson`).
@@ -35,6 +37,28 @@ impl<const D: usize> Cracks<D> {
         }
         let projected = self.area * n.dot(&self.normal[f]);
         (0.5 * g / projected, projected)
+    }
+
+    /// The traction `G_f` of face `f` along its direction as weights of the particles' nominal
+    /// stresses, `G_f = sum_p P_p : W_fp`: each crossing's pair force `(P_i + P_j) g_k` (with
+    /// `g_k = V0_i V0_j grad_w0`, `StepHost::pair_gradient`) gives `w_k (x) g_k` to both of
+    /// its particles, `w_k = c_kf M_kf n_f` (ghosts by their own index, whose stress is their
+    /// source's). The weights do not change within a step, and a particle is read once.
+    fn traction_weights(&self, f: usize, host: &StepHost<'_, D>) -> Vec<(u32, Tensor<D>)> {
+        let n = self.direction[f];
+        let mut out: Vec<(u32, Tensor<D>)> = Vec::new();
+        let mut add = |p: usize, w: Tensor<D>| match out.iter_mut().find(|e| e.0 as usize == p) {
+            Some(e) => e.1 += w,
+            None => out.push((p as u32, w)),
+        };
+        for x in self.crossings(f) {
+            let (j, g) = host.pair_gradient(x.bond as usize, x.owner as usize);
+            let w = n.component_mul(&x.mirror::<D>()) * x.coef;
+            let outer = w * g.transpose();
+            add(x.owner as usize, outer);
+            add(j, outer);
+        }
+        out
     }
 
     /// The owners of face `f`'s crossings, ascending and unique.
@@ -97,7 +121,6 @@ impl<const D: usize> Cracks<D> {
         // An instant cut-off (D_c = 0): a face above sigma_s is cut at once.
         let damage: Vec<f64> = records.iter().map(|r| r.law.damage_old).collect();
         self.cut_where(&mut records, &local, &damage, time, |_, dc| dc <= 0.0);
-        self.step_tangent.clear();
         // The faces this rank holds, and which of them it owns (the rows it computes).
         let held: Vec<u32> = local.iter().flatten().copied().collect();
         let owned = self.owned_faces();
@@ -115,49 +138,79 @@ impl<const D: usize> Cracks<D> {
             .map(|a| a as u32)
             .collect();
         let system = System {
-            held: &held,
             rows,
             column: &column,
         };
-        // The Newton iteration of the faces, accelerated by Anderson mixing (`anderson`): the
-        // same fixed point, reached in fewer iterations where the particles' stiffness model is
-        // stiffer than their response (plastic flow, the bulk viscosity).
-        let mut mixing = Anderson::new(ANDERSON_DEPTH);
-        let coupling = self.coupling(&held, host);
+        let clusters = self.clusters(&local);
+        let mut coupling = self.coupling(&held, &column, &clusters, host);
+        // The Newton iteration of each cluster of faces (`clusters`), accelerated by Anderson
+        // mixing (`anderson`): the same fixed point, reached in fewer iterations where the
+        // particles' stiffness model is stiffer than their response (plastic flow, the bulk
+        // viscosity). A cluster stops when its own residual is within the tolerance.
+        let mut solves: Vec<ClusterSolve> = (0..clusters.len())
+            .map(|_| ClusterSolve {
+                mixing: Anderson::new(ANDERSON_DEPTH),
+                previous: f64::INFINITY,
+                done: false,
+            })
+            .collect();
         let mut current: Vec<f64> = records.iter().map(|r| r.opening).collect();
-        let mut previous = f64::INFINITY;
         for _ in 0..sweeps {
-            let inner = if previous.is_finite() {
-                (INNER_RATIO * previous).max(0.1 * tol)
-            } else {
-                0.1 * tol
-            };
-            let target = self.newton_target(&records, &system, &coupling, &current, inner, host);
-            let residual = target
-                .iter()
-                .zip(&current)
-                .fold(0.0f64, |m, (g, x)| m.max((g - x).abs()));
-            if residual <= tol {
-                self.apply_openings(&records, &local, &current, &target, host, others);
-                current = applied(&current, &target);
+            let live: Vec<u32> = (0..clusters.len() as u32)
+                .filter(|&c| !solves[c as usize].done)
+                .collect();
+            if live.is_empty() {
                 break;
             }
-            previous = residual;
-            let mut next = mixing.next(&current, &target);
-            let mixed = next
+            let inner: Vec<f64> = live
                 .iter()
-                .zip(&current)
-                .fold(0.0f64, |m, (y, x)| m.max((y - x).abs()));
-            if !(mixed <= SAFEGUARD * residual) {
-                // The mixing extrapolates far beyond the plain Newton step (its history nearly
-                // singular): take the plain step, and start the mixing again from it.
-                mixing = Anderson::new(ANDERSON_DEPTH);
-                next.clone_from(&target);
+                .map(|&c| {
+                    let previous = solves[c as usize].previous;
+                    if previous.is_finite() {
+                        (INNER_RATIO * previous).max(0.1 * tol)
+                    } else {
+                        0.1 * tol
+                    }
+                })
+                .collect();
+            let target = self.newton_target(
+                &records,
+                &system,
+                &mut coupling,
+                &clusters,
+                &live,
+                &current,
+                &inner,
+                host,
+            );
+            let mut next = current.clone();
+            let steps: Vec<Vec<f64>> = solves
+                .par_iter_mut()
+                .enumerate()
+                .filter(|(_, solve)| !solve.done)
+                .map(|(c, solve)| {
+                    let members = &clusters.members[c];
+                    let x: Vec<f64> = members.iter().map(|&a| current[a as usize]).collect();
+                    let g: Vec<f64> = members.iter().map(|&a| target[a as usize]).collect();
+                    solve.step(&x, &g, tol, |k, y, t| {
+                        records[members[k] as usize].law.accelerated(y, t)
+                    })
+                })
+                .collect();
+            for (&c, step) in live.iter().zip(steps) {
+                for (&a, v) in clusters.members[c as usize].iter().zip(step) {
+                    next[a as usize] = v;
+                }
             }
-            for (a, r) in records.iter().enumerate() {
-                next[a] = r.law.accelerated(next[a], target[a]);
-            }
-            self.apply_openings(&records, &local, &current, &next, host, others);
+            self.apply_openings(
+                &records,
+                &local,
+                &coupling.stencils,
+                &current,
+                &next,
+                host,
+                others,
+            );
             current = applied(&current, &next);
         }
         // Damage openings, cuts, rates, the faces whose traction is current.
@@ -198,62 +251,36 @@ impl<const D: usize> Cracks<D> {
     fn find_active(&mut self, host: &StepHost<'_, D>) -> (Vec<Record<D>>, Vec<u32>) {
         let mut records: Vec<Record<D>> = Vec::new();
         let mut dormant_candidates: Vec<u32> = Vec::new();
-        for f in self.owned_faces() {
+        // The tests of the faces, on every thread (the embedded cracks after, in order: their
+        // crossings are found as they open).
+        let examined: Vec<Option<(Vector<D>, f64, bool)>> = self
+            .owned_faces()
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|f| {
+                if self.embedded[f] {
+                    Some((Vector::<D>::zeros(), f64::NAN, false))
+                } else {
+                    self.examine(f, host)
+                }
+            })
+            .collect();
+        for (f, found) in self.owned_faces().zip(examined) {
+            let Some((n, t, directed)) = found else {
+                continue;
+            };
             let d = self.opening[f];
             let dormant = self.direction[f] == Vector::<D>::zeros();
-            let [p, q] = self.sides[f];
-            if d == 0.0 {
-                let b = bound(&host.stress(p as usize)).max(bound(&host.stress(q as usize)));
-                // A closed cohesive face opens only above sigma_s: a dormant one when the
-                // largest principal stress of its particles passes it (the bound is above that
-                // stress), one with a direction when its traction does (the traction of the
-                // pairs is the particles' stress up to the kernel's round-off, hence the margin).
-                let threshold = match self.kind[f] {
-                    FaceKind::Cohesive { spall_strength, .. } if !self.cut[f] => {
-                        if self.direction[f] == Vector::<D>::zeros() {
-                            spall_strength
-                        } else {
-                            0.9 * spall_strength
-                        }
-                    }
-                    _ => 0.0,
-                };
-                if b < threshold {
-                    continue;
+            let (t, embedded) = if self.embedded[f] {
+                match self.examine_embedded(f, host) {
+                    Some(found) => found,
+                    None => continue,
                 }
-            }
-            let mut embedded = false;
-            if self.direction[f] == Vector::<D>::zeros() {
-                let FaceKind::Cohesive { spall_strength, .. } = self.kind[f] else {
-                    continue;
-                };
-                let mean = (host.stress(p as usize) + host.stress(q as usize)) * 0.5;
-                let (s1, n) = principal::<D>(&mean);
-                if s1 < spall_strength {
-                    continue;
-                }
-                if self.embedded[f] {
-                    self.embed(f, n, host.bonds());
-                    self.direction[f] = n;
-                    self.traction[f] = self.traction_along(f, &n, host).0;
-                    embedded = true;
-                } else {
-                    let n = n * n.dot(&self.normal[f]).signum();
-                    if n.dot(&self.normal[f]) < MIN_PROJECTION {
-                        continue;
-                    }
-                    let (t, _) = self.traction_along(f, &n, host);
-                    if t <= spall_strength {
-                        continue;
-                    }
-                    self.direction[f] = n;
-                }
-            }
-            let n = self.direction[f];
-            let (t, _) = if embedded {
-                (self.traction[f], 0.0)
             } else {
-                self.traction_along(f, &n, host)
+                if directed {
+                    self.direction[f] = n;
+                }
+                (t, false)
             };
             let limit = match self.kind[f] {
                 FaceKind::Cohesive {
@@ -305,6 +332,85 @@ impl<const D: usize> Cracks<D> {
             });
         }
         (records, dormant_candidates)
+    }
+
+    /// The tests of `find_active` for a face of the lattice `f`: `None` where it stays shut,
+    /// else its direction, its traction along it and whether it takes that direction now.
+    /// Open, cut or contact faces in tension and cohesive faces above their limit go on to
+    /// the law's test in `find_active`; a face starts to open along the principal direction of
+    /// its particles.
+    fn examine(&self, f: usize, host: &StepHost<'_, D>) -> Option<(Vector<D>, f64, bool)> {
+        let d = self.opening[f];
+        let [p, q] = self.sides[f];
+        if d == 0.0 && !self.reaches_threshold(f, host) {
+            return None;
+        }
+        let n = self.direction[f];
+        if n != Vector::<D>::zeros() {
+            return Some((n, self.traction_along(f, &n, host).0, false));
+        }
+        let FaceKind::Cohesive { spall_strength, .. } = self.kind[f] else {
+            return None;
+        };
+        let mean = (host.stress(p as usize) + host.stress(q as usize)) * 0.5;
+        let (s1, m) = principal::<D>(&mean);
+        if s1 < spall_strength {
+            return None;
+        }
+        let m = m * m.dot(&self.normal[f]).signum();
+        if m.dot(&self.normal[f]) < MIN_PROJECTION {
+            return None;
+        }
+        let (t, _) = self.traction_along(f, &m, host);
+        (t > spall_strength).then_some((m, t, true))
+    }
+
+    /// Whether a closed face `f` may open in this step: a cohesive one only above sigma_s, a
+    /// dormant one when the largest principal stress of its particles passes it (the bound is
+    /// above that stress), one with a direction when its traction does (the traction of the
+    /// pairs is the particles' stress up to the kernel's round-off, hence the margin); a cut or
+    /// contact face whenever its particles have a tensile bound.
+    fn reaches_threshold(&self, f: usize, host: &StepHost<'_, D>) -> bool {
+        let [p, q] = self.sides[f];
+        let b = bound(&host.stress(p as usize)).max(bound(&host.stress(q as usize)));
+        let threshold = match self.kind[f] {
+            FaceKind::Cohesive { spall_strength, .. } if !self.cut[f] => {
+                if self.direction[f] == Vector::<D>::zeros() {
+                    spall_strength
+                } else {
+                    0.9 * spall_strength
+                }
+            }
+            _ => 0.0,
+        };
+        b >= threshold
+    }
+
+    /// The tests of `find_active` for an embedded crack `f` (the comparison design): `None`
+    /// where it stays shut, else its traction and whether it started to open now (its
+    /// crossings found and its direction set).
+    fn examine_embedded(&mut self, f: usize, host: &StepHost<'_, D>) -> Option<(f64, bool)> {
+        let d = self.opening[f];
+        if d == 0.0 && !self.reaches_threshold(f, host) {
+            return None;
+        }
+        if self.direction[f] != Vector::<D>::zeros() {
+            let n = self.direction[f];
+            return Some((self.traction_along(f, &n, host).0, false));
+        }
+        let FaceKind::Cohesive { spall_strength, .. } = self.kind[f] else {
+            return None;
+        };
+        let [p, q] = self.sides[f];
+        let mean = (host.stress(p as usize) + host.stress(q as usize)) * 0.5;
+        let (s1, n) = principal::<D>(&mean);
+        if s1 < spall_strength {
+            return None;
+        }
+        self.embed(f, n, host.bonds());
+        self.direction[f] = n;
+        self.traction[f] = self.traction_along(f, &n, host).0;
+        Some((self.traction[f], true))
     }
 
     /// The opening of every face in the last step for the comb's share (`Band::shares`): 0 for
@@ -449,18 +555,59 @@ impl<const D: usize> Cracks<D> {
             .collect()
     }
 
-    /// The coupling of the `active` faces through the particles their bonds share: the weight
-    /// vectors `b_if = sum c V0_i V0_j K_i^T g` of each face's owners give, per owner, the
-    /// terms `b_if . b_ig (n_f . n_g)` of `K_fg`, scaled by the owner's stiffness in each
-    /// Newton iteration. The faces, their directions and the bonds' areas do not change within
-    /// a step, so this is built once per step.
-    fn coupling(&self, active: &[u32], host: &StepHost<'_, D>) -> Coupling {
+    /// The clusters of the step's active faces (`clusters`), from the stencils of their
+    /// owners by global particle index (gathered over ranks, so that every rank finds the
+    /// same). Collective over ranks.
+    fn clusters(&self, local: &[Option<u32>]) -> Clusters {
+        let owned = self.owned_faces();
+        let first = self.ranks.as_ref().map_or(0, |r| r.first) as u64;
+        let mut mine = Vec::new();
+        let mut part = Vec::new();
+        for &f in local.iter().flatten() {
+            let f = f as usize;
+            if owned.contains(&f) {
+                self.stencil(f, &mut part);
+                mine.push(part.len() as f64);
+                mine.extend(part.iter().map(|&o| (first + o as u64) as f64));
+            }
+        }
+        let all = ranks::gather(self.ranks.as_ref(), mine);
+        let mut stencils: Vec<Vec<u64>> = Vec::with_capacity(local.len());
+        let mut at = 0;
+        while at < all.len() {
+            let len = all[at] as usize;
+            stencils.push(
+                all[at + 1..at + 1 + len]
+                    .iter()
+                    .map(|&v| v as u64)
+                    .collect(),
+            );
+            at += 1 + len;
+        }
+        Clusters::from_stencils(local.len(), |a| &stencils[a])
+    }
+
+    /// The coupling of the `active` faces (at the records `column`, of the clusters
+    /// `clusters`) through the particles their bonds share: the weight vectors
+    /// `b_if = sum c V0_i V0_j K_i^T g` of each face's owners give, per owner, the terms
+    /// `b_if . b_ig (n_f . n_g)` of `K_fg`, scaled by the owner's stiffness in each Newton
+    /// iteration. The faces, their directions and the bonds' areas do not change within a
+    /// step, so this is built once per step.
+    fn coupling(
+        &self,
+        active: &[u32],
+        column: &[u32],
+        clusters: &Clusters,
+        host: &StepHost<'_, D>,
+    ) -> Coupling<D> {
         let n = active.len();
         let mut projected = vec![0.0; n];
         let mut owners: Vec<(u32, u32, Vector<D>)> = Vec::new();
+        let mut weights = vec![Vec::new(); n];
         for (a, &f) in active.iter().enumerate() {
             let f = f as usize;
             projected[a] = self.area * self.direction[f].dot(&self.normal[f]);
+            weights[a] = self.traction_weights(f, host);
             let list = self.crossings(f);
             let mut k = 0;
             while k < list.len() {
@@ -498,30 +645,32 @@ impl<const D: usize> Cracks<D> {
             grouped[fill[g]] = e;
             fill[g] += 1;
         }
-        // The pattern, row by row (sparse: faces that share an owner); `column[b]` is where
-        // face b sits in the row being assembled.
+        // The pattern, row by row (sparse: faces that share an owner); `place[b]` is where
+        // face b sits in the row being assembled. The terms of each row are kept in the order
+        // of the owners, the order their entries are summed in.
         let mut pattern: Vec<Vec<u32>> = vec![Vec::new(); n];
-        let mut terms: Vec<Term> = Vec::new();
-        let mut column = vec![u32::MAX; n];
+        let mut terms: Vec<Vec<Term>> = vec![Vec::new(); n];
+        let mut place = vec![u32::MAX; n];
+        let mut group_cluster = Vec::with_capacity(index.len());
         for g in 0..index.len() {
             let group = &grouped[start[g]..start[g + 1]];
+            group_cluster.push(clusters.of[column[group[0].1 as usize] as usize]);
             for x in group {
                 let row = &mut pattern[x.1 as usize];
                 for (c, &e) in row.iter().enumerate() {
-                    column[e as usize] = c as u32;
+                    place[e as usize] = c as u32;
                 }
                 for y in group {
                     let (fa, fb) = (active[x.1 as usize] as usize, active[y.1 as usize] as usize);
-                    let (pos, first) = match column[y.1 as usize] {
+                    let (pos, first) = match place[y.1 as usize] {
                         u32::MAX => {
-                            column[y.1 as usize] = row.len() as u32;
+                            place[y.1 as usize] = row.len() as u32;
                             row.push(y.1);
                             (row.len() as u32 - 1, true)
                         }
                         c => (c, false),
                     };
-                    terms.push(Term {
-                        row: x.1,
+                    terms[x.1 as usize].push(Term {
                         pos,
                         group: g as u32,
                         dot: x.2.dot(&y.2),
@@ -530,145 +679,181 @@ impl<const D: usize> Cracks<D> {
                     });
                 }
                 for &e in row.iter() {
-                    column[e as usize] = u32::MAX;
+                    place[e as usize] = u32::MAX;
                 }
             }
         }
+        let stencils = (0..n)
+            .map(|a| {
+                let mut part = Vec::new();
+                self.stencil(active[a] as usize, &mut part);
+                part
+            })
+            .collect();
         Coupling {
             projected,
+            weights,
+            stencils,
+            tangent: vec![f64::NAN; dense.len()],
             owners: dense,
+            group_cluster,
             pattern,
             terms,
         }
     }
 
-    /// The openings of all active faces (`records`, at the openings `current`) after one
-    /// Newton correction together: the tractions at the current openings and the coupling
-    /// `K_fg = -dT_f/d delta_g` through the particles the faces share (from the elastic
-    /// stiffness of each particle, `StepHost::tangent`) give a linear complementarity problem
-    /// of the step's law, which is solved by projected Gauss-Seidel on the matrix (no stress
-    /// update per face). Solving the coupled problem to convergence, rather than sweeping the
-    /// faces with a stress update each, is what makes the result the step's one solution:
-    /// near-null patterns of openings (alternating ones, docs/physics.md 3.8 2(ii)) converge in
-    /// Gauss-Seidel by about `(kappa - 1) sigma_s / (D_c K)` per sweep, which takes hundreds of
-    /// sweeps. Each rank computes the rows of the faces it owns; every rank solves all of them.
+    /// The openings of the active faces of the clusters `live` (`records`, at the openings
+    /// `current`; the others keep theirs) after one Newton correction of each cluster: the
+    /// tractions at the current openings and the coupling `K_fg = -dT_f/d delta_g` through the
+    /// particles the faces share (from the elastic stiffness of each particle,
+    /// `StepHost::tangent`) give a linear complementarity problem of the step's law per
+    /// cluster, which is solved by projected Gauss-Seidel on its matrix (no stress update per
+    /// face), to the tolerance `tol` of each live cluster. Solving the coupled problem to
+    /// convergence, rather than sweeping the faces with a stress update each, is what makes
+    /// the result the step's one solution: near-null patterns of openings (alternating ones,
+    /// docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about
+    /// `(kappa - 1) sigma_s / (D_c K)` per sweep, which takes hundreds of sweeps. Each rank
+    /// computes the rows of the faces it owns; every rank solves all live clusters, each on
+    /// one thread.
+    #[allow(clippy::too_many_arguments)]
     fn newton_target(
-        &mut self,
+        &self,
         records: &[Record<D>],
         system: &System,
-        coupling: &Coupling,
+        coupling: &mut Coupling<D>,
+        clusters: &Clusters,
+        live: &[u32],
         current: &[f64],
-        tol: f64,
-        host: &mut StepHost<'_, D>,
+        tol: &[f64],
+        host: &StepHost<'_, D>,
     ) -> Vec<f64> {
         let n = records.len();
-        let Coupling {
-            projected,
-            owners,
-            pattern,
-            terms,
-        } = coupling;
+        let mut is_live = vec![false; clusters.len()];
+        for &c in live {
+            is_live[c as usize] = true;
+        }
         // The stiffness of a particle only grows within a step: its tangent switches with its
         // state (the bulk viscosity's while it is compressed), and Newton steps from the two
         // tangents in turn would cycle (docs/cracks.md, the free-edge plate).
-        let m: Vec<f64> = owners
-            .iter()
-            .map(|&o| {
+        for (g, &o) in coupling.owners.iter().enumerate() {
+            if is_live[coupling.group_cluster[g] as usize] {
                 let m = host.tangent(o as usize) / host.volume0(o as usize);
-                *self
-                    .step_tangent
-                    .entry(o)
-                    .and_modify(|v| *v = v.max(m))
-                    .or_insert(m)
+                let v = &mut coupling.tangent[g];
+                *v = if v.is_nan() { m } else { v.max(m) };
+            }
+        }
+        let Coupling {
+            projected,
+            weights,
+            tangent,
+            pattern,
+            terms,
+            ..
+        } = &*coupling;
+        // The rows of the owned faces of the live clusters, with their tractions at the current
+        // openings, each as it is sent: `[T_f, entries, (column, K_fg)...]`.
+        let rows: Vec<usize> = system
+            .rows
+            .clone()
+            .filter(|&h| is_live[clusters.of[system.column[h] as usize] as usize])
+            .collect();
+        let built: Vec<Vec<f64>> = rows
+            .par_iter()
+            .map(|&h| {
+                let mut row = Vec::with_capacity(2 + 2 * pattern[h].len());
+                let g: f64 = weights[h]
+                    .iter()
+                    .map(|(p, w)| host.nominal_stress(*p as usize).dot(w))
+                    .sum();
+                row.push(0.5 * g / projected[h]);
+                row.push(pattern[h].len() as f64);
+                for &b in &pattern[h] {
+                    row.extend([system.column[b as usize] as f64, 0.0]);
+                }
+                for t in &terms[h] {
+                    let v = t.dot * tangent[t.group as usize] * t.along / projected[h];
+                    let e = &mut row[2 + 2 * t.pos as usize + 1];
+                    if t.first {
+                        *e = v;
+                    } else {
+                        *e += v;
+                    }
+                }
+                row
             })
             .collect();
-        // The rows of the owned faces, with their tractions at the current openings.
-        let rows = system.rows.clone();
-        // Each owned row as it is sent, `[T_f, entries, (column, K_fg)...]`, its entries summed
-        // in place.
-        let mut mine = Vec::new();
-        let mut at = Vec::with_capacity(rows.len());
-        for h in rows.clone() {
-            let f = system.held[h] as usize;
-            mine.push(self.traction_along(f, &self.direction[f], host).0);
-            mine.push(pattern[h].len() as f64);
-            at.push(mine.len());
-            for &b in &pattern[h] {
-                mine.extend([system.column[b as usize] as f64, 0.0]);
-            }
-        }
-        for t in terms {
-            let h = t.row as usize;
-            if !rows.contains(&h) {
-                continue;
-            }
-            let v = t.dot * m[t.group as usize] * t.along / projected[h];
-            let e = &mut mine[at[h - rows.start] + 2 * t.pos as usize + 1];
-            if t.first {
-                *e = v;
-            } else {
-                *e += v;
-            }
-        }
-        let all = ranks::gather(self.ranks.as_ref(), mine);
-        // Every row, in face order: the matrix as rows of (column, entry).
-        let mut t0 = Vec::with_capacity(n);
-        let mut start_of = Vec::with_capacity(n + 1);
-        let mut entries: Vec<(u32, f64)> = Vec::with_capacity((all.len() - 2 * n) / 2);
+        let all = ranks::gather(self.ranks.as_ref(), built.concat());
+        // The rows of the live clusters' faces, in face order: the matrix as rows of
+        // (column, entry).
+        let mut t0 = vec![0.0; n];
+        let mut span = vec![(0usize, 0usize); n];
+        let mut entries: Vec<(u32, f64)> = Vec::with_capacity(all.len() / 2);
         let mut at = 0;
-        while at < all.len() {
-            t0.push(all[at]);
+        for a in (0..n).filter(|&a| is_live[clusters.of[a] as usize]) {
+            t0[a] = all[at];
             let len = all[at + 1] as usize;
-            start_of.push(entries.len());
+            let from = entries.len();
             entries.extend(
                 all[at + 2..at + 2 + 2 * len]
                     .chunks_exact(2)
                     .map(|e| (e[0] as u32, e[1])),
             );
+            span[a] = (from, entries.len());
             at += 2 + 2 * len;
         }
-        start_of.push(entries.len());
-        let matrix: Vec<&[(u32, f64)]> =
-            start_of.windows(2).map(|w| &entries[w[0]..w[1]]).collect();
-        let diagonal: Vec<f64> = (0..n)
-            .map(|a| {
-                matrix[a]
+        // Projected Gauss-Seidel on the linearised law, cluster by cluster.
+        let solved: Vec<Vec<f64>> = live
+            .par_iter()
+            .zip(tol)
+            .map(|(&c, &tol)| {
+                let members = &clusters.members[c as usize];
+                let row = |a: u32| &entries[span[a as usize].0..span[a as usize].1];
+                let diagonal: Vec<f64> = members
                     .iter()
-                    .find(|e| e.0 as usize == a)
-                    .map_or(0.0, |e| e.1)
+                    .map(|&a| row(a).iter().find(|e| e.0 == a).map_or(0.0, |e| e.1))
+                    .collect();
+                let start: Vec<f64> = members.iter().map(|&a| current[a as usize]).collect();
+                let mut d = start.clone();
+                for _ in 0..10_000 {
+                    let mut change: f64 = 0.0;
+                    for (k, &a) in members.iter().enumerate() {
+                        if !(diagonal[k] > 0.0) {
+                            continue;
+                        }
+                        let mut t = t0[a as usize];
+                        for &(b, v) in row(a) {
+                            let l = clusters.at[b as usize] as usize;
+                            t -= v * (d[l] - start[l]);
+                        }
+                        let nd = records[a as usize].law.corrected(t, d[k], diagonal[k]);
+                        change = change.max((nd - d[k]).abs());
+                        d[k] = nd;
+                    }
+                    if change <= tol {
+                        break;
+                    }
+                }
+                d
             })
             .collect();
-        // Projected Gauss-Seidel on the linearised law.
-        let start = current;
-        let mut d = start.to_vec();
-        for _ in 0..10_000 {
-            let mut change: f64 = 0.0;
-            for a in 0..n {
-                if !(diagonal[a] > 0.0) {
-                    continue;
-                }
-                let mut t = t0[a];
-                for &(b, v) in matrix[a] {
-                    t -= v * (d[b as usize] - start[b as usize]);
-                }
-                let nd = records[a].law.corrected(t, d[a], diagonal[a]);
-                change = change.max((nd - d[a]).abs());
-                d[a] = nd;
-            }
-            if change <= tol {
-                break;
+        let mut target = current.to_vec();
+        for (&c, d) in live.iter().zip(solved) {
+            for (&a, v) in clusters.members[c as usize].iter().zip(d) {
+                target[a as usize] = v;
             }
         }
-        d
+        target
     }
 
-    /// Sets the openings of the active faces (`records`, at `current`) to `d`, updates this
-    /// rank's particles of the changed faces once (with the view of the other models,
+    /// Sets the openings of the active faces (`records`, at `current`; `stencils` the owners of
+    /// the crossings of the faces this rank holds) to `d`, updates this rank's particles of the
+    /// changed faces once (with the view of the other models,
     /// `others`), and refreshes the halo where a changed face reaches it.
     fn apply_openings(
         &mut self,
         records: &[Record<D>],
         local: &[Option<u32>],
+        stencils: &[Vec<u32>],
         current: &[f64],
         d: &[f64],
         host: &mut StepHost<'_, D>,
@@ -676,8 +861,9 @@ impl<const D: usize> Cracks<D> {
     ) {
         let particles = self.owned_particles();
         let mut stencil: Vec<u32> = Vec::new();
-        let mut part = Vec::new();
+        let mut seen = vec![false; particles.len()];
         let mut exchange = false;
+        let mut h = 0;
         for (a, r) in records.iter().enumerate() {
             exchange |= r.boundary && d[a] != current[a];
             let Some(f) = local[a].map(|f| f as usize) else {
@@ -687,13 +873,20 @@ impl<const D: usize> Cracks<D> {
             if dd != 0.0 {
                 self.opening[f] = d[a];
                 self.scatter(f, dd, false);
-                self.stencil(f, &mut part);
-                stencil.extend(part.iter().filter(|&&i| particles.contains(&(i as usize))));
+                for &i in &stencils[h] {
+                    if particles.contains(&(i as usize)) {
+                        let s = &mut seen[i as usize - particles.start];
+                        if !*s {
+                            *s = true;
+                            stencil.push(i);
+                        }
+                    }
+                }
             }
+            h += 1;
         }
         if !stencil.is_empty() {
             stencil.sort_unstable();
-            stencil.dedup();
             let view = RowView {
                 jumps: &self.jumps,
                 ..*others
@@ -805,8 +998,6 @@ fn applied(current: &[f64], d: &[f64]) -> Vec<f64> {
 
 /// Where a rank's faces sit in the step's system of all active faces.
 struct System<'a> {
-    /// The active faces this rank holds, in face order.
-    held: &'a [u32],
     /// The positions in `held` of the faces it owns, whose rows it computes.
     rows: std::ops::Range<usize>,
     /// The position of each held face among all active faces.
@@ -814,26 +1005,85 @@ struct System<'a> {
 }
 
 /// The coupling of a step's active faces (`Cracks::coupling`): what does not change between
-/// its Newton iterations.
-struct Coupling {
+/// its Newton iterations, and the stiffness of each owner so far.
+struct Coupling<const D: usize> {
     /// The projected area `A_f n_f . N_f` of each active face (m^(D-1)).
     projected: Vec<f64>,
+    /// The weights of each active face's traction (`Cracks::traction_weights`).
+    weights: Vec<Vec<(u32, Tensor<D>)>>,
+    /// The owners of each active face's crossings, ascending (`Cracks::stencil`).
+    stencils: Vec<Vec<u32>>,
     /// The owners (particles whose bonds cross an active face), in the order of their terms.
     owners: Vec<u32>,
+    /// The cluster of each owner's faces.
+    group_cluster: Vec<u32>,
+    /// The largest stiffness `tangent / V0` of each owner in the Newton iterations of the step
+    /// (Pa/m^D; NaN before the first).
+    tangent: Vec<f64>,
     /// The columns (active faces) of each row's entries.
     pattern: Vec<Vec<u32>>,
-    /// The terms of the entries, in the order they are summed.
-    terms: Vec<Term>,
+    /// The terms of each row's entries, in the order they are summed.
+    terms: Vec<Vec<Term>>,
 }
 
 /// One owner's term `b_f . b_g (n_f . n_g)` of an entry `K_fg` (before its stiffness and the
 /// row's projected area).
+#[derive(Clone)]
 struct Term {
-    row: u32,
+    /// The entry's place in its row.
     pos: u32,
+    /// The owner (`Coupling::owners`).
     group: u32,
     dot: f64,
     along: f64,
     /// The first term of its entry (which it sets rather than adds to).
     first: bool,
+}
+
+/// The state of one cluster's Newton iteration within a step.
+struct ClusterSolve {
+    mixing: Anderson,
+    /// The residual of the last iteration (infinite before the first).
+    previous: f64,
+    /// Whether the cluster has converged.
+    done: bool,
+}
+
+impl ClusterSolve {
+    /// The cluster's next openings from its current ones `x` and their Newton target `g`: the
+    /// target once the residual is within `tol` (and the cluster is done), else the Anderson
+    /// mixing's iterate (the plain step where it extrapolates too far), passed through the
+    /// law's acceleration `accelerated(k, mixed, target)` of each face `k`.
+    fn step(
+        &mut self,
+        x: &[f64],
+        g: &[f64],
+        tol: f64,
+        accelerated: impl Fn(usize, f64, f64) -> f64,
+    ) -> Vec<f64> {
+        let residual = g
+            .iter()
+            .zip(x)
+            .fold(0.0f64, |m, (g, x)| m.max((g - x).abs()));
+        if residual <= tol {
+            self.done = true;
+            return g.to_vec();
+        }
+        self.previous = residual;
+        let mut next = self.mixing.next(x, g);
+        let mixed = next
+            .iter()
+            .zip(x)
+            .fold(0.0f64, |m, (y, x)| m.max((y - x).abs()));
+        if !(mixed <= SAFEGUARD * residual) {
+            // The mixing extrapolates far beyond the plain Newton step (its history nearly
+            // singular): take the plain step, and start the mixing again from it.
+            self.mixing = Anderson::new(ANDERSON_DEPTH);
+            next.copy_from_slice(g);
+        }
+        for (k, v) in next.iter_mut().enumerate() {
+            *v = accelerated(k, *v, g[k]);
+        }
+        next
+    }
 }
