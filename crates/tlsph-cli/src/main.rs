@@ -3,14 +3,15 @@
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 use tlsph::case;
 use tlsph::output::{figures, RunOptions};
+use tlsph_cli::message::{one_line, stopped_run};
+use tlsph_cli::progress::Bar;
+use tlsph_cli::workers::{ranks_on_this_machine, threads_for, WORKER_STACK};
 
 #[cfg(feature = "mpi")]
 mod mpi_comm;
@@ -324,21 +325,6 @@ fn reaches_every_rank(e: &anyhow::Error) -> bool {
     })
 }
 
-/// The error and its causes on one line, leaving out a cause its parent already quotes.
-fn one_line(e: &anyhow::Error) -> String {
-    let mut out = String::new();
-    for cause in e.chain() {
-        let text = cause.to_string();
-        if !out.contains(&text) {
-            if !out.is_empty() {
-                out.push_str(": ");
-            }
-            out.push_str(&text);
-        }
-    }
-    out
-}
-
 fn execute(cli: Cli, ranks: &Ranks) -> Result<Outcome> {
     let done = match cli.command {
         Command::Validate {
@@ -484,9 +470,6 @@ fn start_threads(threads: Option<usize>) -> Result<usize> {
         .context("could not start the worker threads")?;
     Ok(threads)
 }
-
-/// The stack of a worker thread: the main thread's 8 MiB, since the whole run executes on one.
-const WORKER_STACK: usize = 8 << 20;
 
 /// Runs `work` on a thread of the global pool and waits for it. A parallel loop started from a
 /// worker runs its first part on that thread and needs no wake-up of the caller: from the main
@@ -639,19 +622,8 @@ fn spall(
 ) -> Result<()> {
     let preset = match material {
         Some(name) => {
-            let entry = tlsph::material::library::LIBRARY
-                .iter()
-                .find(|e| e.name == name)
-                .with_context(|| {
-                    let names: Vec<&str> = tlsph::material::library::LIBRARY
-                        .iter()
-                        .map(|e| e.name)
-                        .collect();
-                    format!(
-                        "--material: no preset `{name}` (the presets: {})",
-                        names.join(", ")
-                    )
-                })?;
+            let entry = tlsph::material::library::find(name)
+                .map_err(|why| anyhow::anyhow!("--material: {why}"))?;
             Some(entry.material()?)
         }
         None => None,
@@ -777,28 +749,6 @@ fn run(
     on_pool(|| run_prepared(prepared, &case_path, out, how, restart, threads))
 }
 
-/// Bonds per worker thread when `--threads` is not given: below about that many a thread's
-/// share of a step is shorter than the hand-over of the parallel loops (measured on the 1D
-/// plate impact: 1,560 bonds run faster on one thread, 3,900 on two).
-const BONDS_PER_THREAD: f64 = 1500.0;
-
-/// The threads for a case of `bonds` directed bonds: one per [`BONDS_PER_THREAD`], at least
-/// one, at most the cores.
-fn threads_for(bonds: f64) -> usize {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    ((bonds / BONDS_PER_THREAD) as usize).clamp(1, (cores / ranks_on_this_machine()).max(1))
-}
-
-/// How many ranks of the run share this machine's cores: what the MPI launcher says
-/// (`OMPI_COMM_WORLD_LOCAL_SIZE` of Open MPI, `MPI_LOCALNRANKS` of MPICH), 1 without one.
-fn ranks_on_this_machine() -> usize {
-    ["OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"]
-        .iter()
-        .find_map(|k| std::env::var(k).ok()?.parse().ok())
-        .unwrap_or(1usize)
-        .max(1)
-}
-
 /// [`run`] of the built case on a thread of the worker pool of `threads`.
 fn run_prepared(
     mut prepared: case::Prepared,
@@ -811,7 +761,7 @@ fn run_prepared(
     let (quiet, no_plots) = (how.quiet, how.no_plots);
     let out_dir = out.unwrap_or_else(|| PathBuf::from(prepared.output_directory()));
     let opts = RunOptions {
-        out_dir: out_dir.clone(),
+        out_dir: Some(out_dir.clone()),
         threads,
         plots: !no_plots,
         restart,
@@ -823,53 +773,23 @@ fn run_prepared(
         ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst))
             .context("could not install the Ctrl-C handler")?;
     }
-    let end = prepared.end_time();
-    let bar = if !quiet && std::io::stderr().is_terminal() {
-        let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::stderr());
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {percent:>3}%  t = {msg}  [{elapsed_precise} elapsed, ETA {eta_precise}]",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        Some(bar)
-    } else {
+    let mut bar = if quiet {
         None
+    } else {
+        Bar::on_terminal(prepared.end_time())
     };
-    let started = Instant::now();
-    let mut last_draw = Instant::now();
     let mut observer = |p: &tlsph::output::Progress| {
-        if let Some(bar) = &bar {
-            if last_draw.elapsed().as_millis() >= 100 {
-                last_draw = Instant::now();
-                let rate = p.steps as f64 / started.elapsed().as_secs_f64().max(1e-9);
-                bar.set_position((1000.0 * p.time / end).min(1000.0) as u64);
-                bar.set_message(format!(
-                    "{:.3} us / {:.3} us, step {}, {:.0} steps/s",
-                    p.time * 1e6,
-                    end * 1e6,
-                    p.steps,
-                    rate
-                ));
-            }
+        if let Some(bar) = &mut bar {
+            bar.update(p);
         }
         !stop.load(Ordering::SeqCst)
     };
     let result = tlsph::output::run_prepared(&mut prepared, &opts, &mut observer);
     if let Some(bar) = &bar {
-        bar.finish_and_clear();
+        bar.finish();
     }
     let interrupted = matches!(result, Err(tlsph::Error::Interrupted { .. }));
-    let summary = result.with_context(|| {
-        let dir = out_dir.display();
-        if interrupted {
-            format!(
-                "outputs so far are in {dir}; continue the run with `tlsph run --restart {dir}`"
-            )
-        } else {
-            format!("outputs so far are in {dir}")
-        }
-    })?;
+    let summary = result.with_context(|| stopped_run(&out_dir, interrupted))?;
     if !quiet {
         let wall = if summary.wall_time_total_s > summary.wall_time_s {
             format!(

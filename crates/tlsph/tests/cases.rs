@@ -26,8 +26,9 @@ fn every_case_parses_builds_and_steps() {
         let mut prepared =
             case::build(&loaded).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let dir = std::env::temp_dir().join(format!("tlsph-case-{}", std::process::id()));
+        let out = dir.join(path.file_stem().unwrap());
         let opts = RunOptions {
-            out_dir: dir.join(path.file_stem().unwrap()),
+            out_dir: Some(out.clone()),
             threads: 1,
             plots: false,
             restart: false,
@@ -45,14 +46,10 @@ fn every_case_parses_builds_and_steps() {
         );
         // An interrupted run keeps and completes its outputs.
         for f in ["gauges.csv", "energy.csv", "final.csv", "summary.json"] {
-            assert!(
-                opts.out_dir.join(f).exists(),
-                "{}: missing {f}",
-                path.display()
-            );
+            assert!(out.join(f).exists(), "{}: missing {f}", path.display());
         }
         // The outputs of the wide cases take gigabytes (a checkpoint of the 2D plate is 1.1 GB).
-        let _ = std::fs::remove_dir_all(&opts.out_dir);
+        let _ = std::fs::remove_dir_all(&out);
         n += 1;
     }
     assert!(n >= 1, "no cases found");
@@ -509,7 +506,7 @@ fn a_short_run_writes_every_output() {
     let mut prepared = case::build(&loaded).unwrap();
     let dir = std::env::temp_dir().join(format!("tlsph-out-{}", std::process::id()));
     let opts = RunOptions {
-        out_dir: dir.clone(),
+        out_dir: Some(dir.clone()),
         threads: 1,
         plots: true,
         restart: false,

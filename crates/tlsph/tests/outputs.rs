@@ -1,12 +1,15 @@
 //! The crack outputs of 2D and 3D runs with facet damage: `cracks.pvd` + `cracks/*.vtu` read
 //! back against the faces of the simulation, and `damage_map.png` drawn by the run and by a
 //! redraw; a 1D run writes neither. The spall block of `summary.json`: a spall strength only
-//! where the sample can fail and was damaged, else `null` with a note that says why.
+//! where the sample can fail and was damaged, else `null` with a note that says why. A run
+//! kept in memory (`run_prepared_collecting`): without an output directory it writes nothing,
+//! and its tables and summary are those of the files a run with one writes.
 
 use std::path::{Path, PathBuf};
 use tlsph::case::{self, Prepared};
 use tlsph::output::figures::draw_run;
-use tlsph::output::{RunOptions, Summary};
+use tlsph::output::files::read_csv;
+use tlsph::output::{Collected, RunOptions, Summary};
 
 fn out_dir(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("tlsph-outputs-{}-{tag}", std::process::id()));
@@ -67,7 +70,7 @@ fn run(text: &str, dir: &Path) -> Prepared {
     let loaded = case::load_str(text, "column.toml", &[]).unwrap();
     let mut prepared = case::build(&loaded).unwrap();
     let opts = RunOptions {
-        out_dir: dir.to_path_buf(),
+        out_dir: Some(dir.to_path_buf()),
         threads: 1,
         plots: true,
         restart: false,
@@ -244,7 +247,7 @@ fn spall_of(name: &str, text_edit: &dyn Fn(String) -> String, set: &[&str]) -> S
     let mut prepared = case::build(&loaded).unwrap();
     let dir = out_dir(&format!("spall-{}", set.len()));
     let opts = RunOptions {
-        out_dir: dir.clone(),
+        out_dir: Some(dir.clone()),
         threads: 1,
         plots: false,
         restart: false,
@@ -307,4 +310,84 @@ fn a_spall_strength_is_read_only_where_the_sample_spalled() {
     // 0.065 Pa).
     let s = spall_of("plate_impact_1d", &same, &["body.flyer.velocity=[-304.0]"]);
     assert_no_spall(&s, "nothing spalled");
+}
+
+/// The canonical 1D case at dx = 50 um (spall on the cell faces, a window gauge), run once into
+/// a directory and once in memory alone, both collecting.
+#[test]
+fn a_run_in_memory_writes_nothing_and_holds_what_the_files_hold() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/plate_impact_1d.toml");
+    let dir = out_dir("memory");
+    let nowhere = out_dir("memory-nowhere");
+    let sets = [
+        String::from("discretisation.spacing=5e-5"),
+        format!("output.directory=\"{}\"", nowhere.display()),
+    ];
+    let loaded = case::load(&path, &sets).unwrap();
+    let collect = |out_dir: Option<PathBuf>| {
+        let mut prepared = case::build(&loaded).unwrap();
+        let opts = RunOptions {
+            out_dir,
+            threads: 1,
+            plots: false,
+            restart: false,
+            keep_checkpoint: false,
+        };
+        let mut collected = Collected::default();
+        let summary = tlsph::output::run_prepared_collecting(
+            &mut prepared,
+            &opts,
+            &mut |_| true,
+            &mut collected,
+        )
+        .unwrap();
+        (summary, collected)
+    };
+    let (on_disk, files) = collect(Some(dir.clone()));
+    let (in_memory, memory) = collect(None);
+    assert!(
+        !nowhere.exists(),
+        "a run without a directory wrote into the case's own"
+    );
+    // The tables of the end are the files' text, to the byte.
+    let text = |name: &str| std::fs::read(dir.join(name)).unwrap();
+    assert_eq!(memory.final_state.csv(), text("final.csv"));
+    let faces = memory.faces.as_ref().expect("faces in the canonical case");
+    assert_eq!(faces.csv(), text("faces.csv"));
+    assert!(faces.rows() > 0, "the canonical case cuts faces");
+    assert_eq!(memory.cracks.csv(), text("cracks.csv"));
+    // The histories: the gauges and the energy in full, as the files hold them; the x-t
+    // histories within the files' six significant digits.
+    for (table, name) in [
+        (&memory.gauges, "gauges.csv"),
+        (&memory.energy, "energy.csv"),
+    ] {
+        let (header, rows) = read_csv(&dir.join(name)).unwrap();
+        assert_eq!(
+            *table,
+            tlsph::output::Table::from_rows(header, &rows),
+            "{name}"
+        );
+    }
+    let (header, rows) = read_csv(&dir.join("xt_stress.csv")).unwrap();
+    assert_eq!(memory.xt_stress.header, header);
+    assert_eq!(memory.xt_stress.rows(), rows.len());
+    let stress = memory.xt_stress.reals(&header[1]).unwrap();
+    for (row, v) in rows.iter().zip(stress) {
+        assert!((row[1] - v).abs() <= 5e-6 * v.abs(), "{} vs {v}", row[1]);
+    }
+    // The same summary, the spall block included; no checkpoint and nothing else on disk.
+    let summary = &in_memory;
+    assert_eq!(summary.spall, on_disk.spall);
+    assert!(summary.spall.is_some(), "{:?}", summary.spall_note);
+    assert_eq!(
+        (summary.steps, summary.broken_bonds, summary.energy_error),
+        (on_disk.steps, on_disk.broken_bonds, on_disk.energy_error)
+    );
+    assert_eq!(
+        memory.summary.as_ref().map(|s| s.steps),
+        Some(summary.steps)
+    );
+    assert_eq!(files.final_state, memory.final_state);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -36,7 +36,7 @@ fn run(
     };
     let mut prepared = case::build(&loaded).unwrap();
     let opts = RunOptions {
-        out_dir: dir.to_path_buf(),
+        out_dir: Some(dir.to_path_buf()),
         threads: 2,
         plots: false,
         restart,
@@ -162,7 +162,7 @@ fn restarts_in_1d_with_spall_are_bitwise_identical() {
     let loaded = case::load(&case, &other).unwrap();
     let mut prepared = case::build(&loaded).unwrap();
     let opts = RunOptions {
-        out_dir: stopped.clone(),
+        out_dir: Some(stopped.clone()),
         threads: 1,
         plots: false,
         restart: true,
@@ -258,7 +258,7 @@ fn a_completed_run_removes_its_checkpoint_and_counts_the_wall_time_of_every_part
         };
         let mut prepared = case::build(&loaded).unwrap();
         let opts = RunOptions {
-            out_dir: dir.clone(),
+            out_dir: Some(dir.clone()),
             threads: 1,
             plots: false,
             restart,

@@ -2,14 +2,12 @@
 
 use super::schema::{BoundaryKindCase, CaseFile, InterfaceKindCase, OutputCase};
 use super::LoadedCase;
-use crate::cracks::{Cracks, FaceKind};
 use crate::dim::{project, Tensor, Tensor3, Vector};
 use crate::domain::Communicator;
 use crate::error::{Error, Result};
 use crate::gauge::Gauge;
 use crate::memory::{self, Budget, Limit};
 use crate::numerics::Numerics;
-use crate::planes::{PlaneKind, Planes};
 use crate::setup::{BodySetup, InterfaceKind, InterfaceSetup, PeriodicSetup, Setup, SymmetrySetup};
 use crate::simulation::Simulation;
 use std::sync::Arc;
@@ -284,133 +282,6 @@ impl Prepared {
     pub fn memory(&self) -> &Budget {
         each_dimension!(self, p => &p.memory)
     }
-
-    /// A few lines that describe the built case (what `tlsph check` prints).
-    pub fn describe(&self) -> String {
-        each_dimension!(self, p => describe(p))
-    }
-}
-
-fn describe<const D: usize>(p: &PreparedCase<D>) -> String {
-    let s = &p.sim;
-    let t = s.topology();
-    let dt = s.stable_dt();
-    let mut out = format!(
-        "{}\n  dimension {D}, {} particles, {} bonds ({:.1} per particle){}\n  \
-         spacing {:e} m, h {:e} m, {} lattice layers along x\n",
-        if p.title.is_empty() {
-            "(untitled)"
-        } else {
-            &p.title
-        },
-        s.len(),
-        t.bonds().len(),
-        t.bonds().len() as f64 / s.len().max(1) as f64,
-        if t.pairs().i.is_empty() {
-            String::new()
-        } else {
-            format!(
-                ", {} pairs with bond damage (the seed's literal variant)",
-                t.pairs().i.len()
-            )
-        },
-        t.spacing(),
-        t.h(),
-        t.layers(),
-    );
-    let model = s.model();
-    for (b, body) in model.bodies().iter().enumerate() {
-        let n = s.particles().reference.body[..s.len()]
-            .iter()
-            .filter(|&&x| x as usize == b)
-            .count();
-        out.push_str(&format!(
-            "  body `{}`: material `{}`, {} particles\n",
-            body.name,
-            model.material_names()[body.material],
-            n
-        ));
-    }
-    let ghosts = s.halo().ghosts().len();
-    if ghosts > 0 {
-        out.push_str(&format!(
-            "  {ghosts} ghost particle(s) (mirror and periodic images)\n"
-        ));
-    }
-    out.push_str(&openable(s));
-    out.push_str(&format!("  {}\n", p.memory.describe()));
-    out.push_str(&format!(
-        "  {} gauge(s)\n  first time step {:.3e} s; end time {:e} s (about {} steps)\n",
-        p.gauges.len(),
-        dt,
-        p.end_time,
-        (p.end_time / dt).ceil()
-    ));
-    out
-}
-
-/// What can open in a simulation, one line per kind: the contact interfaces between bodies
-/// (cut from the start: they carry compression and open freely in tension) and the openable
-/// spall surfaces inside damageable bodies (Cochran-Banner, docs/physics.md 3.7 and 3.8).
-fn openable<const D: usize>(s: &Simulation<D>) -> String {
-    let planes = s.damage().model::<Planes>();
-    let count = |kind: fn(&PlaneKind) -> bool| {
-        planes.map_or(0, |p| p.kind.iter().filter(|k| kind(k)).count())
-    };
-    let spall_planes = count(|k| matches!(k, PlaneKind::Cohesive { .. }));
-    let cracks = s.damage().model::<Cracks<D>>();
-    let embedded = cracks.map_or(0, |c| c.embedded.iter().filter(|&&e| e).count());
-    let faces = |contact: bool| {
-        cracks.map_or(0, |c| {
-            c.kind
-                .iter()
-                .zip(&c.embedded)
-                .filter(|(k, &e)| !e && matches!(k, FaceKind::Contact) == contact)
-                .count()
-        })
-    };
-    let (contact_faces, spall_faces) = (faces(true), faces(false));
-    let mut out = String::new();
-    if contact_faces > 0 {
-        out.push_str(&format!(
-            "  {contact_faces} contact cell face(s) between bodies, cut from the start (carry \
-             compression, open freely in tension)\n"
-        ));
-    }
-    if spall_planes > 0 {
-        out.push_str(&format!(
-            "  {spall_planes} spall plane(s): the lattice planes normal to x inside damageable \
-             bodies, each can open above the spall strength and is cut at the critical opening\n"
-        ));
-    }
-    if spall_faces > 0 {
-        out.push_str(&format!(
-            "  {spall_faces} spall cell face(s) inside damageable bodies (cracks in any \
-             direction), each can open above the spall strength and is cut at the critical \
-             opening\n"
-        ));
-    }
-    if embedded > 0 {
-        out.push_str(&format!(
-            "  {embedded} particle(s) that can crack (embedded cracks, the comparison design of \
-             docs/cracks.md)\n"
-        ));
-    }
-    let model = s.model();
-    let can_fail = model
-        .bodies()
-        .iter()
-        .any(|b| model.materials()[b.material].damage.is_some());
-    if out.is_empty() && can_fail {
-        out.push_str("  nothing can open: no contact interface and no spall surface\n");
-    }
-    if !can_fail {
-        out.push_str(
-            "  no damage model: nothing can fail (a material spalls only with a `damage` table, \
-             docs/case-format.md)\n",
-        );
-    }
-    out
 }
 
 /// The rotation by `angle` degrees about `axis` (Rodrigues), its leading `D x D` block (in 2D

@@ -7,17 +7,20 @@
 //!    with their dotted path, array elements by their `name`) and [`validate`] the values.
 //!
 //! [`build`] then makes the simulation; it holds the one `match dimension` of the code base.
+//! [`Prepared::overview`] is what `tlsph check` prints of it.
 
 mod build;
 pub mod expected;
 pub mod keys;
 mod overrides;
+mod overview;
 mod schema;
 mod validate;
 mod warnings;
 
 pub use build::{build, build_on, build_within, Prepared, PreparedCase};
 pub use overrides::{apply as apply_override, parse_assignment};
+pub use overview::{BodyOverview, MemoryOverview, Openable, Overview};
 pub use schema::*;
 pub use validate::validate;
 

@@ -323,6 +323,15 @@ strength = { model = "elastic", shear_modulus = 31.24e9 }
     },
 ];
 
+/// The library material named `name` (`tlsph spall --material NAME`); `Err` names the presets
+/// there are.
+pub fn find(name: &str) -> std::result::Result<&'static Entry, String> {
+    LIBRARY.iter().find(|e| e.name == name).ok_or_else(|| {
+        let names: Vec<&str> = LIBRARY.iter().map(|e| e.name).collect();
+        format!("no preset `{name}` (the presets: {})", names.join(", "))
+    })
+}
+
 impl Preset {
     /// Its library entry (every preset has one; a test checks it).
     pub fn entry(self) -> Option<&'static Entry> {

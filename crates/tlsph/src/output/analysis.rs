@@ -16,12 +16,11 @@
 //! noise where nothing was shocked), and `summary.json` gives `spall: null` with a
 //! `spall_note` that says which condition failed.
 
-use super::files::read_csv;
+use super::table::Table;
 use crate::case::PreparedCase;
 use crate::gauge::{Gauge, Quantity};
 use crate::material::Material;
 use crate::spall::{free_surface, window_backed, Hugoniot, KanelInputs, SpallAnalysis};
-use std::path::Path;
 
 fn hugoniot(m: &Material) -> Hugoniot {
     let crate::material::Eos::MieGruneisen { c0, s, .. } = m.eos;
@@ -96,15 +95,15 @@ fn no_spall_possible<const D: usize>(
     None
 }
 
-/// The spall analysis of the run whose gauge histories are in `dir/gauges.csv`; `Err` says why
-/// there is none (the run cannot show a spall signal, no suitable gauge, or no pullback in its
+/// The spall analysis of the run whose gauge histories `gauges` gives (`gauges.csv`, read only
+/// where a gauge is to be analysed); `Err` says why there is none (the run cannot show a spall signal, no suitable gauge, or no pullback in its
 /// record), `Ok(None)` when the case has no gauge the analysis applies to. Over several ranks
 /// every rank calls it (the bodies across the gauges' faces and the damage of each body are
 /// found from every rank's particles) and rank 0 alone reads the file and analyses; the others
 /// get `Ok(None)`.
 pub fn spall_of_run<const D: usize>(
     p: &PreparedCase<D>,
-    dir: &Path,
+    gauges: impl FnOnce() -> Result<Table, String>,
 ) -> Result<Option<SpallAnalysis>, String> {
     let sim = &p.sim;
     // The body across each gauge's face and the damage of each body, first, while every rank
@@ -143,13 +142,10 @@ pub fn spall_of_run<const D: usize>(
     if let Some(why) = sample.and_then(|s| no_spall_possible(p, s, &damage)) {
         return Err(why);
     }
-    let (header, rows) = read_csv(&dir.join("gauges.csv")).map_err(|e| e.to_string())?;
-    let column = header
-        .iter()
-        .position(|h| *h == g.name)
-        .ok_or_else(|| format!("gauge `{}` is not a column of gauges.csv", g.name))?;
-    let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
-    let record: Vec<f64> = rows.iter().map(|r| r[column]).collect();
+    let histories = gauges()?;
+    let (Some(time), Some(record)) = (histories.reals("time"), histories.reals(&g.name)) else {
+        return Err(format!("gauge `{}` is not a column of gauges.csv", g.name));
+    };
     let material = |body: usize| &sim.model().materials()[sim.model().bodies()[body].material];
     let analysis = match g.quantity {
         Quantity::FreeSurfaceVelocity => {
@@ -166,8 +162,8 @@ pub fn spall_of_run<const D: usize>(
                 .min_by(f64::total_cmp);
             free_surface(
                 &g.name,
-                &time,
-                &record,
+                time,
+                record,
                 m.density,
                 m.eos.c0(),
                 KanelInputs {
@@ -180,8 +176,8 @@ pub fn spall_of_run<const D: usize>(
             let window = body_across(p, g).ok_or("no window across the gauge's face")?;
             window_backed(
                 &g.name,
-                &time,
-                &record,
+                time,
+                record,
                 true,
                 &hugoniot(material(g.body)),
                 &hugoniot(material(window)),
@@ -193,7 +189,7 @@ pub fn spall_of_run<const D: usize>(
             let compression: Vec<f64> = record.iter().map(|s| -s).collect();
             window_backed(
                 &g.name,
-                &time,
+                time,
                 &compression,
                 false,
                 &hugoniot(material(sample)),

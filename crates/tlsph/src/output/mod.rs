@@ -1,8 +1,10 @@
 //! Outputs: histories (CSV), particle snapshots and the crack surface (VTU + PVD), figures
-//! (PNG), the run summary.
+//! (PNG), the run summary; the same tables in memory for a caller that keeps a run there
+//! ([`Collected`]).
 
 pub mod analysis;
 pub mod checkpoint;
+pub mod collected;
 pub mod crack_surface;
 pub mod damage_map;
 pub mod figures;
@@ -11,6 +13,11 @@ pub mod plot;
 pub mod reference;
 pub mod run;
 pub mod snapshot;
+pub mod summary;
+pub mod table;
 pub mod vtk;
 
-pub use run::{run, run_prepared, CheckpointFate, Progress, RunOptions, Summary};
+pub use collected::Collected;
+pub use run::{run, run_collecting, run_prepared, run_prepared_collecting, Progress, RunOptions};
+pub use summary::{CheckpointFate, Summary};
+pub use table::{Column, Table};

@@ -10,22 +10,28 @@
 //! back to its time and appending to them. A run that completes removes its checkpoint (it
 //! would only repeat the run's end) unless [`RunOptions::keep_checkpoint`]; `summary.json`'s
 //! `checkpoint` says which.
+//!
+//! A run without an output directory ([`RunOptions::out_dir`] `None`) writes nothing: no files,
+//! snapshots, checkpoints or figures; its caller keeps the histories and tables in memory
+//! ([`run_prepared_collecting`], [`Collected`]).
 
 use super::analysis::spall_of_run;
 use super::checkpoint::{self, DriverState};
+use super::collected::Collected;
 use super::crack_surface::{has_crack_surface, write_crack_surface, CRACKS_DIR, CRACKS_PVD};
 use super::figures::draw_run;
-use super::files::{peak_memory_bytes, write_atomic, CsvTable, CASE_COPY};
+use super::files::{peak_memory_bytes, read_csv, write_atomic, CsvTable, CASE_COPY};
 use super::snapshot::{
-    write_cracks, write_faces, write_final, write_snapshot, write_snapshot_piece, SNAPSHOT_FIELDS,
+    cracks_table, faces_table, final_table, write_cracks, write_gathered, write_snapshot,
+    write_snapshot_piece, SNAPSHOT_FIELDS,
 };
+use super::summary::{CheckpointFate, Summary};
+use super::table::Table;
 use super::vtk::{piece_file, PvdSeries};
 use crate::case::{Prepared, PreparedCase};
 use crate::cracks::Cracks;
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
-use crate::spall::SpallAnalysis;
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -42,8 +48,9 @@ const XT_DIGITS: usize = 6;
 /// How to run.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
-    /// Output directory.
-    pub out_dir: PathBuf,
+    /// Output directory; `None` writes nothing (the caller collects the outputs in memory,
+    /// [`run_prepared_collecting`]).
+    pub out_dir: Option<PathBuf>,
     /// Worker threads (recorded in the summary).
     pub threads: usize,
     /// Draw the figures at the end.
@@ -53,19 +60,6 @@ pub struct RunOptions {
     pub restart: bool,
     /// Keep the checkpoint of a run that completes (by default it is removed).
     pub keep_checkpoint: bool,
-}
-
-/// What became of the run's checkpoint (`summary.json`'s `checkpoint`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CheckpointFate {
-    /// None was written (no `output.checkpoint_interval`, not interrupted, not restarted).
-    None,
-    /// The run completed and its checkpoint was removed.
-    Removed,
-    /// The checkpoint is in the output directory: the run stopped early (interrupted:
-    /// `tlsph run --restart OUT_DIR` continues it), or it was kept on request.
-    Kept,
 }
 
 /// What the observer of a run sees after each step.
@@ -79,76 +73,6 @@ pub struct Progress {
     pub steps: u64,
 }
 
-/// `summary.json`.
-#[derive(Debug, Clone, Serialize)]
-pub struct Summary {
-    /// Case title.
-    pub title: String,
-    /// `completed`, `unstable` or `interrupted`.
-    pub status: String,
-    /// The error message when the run did not complete.
-    pub message: Option<String>,
-    /// 1, 2 or 3.
-    pub dimension: usize,
-    /// Particles.
-    pub particles: usize,
-    /// Directed bonds (neighbour entries).
-    pub bonds: usize,
-    /// Undirected pairs with per-pair state (0 where no material has a bond damage law).
-    pub pairs: usize,
-    /// Steps taken.
-    pub steps: u64,
-    /// Simulated time (s).
-    pub simulated_time: f64,
-    /// Wall-clock time of the stepping loop of this part of the run (s): of a restarted run,
-    /// since the restart.
-    pub wall_time_s: f64,
-    /// Wall-clock time of the stepping loops of every part of the run (s): the parts before a
-    /// restart (from the `summary.json` they left) and this one.
-    pub wall_time_total_s: f64,
-    /// Worker threads (of each rank).
-    pub threads: usize,
-    /// Processes the run was decomposed over (`mpirun -n`; 1 in one process).
-    pub ranks: usize,
-    /// Of `wall_time_s`, the time the rank that communicated most spent in exchanges and
-    /// reductions, waiting for the other ranks included (s; 0 in one process).
-    pub communication_time_s: f64,
-    /// The most particles any rank owns (all particles in one process).
-    pub owned_per_rank: usize,
-    /// The most halo particles any rank holds (copies of its neighbours' particles; 0 in one
-    /// process).
-    pub halo_per_rank: usize,
-    /// Particles times steps per wall-clock second.
-    pub particle_steps_per_s: f64,
-    /// Undirected pairs fully broken.
-    pub broken_bonds: usize,
-    /// Relative drift of total energy, `(E - E0) / E0`.
-    pub energy_error: f64,
-    /// Total energy at the start (J).
-    pub initial_energy: f64,
-    /// Total energy at the end (J).
-    pub final_energy: f64,
-    /// Peak resident set size of the process (bytes): Linux's `VmHWM` of
-    /// `/proc/self/status`, read after the figures are drawn (so it covers the whole `tlsph
-    /// run`, as `/usr/bin/time` reports it); 0 where the system does not report it.
-    pub peak_memory_bytes: u64,
-    /// The estimate of the peak resident memory (bytes) made from the case's geometry before it
-    /// was built (`memory`; docs/performance.md, "Memory known before the run").
-    pub memory_estimate_bytes: u64,
-    /// The `--set` overrides the run was made with (`KEY=VALUE`, as given).
-    pub overrides: Vec<String>,
-    /// The spall analysis of a velocimetry or window gauge (`crate::spall`), if the case has
-    /// one and its record shows a pullback.
-    pub spall: Option<SpallAnalysis>,
-    /// Why there is no `spall` block where the case has a gauge it applies to.
-    pub spall_note: Option<String>,
-    /// The case's warnings (`tlsph::case::LoadedCase::warnings`), also at the top of
-    /// `case.toml`.
-    pub warnings: Vec<String>,
-    /// What became of the checkpoint: `none`, `removed` or `kept`.
-    pub checkpoint: CheckpointFate,
-}
-
 /// The wall time of the parts of the run before this one: `wall_time_total_s` (else
 /// `wall_time_s`) of the `summary.json` in `dir`, 0 where there is none.
 fn earlier_wall_time(dir: &Path) -> f64 {
@@ -160,7 +84,15 @@ fn earlier_wall_time(dir: &Path) -> f64 {
         .unwrap_or(0.0)
 }
 
-struct Recorder {
+/// Where the histories and snapshots of a run go: the files of its output directory, memory,
+/// or both.
+struct Recorder<'c> {
+    files: Option<Files>,
+    memory: Option<&'c mut Collected>,
+}
+
+/// The histories and snapshot series of an output directory.
+struct Files {
     gauges: CsvTable,
     energy: CsvTable,
     xt: CsvTable,
@@ -183,13 +115,80 @@ fn xt_bins(layers: usize) -> Vec<std::ops::Range<usize>> {
         .collect()
 }
 
-impl Recorder {
-    /// Opens the outputs of a new run, or with `resume = Some(driver)` those of a stopped run,
-    /// cut back to its checkpoint time.
+/// The headers of the histories: `gauges.csv`, `energy.csv`, and the x-t histories'.
+fn headers<const D: usize>(p: &PreparedCase<D>) -> [Vec<String>; 3] {
+    let mut gauges = vec!["time".to_string()];
+    gauges.extend(p.gauges.iter().map(|g| g.name.clone()));
+    let energy = ["time", "kinetic", "internal", "total"]
+        .map(String::from)
+        .to_vec();
+    let lattice = p.sim.topology().lattice();
+    let mut xt = vec!["time".to_string()];
+    xt.extend(xt_bins(lattice.layers).iter().map(|b| {
+        let centre = 0.5 * (b.start + b.end) as f64;
+        format!("{:e}", lattice.origin[0] + centre * lattice.spacing)
+    }));
+    [gauges, energy, xt]
+}
+
+impl<'c> Recorder<'c> {
+    /// Opens the outputs of a run: the files in `dir`, where given (with `resume =
+    /// Some(driver)` those of a stopped run, cut back to its checkpoint time), and the tables
+    /// of `memory`, where given.
+    fn open<const D: usize>(
+        p: &PreparedCase<D>,
+        dir: Option<&Path>,
+        resume: Option<&DriverState>,
+        mut memory: Option<&'c mut Collected>,
+    ) -> Result<Self> {
+        let [gauges, energy, xt] = headers(p);
+        let files = match dir {
+            Some(dir) => Some(Files::open(p, dir, resume, [&gauges, &energy, &xt])?),
+            None => None,
+        };
+        if let Some(m) = memory.as_deref_mut() {
+            m.gauges = Table::of_reals(&gauges);
+            m.energy = Table::of_reals(&energy);
+            m.xt_stress = Table::of_reals(&xt);
+            m.xt_damage = Table::of_reals(&xt);
+        }
+        Ok(Recorder { files, memory })
+    }
+
+    fn write(&mut self, s: &Sample) -> Result<()> {
+        if let Some(m) = &mut self.memory {
+            m.gauges.push_reals(&s.gauges);
+            m.energy.push_reals(&s.energy);
+            m.xt_stress.push_reals(&s.xt);
+            m.xt_damage.push_reals(&s.xt_damage);
+        }
+        self.files.as_mut().map_or(Ok(()), |f| f.write(s))
+    }
+
+    fn snapshot<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<()> {
+        self.files.as_mut().map_or(Ok(()), |f| f.snapshot(sim))
+    }
+
+    /// The particle snapshots' series, where written.
+    fn snapshots(&mut self) -> Option<&mut PvdSeries> {
+        self.files.as_mut().and_then(|f| f.snapshots.as_mut())
+    }
+
+    /// The crack surface's series, where written.
+    fn crack_surface(&mut self) -> Option<&mut PvdSeries> {
+        self.files.as_mut().and_then(|f| f.crack_surface.as_mut())
+    }
+}
+
+impl Files {
+    /// Opens the outputs of a new run in `dir`, or with `resume = Some(driver)` those of a
+    /// stopped run, cut back to its checkpoint time; `headers`: of the gauges, the energy and
+    /// the x-t histories ([`headers`]).
     fn open<const D: usize>(
         p: &PreparedCase<D>,
         dir: &Path,
         resume: Option<&DriverState>,
+        [gauges, energy, xt_header]: [&[String]; 3],
     ) -> Result<Self> {
         create_dir(dir)?;
         if resume.is_none() {
@@ -207,27 +206,13 @@ impl Recorder {
             None => CsvTable::create(&dir.join(name), header),
             Some(_) => CsvTable::resume(&dir.join(name), until),
         };
-        let mut header = vec!["time".to_string()];
-        header.extend(p.gauges.iter().map(|g| g.name.clone()));
-        let gauges = table("gauges.csv", &header)?;
-        let energy = table(
-            "energy.csv",
-            &["time", "kinetic", "internal", "total"].map(String::from),
-        )?;
+        let gauges = table("gauges.csv", gauges)?;
+        let energy = table("energy.csv", energy)?;
         let sim = &p.sim;
-        let bins = xt_bins(sim.topology().lattice().layers);
-        let mut xt_header = vec!["time".to_string()];
-        xt_header.extend(bins.iter().map(|b| {
-            let centre = 0.5 * (b.start + b.end) as f64;
-            format!(
-                "{:e}",
-                sim.topology().lattice().origin[0] + centre * sim.topology().lattice().spacing
-            )
-        }));
         // The x-t histories with six significant digits, ample for their figures and half
         // the size of the full precision.
-        let xt = table("xt_stress.csv", &xt_header)?.with_significant_digits(XT_DIGITS);
-        let xt_damage = table("xt_damage.csv", &xt_header)?.with_significant_digits(XT_DIGITS);
+        let xt = table("xt_stress.csv", xt_header)?.with_significant_digits(XT_DIGITS);
+        let xt_damage = table("xt_damage.csv", xt_header)?.with_significant_digits(XT_DIGITS);
         let series = |pvd_name: &str, subdir: &str| -> Result<PvdSeries> {
             let pvd = |e| Error::io(dir.join(pvd_name), e);
             let series = PvdSeries::new(dir, pvd_name, subdir).map_err(pvd)?;
@@ -246,7 +231,7 @@ impl Recorder {
         } else {
             None
         };
-        Ok(Recorder {
+        Ok(Files {
             gauges,
             energy,
             xt,
@@ -354,10 +339,26 @@ pub fn run_prepared(
     }
 }
 
-/// Runs a prepared case to its end time, writing all outputs into `opts.out_dir`.
-/// `observer` is called after every step and stops the run (as interrupted) by returning
-/// `false`. On an instability or interruption every output is still written, then the error
-/// is returned.
+/// [`run_prepared`] that also keeps the outputs in `collected` (in one process: over several
+/// ranks the tables hold rank 0's particles only): the histories as they are sampled, the
+/// tables of the end and the summary, also when the run stops early.
+pub fn run_prepared_collecting(
+    prepared: &mut Prepared,
+    opts: &RunOptions,
+    observer: &mut dyn FnMut(&Progress) -> bool,
+    collected: &mut Collected,
+) -> Result<Summary> {
+    match prepared {
+        Prepared::One(p) => run_collecting(p, opts, observer, Some(collected)),
+        Prepared::Two(p) => run_collecting(p, opts, observer, Some(collected)),
+        Prepared::Three(p) => run_collecting(p, opts, observer, Some(collected)),
+    }
+}
+
+/// Runs a prepared case to its end time, writing all outputs into `opts.out_dir` (nothing
+/// where it is `None`). `observer` is called after every step and stops the run (as
+/// interrupted) by returning `false`. On an instability or interruption every output is still
+/// written, then the error is returned.
 ///
 /// A simulation decomposed over several ranks (`domain`) runs on every rank: the histories
 /// are collective, rank 0 writes every file, and `final.csv` is gathered in global order.
@@ -366,15 +367,35 @@ pub fn run<const D: usize>(
     opts: &RunOptions,
     observer: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<Summary> {
-    let dir = &opts.out_dir;
+    run_collecting(p, opts, observer, None)
+}
+
+/// [`run`], keeping the outputs also in `collected` where it is given
+/// ([`run_prepared_collecting`]).
+pub fn run_collecting<const D: usize>(
+    p: &mut PreparedCase<D>,
+    opts: &RunOptions,
+    observer: &mut dyn FnMut(&Progress) -> bool,
+    mut collected: Option<&mut Collected>,
+) -> Result<Summary> {
+    let dir = opts.out_dir.as_deref();
     let hash = checkpoint::case_hash(&case_text(p));
     let history = p.output.history_interval;
-    let snap = p.output.snapshot_interval;
-    let every = p.output.checkpoint_interval;
+    // Without a directory there are no snapshots and no checkpoints.
+    let (snap, every) = match dir {
+        Some(_) => (p.output.snapshot_interval, p.output.checkpoint_interval),
+        None => (0.0, 0.0),
+    };
     let ranks = p.sim.halo().domain().map_or(1, |d| d.size());
     let root = p.sim.halo().domain().is_none_or(|d| d.rank() == 0);
-    let checkpoint_path = checkpoint::path_of(dir, &p.sim);
+    let checkpoint_path = dir.map(|dir| checkpoint::path_of(dir, &p.sim));
     let mut driver = if opts.restart {
+        let Some(dir) = dir else {
+            return Err(Error::invalid(
+                "restart",
+                "a restart continues the run in its output directory; none was given",
+            ));
+        };
         let driver = checkpoint::read_any(dir, &mut p.sim, hash)?;
         if let Some(d) = p.sim.halo().domain() {
             // The ranks' checkpoints must be of one step (a run stopped while they were
@@ -397,13 +418,17 @@ pub fn run<const D: usize>(
             ..DriverState::default()
         }
     };
-    let earlier = if opts.restart {
-        earlier_wall_time(dir)
-    } else {
-        0.0
+    let earlier = match dir {
+        Some(dir) if opts.restart => earlier_wall_time(dir),
+        _ => 0.0,
     };
     let mut rec = if root {
-        Some(Recorder::open(p, dir, opts.restart.then_some(&driver))?)
+        Some(Recorder::open(
+            p,
+            dir,
+            opts.restart.then_some(&driver),
+            collected.as_deref_mut(),
+        )?)
     } else {
         None
     };
@@ -416,7 +441,7 @@ pub fn run<const D: usize>(
         let Some(d) = sim.halo().domain() else {
             return rec.as_mut().map_or(Ok(()), |r| r.snapshot(sim));
         };
-        if snap > 0.0 {
+        if let Some(dir) = dir.filter(|_| snap > 0.0) {
             let piece = piece_file(SNAPSHOTS_DIR, SNAPSHOTS_PVD, index, d.rank());
             if let Some(parent) = dir.join(&piece).parent() {
                 create_dir(parent)?;
@@ -425,13 +450,13 @@ pub fn run<const D: usize>(
         }
         // Every piece is complete before the collection names it.
         d.comm.max_u64(0);
-        if let Some(series) = rec.as_mut().and_then(|r| r.snapshots.as_mut()) {
+        if let Some(series) = rec.as_mut().and_then(Recorder::snapshots) {
             series
                 .add_pieces(sim.time(), d.size(), &SNAPSHOT_FIELDS)
                 .map_err(|e| Error::io(series.pvd_path(), e))?;
         }
         if snap > 0.0 && has_crack_surface(sim) {
-            write_crack_surface(rec.as_mut().and_then(|r| r.crack_surface.as_mut()), sim)?;
+            write_crack_surface(rec.as_mut().and_then(Recorder::crack_surface), sim)?;
         }
         Ok(())
     };
@@ -471,11 +496,14 @@ pub fn run<const D: usize>(
                 d.next_snapshot += snap;
             }
         }
-        if every > 0.0 && p.sim.time() >= d.next_checkpoint * (1.0 - 1e-12) {
+        if let Some(path) = checkpoint_path
+            .as_ref()
+            .filter(|_| every > 0.0 && p.sim.time() >= d.next_checkpoint * (1.0 - 1e-12))
+        {
             while d.next_checkpoint <= p.sim.time() * (1.0 + 1e-12) {
                 d.next_checkpoint += every;
             }
-            checkpoint::write(&checkpoint_path, &mut p.sim, d, hash)?;
+            checkpoint::write(path, &mut p.sim, d, hash)?;
         }
         let progress = Progress {
             time: p.sim.time(),
@@ -502,16 +530,16 @@ pub fn run<const D: usize>(
         // The largest over the ranks, in nanoseconds (a maximum of integers is exact).
         d.comm.max_u64((mine * 1e9) as u64) as f64 * 1e-9
     });
-    if let Some(Error::Interrupted { .. }) = failure {
-        checkpoint::write(&checkpoint_path, &mut p.sim, &mut driver, hash)?;
+    if let (Some(path), Some(Error::Interrupted { .. })) = (&checkpoint_path, &failure) {
+        checkpoint::write(path, &mut p.sim, &mut driver, hash)?;
     }
-    let checkpoint = match (checkpoint_path.is_file(), &failure) {
-        (false, _) => CheckpointFate::None,
-        (true, None) if !opts.keep_checkpoint => {
-            std::fs::remove_file(&checkpoint_path).map_err(|e| Error::io(&checkpoint_path, e))?;
+    let checkpoint = match (checkpoint_path.as_ref().filter(|p| p.is_file()), &failure) {
+        (None, _) => CheckpointFate::None,
+        (Some(path), None) if !opts.keep_checkpoint => {
+            std::fs::remove_file(path).map_err(|e| Error::io(path, e))?;
             CheckpointFate::Removed
         }
-        (true, _) => CheckpointFate::Kept,
+        (Some(_), _) => CheckpointFate::Kept,
     };
     let sim = &p.sim;
     let final_energy = sim.kinetic_energy() + sim.internal_energy();
@@ -580,23 +608,38 @@ pub fn run<const D: usize>(
     if failure.is_none() && sim.time() > 0.0 {
         snapshot(sim, &mut rec, driver.snapshot_times.len())?;
     }
-    write_final(&dir.join("final.csv"), sim)?;
-    if let Some(cracks) = sim.damage().model::<Cracks<D>>() {
-        write_faces(&dir.join("faces.csv"), sim, cracks)?;
+    let final_state = final_table(sim);
+    if let Some(dir) = dir {
+        write_gathered(&dir.join("final.csv"), sim, &final_state)?;
     }
-    if root {
-        write_cracks(&dir.join("cracks.csv"), sim)?;
+    let faces = sim
+        .damage()
+        .model::<Cracks<D>>()
+        .map(|c| faces_table(sim, c));
+    if let (Some(dir), Some(faces)) = (dir, &faces) {
+        write_gathered(&dir.join("faces.csv"), sim, faces)?;
+    }
+    let cracks = root.then(|| cracks_table(sim));
+    if let (Some(dir), Some(cracks)) = (dir, &cracks) {
+        write_cracks(&dir.join("cracks.csv"), cracks)?;
     }
     // The histories are complete on disk before any rank reads them back.
     drop(rec);
     if let Some(d) = sim.halo().domain() {
         d.comm.max_u64(0);
     }
-    match spall_of_run(p, dir) {
+    let gauges = || match (dir, collected.as_deref()) {
+        (Some(dir), _) => read_csv(&dir.join("gauges.csv"))
+            .map(|(header, rows)| Table::from_rows(header, &rows))
+            .map_err(|e| e.to_string()),
+        (None, Some(c)) => Ok(c.gauges.clone()),
+        (None, None) => Err(String::from("the run kept no gauge histories")),
+    };
+    match spall_of_run(p, gauges) {
         Ok(a) => summary.spall = a,
         Err(why) => summary.spall_note = Some(why),
     }
-    if root {
+    if let Some(dir) = dir.filter(|_| root) {
         let write_summary = |s: &Summary| {
             let json = serde_json::to_string_pretty(s).unwrap_or_default();
             write_atomic(&dir.join("summary.json"), json.as_bytes())
@@ -607,6 +650,12 @@ pub fn run<const D: usize>(
             summary.peak_memory_bytes = peak_memory_bytes().max(summary.peak_memory_bytes);
             write_summary(&summary)?;
         }
+    }
+    if let Some(c) = collected {
+        c.final_state = final_state;
+        c.faces = faces;
+        c.cracks = cracks.unwrap_or_default();
+        c.summary = Some(summary.clone());
     }
     if let Some(d) = p.sim.halo().domain() {
         // Every rank leaves once rank 0 has written its last file: a rank that ends with an

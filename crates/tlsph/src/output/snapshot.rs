@@ -1,12 +1,13 @@
-//! Per-particle outputs: ParaView snapshots and `final.csv`.
+//! Per-particle outputs: ParaView snapshots and the tables of the end of a run, `final.csv`,
+//! `faces.csv` and `cracks.csv`.
 
 use super::files::{write_atomic, write_atomic_with};
+use super::table::{Column, Table};
 use super::vtk::{PointField, PvdSeries};
 use crate::cracks::Cracks;
 use crate::dim::{det, pad3};
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// Adds a snapshot of the particles to a ParaView series.
@@ -91,38 +92,48 @@ fn snapshot_data<const D: usize>(sim: &Simulation<D>) -> (Vec<[f64; 3]>, Snapsho
     (points, data)
 }
 
-/// Writes `cracks.csv` atomically, the plane table: every lattice plane normal to x with
-/// damage (`damage::Damage::plane_damage`: a spall plane of the plane model, the seed's bond
-/// damage of the bonds across it, the failed particles beside it),
-/// `plane,X,opening,damage,cut,cut_time` (m, m, -, 0/1, s).
-pub fn write_cracks<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<()> {
-    let mut out = String::from("plane,X,opening,damage,cut,cut_time\n");
+/// The plane table of `cracks.csv`: every lattice plane normal to x with damage
+/// (`damage::Damage::plane_damage`: a spall plane of the plane model, the seed's bond damage of
+/// the bonds across it, the failed particles beside it), `plane,X,opening,damage,cut,cut_time`
+/// (m, m, -, 0/1, s).
+pub fn cracks_table<const D: usize>(sim: &Simulation<D>) -> Table {
     let damage = sim.damage();
     let state = sim.probe().outputs();
     let lattice = sim.topology().lattice();
+    let (mut plane, mut x, mut opening, mut plane_damage, mut cut, mut cut_time) =
+        (vec![], vec![], vec![], vec![], vec![], vec![]);
     for k in 0..sim.topology().planes() {
         let d = damage.plane_damage(&state, k);
         if d > 0.0 {
-            let cut = damage.plane_cut(k);
-            let _ = writeln!(
-                out,
-                "{k},{:e},{:e},{:e},{},{:e}",
-                lattice.plane_position(k),
-                damage.plane_opening(k),
-                d,
-                u8::from(cut.is_some()),
-                cut.unwrap_or(f64::NAN)
-            );
+            let cut_at = damage.plane_cut(k);
+            plane.push(k as i64);
+            x.push(lattice.plane_position(k));
+            opening.push(damage.plane_opening(k));
+            plane_damage.push(d);
+            cut.push(i64::from(cut_at.is_some()));
+            cut_time.push(cut_at.unwrap_or(f64::NAN));
         }
     }
-    write_atomic(path, out.as_bytes())
+    Table {
+        header: ["plane", "X", "opening", "damage", "cut", "cut_time"]
+            .map(String::from)
+            .to_vec(),
+        columns: vec![
+            Column::Integer(plane),
+            Column::Real(x),
+            Column::Real(opening),
+            Column::Real(plane_damage),
+            Column::Integer(cut),
+            Column::Real(cut_time),
+        ],
+    }
 }
 
-/// Writes `faces.csv` atomically (collective over ranks): every cell face with damage (`cracks`),
-/// `face,X,(Y,Z,)Nx,(Ny,Nz,)nx,(ny,nz,)opening,damage,cut,cut_time` (the centre of the face in
-/// the reference configuration, m; the face's normal `N_f`; the opening direction `n_f`; m, -,
-/// 0/1, s).
-pub fn write_faces<const D: usize>(path: &Path, sim: &Simulation<D>, c: &Cracks<D>) -> Result<()> {
+/// The face table of `faces.csv`, of this rank's owned faces: every cell face with damage
+/// (`cracks`), `face,X,(Y,Z,)Nx,(Ny,Nz,)nx,(ny,nz,)opening,damage,cut,cut_time` (the centre of
+/// the face in the reference configuration, m; the face's normal `N_f`; the opening direction
+/// `n_f`; m, -, 0/1, s).
+pub fn faces_table<const D: usize>(sim: &Simulation<D>, c: &Cracks<D>) -> Table {
     let axes = ["X", "Y", "Z"];
     let face_normals = ["Nx", "Ny", "Nz"];
     let normals = ["nx", "ny", "nz"];
@@ -131,59 +142,42 @@ pub fn write_faces<const D: usize>(path: &Path, sim: &Simulation<D>, c: &Cracks<
     header.extend(face_normals[..D].iter().map(|s| s.to_string()));
     header.extend(normals[..D].iter().map(|s| s.to_string()));
     header.extend(["opening", "damage", "cut", "cut_time"].map(String::from));
-    let mut out = header.join(",");
-    out.push('\n');
     let x0 = &sim.particles().reference.x0;
-    let mut rows = String::new();
+    let mut face = Vec::new();
+    // The centre, the face normal and the opening direction, D components each.
+    let mut vectors: Vec<Vec<f64>> = vec![Vec::new(); 3 * D];
+    let (mut opening, mut damage, mut cut, mut cut_time) = (vec![], vec![], vec![], vec![]);
     for f in c.owned_faces() {
-        let out = &mut rows;
         let d = c.damage(f);
         if d > 0.0 {
             let [p, q] = c.sides[f];
             let centre = (x0[p as usize] + x0[q as usize]) * 0.5;
-            let _ = write!(out, "{}", c.global_face(f));
+            face.push(c.global_face(f) as i64);
             for a in 0..D {
-                let _ = write!(out, ",{:e}", centre[a]);
+                vectors[a].push(centre[a]);
+                vectors[D + a].push(c.normal[f][a]);
+                vectors[2 * D + a].push(c.direction[f][a]);
             }
-            for a in 0..D {
-                let _ = write!(out, ",{:e}", c.normal[f][a]);
-            }
-            for a in 0..D {
-                let _ = write!(out, ",{:e}", c.direction[f][a]);
-            }
-            let _ = writeln!(
-                out,
-                ",{:e},{:e},{},{:e}",
-                c.opening[f],
-                d,
-                u8::from(c.cut[f]),
-                c.cut_time[f]
-            );
+            opening.push(c.opening[f]);
+            damage.push(d);
+            cut.push(i64::from(c.cut[f]));
+            cut_time.push(c.cut_time[f]);
         }
     }
-    // Over several ranks each rank's owned faces, to rank 0 in rank order (the global order).
-    match sim.halo().domain() {
-        None => {
-            out.push_str(&rows);
-            write_atomic(path, out.as_bytes())
-        }
-        Some(d) if d.rank() != 0 => {
-            d.comm.send_bytes(0, rows.as_bytes());
-            Ok(())
-        }
-        Some(d) => {
-            out.push_str(&rows);
-            for r in 1..d.size() {
-                out.push_str(&String::from_utf8_lossy(&d.comm.receive_bytes(r)));
-            }
-            write_atomic(path, out.as_bytes())
-        }
-    }
+    let mut columns = vec![Column::Integer(face)];
+    columns.extend(vectors.into_iter().map(Column::Real));
+    columns.extend([
+        Column::Real(opening),
+        Column::Real(damage),
+        Column::Integer(cut),
+        Column::Real(cut_time),
+    ]);
+    Table { header, columns }
 }
 
-/// Writes `final.csv` atomically: one row per particle,
+/// The particle table of `final.csv`, of this rank's owned particles: one row per particle,
 /// `id,body,X,(Y,Z,)x,(y,z,)vx,(vy,vz,)stress_xx,pressure,plastic_strain,damage`.
-pub fn write_final<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<()> {
+pub fn final_table<const D: usize>(sim: &Simulation<D>) -> Table {
     let axes = ["X", "Y", "Z"];
     let lower = ["x", "y", "z"];
     let mut header = vec!["id".to_string(), "body".to_string()];
@@ -195,46 +189,54 @@ pub fn write_final<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<(
     let damage = sim.particle_damage();
     let halo = sim.halo();
     let bodies = sim.model().bodies();
-    let mut out = String::new();
-    for i in halo.owned() {
-        let id = halo.global_index(i);
-        let _ = write!(out, "{id},{}", bodies[p.reference.body[i] as usize].name);
-        for v in p.reference.x0[i]
-            .iter()
-            .chain(p.motion.x[i].iter())
-            .chain(p.motion.v[i].iter())
-        {
-            let _ = write!(out, ",{v:e}");
-        }
-        let s = &p.thermo.state[i];
-        let _ = writeln!(
-            out,
-            ",{:e},{:e},{:e},{:e}",
-            p.thermo.stress[i][(0, 0)],
-            s.pressure,
-            s.plastic_strain,
-            damage[i]
-        );
+    let owned = halo.owned();
+    let id = owned.clone().map(|i| halo.global_index(i) as i64).collect();
+    let body = owned
+        .clone()
+        .map(|i| bodies[p.reference.body[i] as usize].name.clone())
+        .collect();
+    let mut columns = vec![Column::Integer(id), Column::Text(body)];
+    for vectors in [&p.reference.x0, &p.motion.x, &p.motion.v] {
+        columns
+            .extend((0..D).map(|a| Column::Real(owned.clone().map(|i| vectors[i][a]).collect())));
     }
-    let mut text = header.join(",");
-    text.push('\n');
-    let Some(d) = halo.domain() else {
-        text.push_str(&out);
-        return write_atomic(path, text.as_bytes());
-    };
-    // Over several ranks rank 0 writes its rows, then each other rank's in rank order (global
-    // order), one rank's at a time.
-    if d.rank() != 0 {
-        d.comm.send_bytes(0, out.as_bytes());
-        return Ok(());
-    }
-    text.push_str(&out);
-    drop(out);
-    write_atomic_with(path, |w| {
-        w.write_all(text.as_bytes())?;
-        for r in 1..d.size() {
-            w.write_all(&d.comm.receive_bytes(r))?;
+    let state = &p.thermo.state;
+    columns.extend([
+        Column::Real(owned.clone().map(|i| p.thermo.stress[i][(0, 0)]).collect()),
+        Column::Real(owned.clone().map(|i| state[i].pressure).collect()),
+        Column::Real(owned.clone().map(|i| state[i].plastic_strain).collect()),
+        Column::Real(owned.map(|i| damage[i]).collect()),
+    ]);
+    Table { header, columns }
+}
+
+/// Writes `cracks.csv` atomically ([`cracks_table`]).
+pub fn write_cracks(path: &Path, table: &Table) -> Result<()> {
+    write_atomic(path, &table.csv())
+}
+
+/// Writes `table`, the rows of this rank ([`faces_table`], [`final_table`]), to `path`
+/// atomically (collective over ranks): over several ranks rank 0 writes its rows, then each
+/// other rank's in rank order (the global order), one rank's at a time.
+pub fn write_gathered<const D: usize>(
+    path: &Path,
+    sim: &Simulation<D>,
+    table: &Table,
+) -> Result<()> {
+    match sim.halo().domain() {
+        Some(d) if d.rank() != 0 => {
+            d.comm.send_bytes(0, &table.rows_text());
+            Ok(())
         }
-        Ok(())
-    })
+        domain => write_atomic_with(path, |w| {
+            w.write_all(table.header_line().as_bytes())?;
+            table.write_rows(w)?;
+            if let Some(d) = domain {
+                for r in 1..d.size() {
+                    w.write_all(&d.comm.receive_bytes(r))?;
+                }
+            }
+            Ok(())
+        }),
+    }
 }

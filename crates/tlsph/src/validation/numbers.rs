@@ -84,7 +84,7 @@ fn run_case(name: &str, dir: &Path) -> Result<(Summary, std::path::PathBuf, f64)
     let sigma_s = model_spall_strength(&prepared);
     let out = dir.join(name.trim_end_matches(".toml"));
     let opts = RunOptions {
-        out_dir: out.clone(),
+        out_dir: Some(out.clone()),
         threads: rayon::current_num_threads(),
         plots: false,
         restart: false,
