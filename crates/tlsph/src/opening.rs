@@ -155,6 +155,7 @@ pub trait OpeningModel<const D: usize>: ModelObject<D> + std::fmt::Debug + Send 
         Ok(())
     }
 
-    /// After a checkpoint was read into the state: rebuilds what follows from it.
-    fn restored(&mut self, _topology: &Topology<D>) {}
+    /// After a checkpoint was read into the state: rebuilds what follows from it (with the
+    /// particles, topology and halo it was read into).
+    fn restored(&mut self, _state: &Outputs<'_, D>) {}
 }

@@ -873,11 +873,9 @@ impl<const D: usize> Simulation<D> {
                 let any = |b: bool| d.comm.max_u64(u64::from(b)) > 0;
                 let embedded = cracks.embedded.iter().any(|&e| e);
                 refuse_across_ranks(any(embedded), any(bond_damage.is_active()))?;
-                let shared = |i: usize| {
-                    [&d.halo_lower, &d.halo_upper, &d.send_lower, &d.send_upper]
-                        .iter()
-                        .any(|r| r.contains(&i))
-                };
+                let shared = [&d.halo_lower, &d.halo_upper, &d.send_lower, &d.send_upper]
+                    .map(|r| r.clone())
+                    .to_vec();
                 let faces = any(!cracks.is_empty());
                 cracks.distribute(d.comm.clone(), d.first, d.owned.clone(), shared, faces);
             }

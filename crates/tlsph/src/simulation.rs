@@ -559,7 +559,12 @@ impl<const D: usize> Simulation<D> {
         self.time = clock[0];
         self.last_dt = clock[1];
         self.steps = steps[0];
-        self.damage.restored(&self.topology);
+        let layout = Outputs {
+            particles: &self.particles,
+            topology: &self.topology,
+            halo: &self.halo,
+        };
+        self.damage.restored(&layout);
         Ok(())
     }
 

@@ -95,6 +95,9 @@ pub struct MemoryOverview {
     pub faces: f64,
     /// The crossings of the faces by the bonds it counts.
     pub crossings: f64,
+    /// The memory of those crossings if every face neared its strength (B): found as the faces
+    /// near it, beyond the estimate.
+    pub crossings_bytes: f64,
     /// The pairs of the seed's literal bond damage it counts.
     pub pairs: f64,
     /// The line `tlsph check` and `tlsph run` print.
@@ -159,6 +162,7 @@ fn overview<const D: usize>(p: &PreparedCase<D>) -> Overview {
             bonds: counts.bonds,
             faces: counts.faces,
             crossings: counts.crossings,
+            crossings_bytes: budget.estimate.crossings_bytes,
             pairs: counts.pairs,
             description: budget.describe(),
         },

@@ -82,6 +82,7 @@
 mod anderson;
 mod band;
 mod clusters;
+mod crossings;
 mod embedded;
 mod faces;
 mod law;
@@ -98,12 +99,17 @@ use crate::dim::{Tensor3, Vector};
 use crate::halo::Period;
 use crate::particles::Lattice;
 use band::Band;
+use crossings::{site_of, Finder};
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// Smallest `n_f . N_f` of a face that opens along `n_f`: a face nearly parallel to the crack
 /// plane has almost no projected area (and an ill-defined traction), and does not open. A crack
 /// within about 6 degrees of a lattice plane therefore runs on that plane.
 const MIN_PROJECTION: f64 = 0.1;
+
+/// The range of a face whose crossings have not been found yet.
+const UNBUILT: (u32, u32) = (u32::MAX, u32::MAX);
 
 /// What a face does.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -216,9 +222,13 @@ pub struct Cracks<const D: usize> {
     pub cut: Vec<bool>,
     /// Time each face was cut (s), NaN while intact.
     pub cut_time: Vec<f64>,
-    /// Crossings of each face: `crossings[range[f].0..range[f].1]`, by owner.
+    /// Crossings of each face: `crossings[range[f].0..range[f].1]`, by owner; [`UNBUILT`]
+    /// while a face's crossings have not been found (`crossings`: they are found when the
+    /// face first nears its strength).
     range: Vec<(u32, u32)>,
     crossings: Vec<Crossing>,
+    /// What finds the crossings of a face when they are first needed (`crossings`).
+    finder: Finder<D>,
     /// The jumps of the bonds.
     pub jumps: Jumps<D>,
     /// The bond rows of the real particles (`Bonds::offsets`), to place a row of slots.
@@ -299,12 +309,6 @@ fn near_faces<const D: usize>(
     )
 }
 
-/// Integer lattice coordinates of a site.
-fn site_of<const D: usize>(lattice: &Lattice<D>, x: &Vector<D>) -> [i64; D] {
-    let u = lattice.rotation.transpose() * (x - lattice.origin) / lattice.spacing;
-    std::array::from_fn(|a| (u[a] - 0.5).round() as i64)
-}
-
 /// The largest principal stress of the in-plane block of `sigma` and its direction.
 fn principal<const D: usize>(sigma: &Tensor3) -> (f64, Vector<D>) {
     let mut m = Tensor3::zeros();
@@ -374,15 +378,7 @@ impl<const D: usize> Cracks<D> {
                 g.ghost_source[p - g.real] as usize
             }
         };
-        let mirror = |p: usize| {
-            if p < g.real {
-                Vector::<D>::repeat(1.0)
-            } else {
-                g.ghost_sign[p - g.real]
-            }
-        };
         // The faces: one per real lower particle and axis.
-        let mut face_of: HashMap<(u32, usize), u32> = HashMap::new();
         for p in 0..g.real {
             for a in 0..D {
                 let mut up = sites[p];
@@ -402,7 +398,6 @@ impl<const D: usize> Cracks<D> {
                     }
                     None => Vector::<D>::zeros(),
                 };
-                face_of.insert((p as u32, a), cracks.kind.len() as u32);
                 cracks.key.push((p * D + a) as u64);
                 cracks.kind.push(kind);
                 cracks.sides.push([p as u32, q]);
@@ -460,81 +455,39 @@ impl<const D: usize> Cracks<D> {
                 g.ghost_sign.to_vec(),
             );
         }
-        // The crossings, face by face (built by bond, then sorted by face).
-        let mut table: HashMap<[i64; D], Vec<CrossedFace<D>>> = HashMap::new();
-        let mut found: Vec<(u32, Crossing)> = Vec::new();
-        // The owners of crossings, and those that need slots from the start (crossings of a
-        // contact face, bonds an embedded crack may cut).
-        let mut owns = vec![false; g.real];
-        let mut has = vec![false; g.real];
+        // The crossings are found when a face first nears its strength (`crossings`), those of
+        // the contact faces now: they are cut from the start.
+        type Offsets<const D: usize> = std::collections::BTreeSet<[i64; D]>;
+        let offsets: Offsets<D> = (0..g.real)
+            .into_par_iter()
+            .fold(Offsets::new, |mut set, i| {
+                set.extend(g.bonds.row(i).filter_map(|k| {
+                    lattice.offset_of(&(g.x0[g.bonds.neighbour[k] as usize] - g.x0[i]))
+                }));
+                set
+            })
+            .reduce(Offsets::new, |mut a, b| {
+                a.extend(b);
+                a
+            });
         let near = near_faces(lattice, g, &cracks.sides[..faces], reach);
-        for i in (0..g.real).filter(|&i| near.as_ref().is_none_or(|n| n[i])) {
-            for k in g.bonds.row(i) {
-                let j = g.bonds.neighbour[k] as usize;
-                let Some(o) = lattice.offset_of(&(g.x0[j] - g.x0[i])) else {
-                    continue;
-                };
-                let list = table.entry(o).or_insert_with(|| crossed_faces(o));
-                for cf in list.iter() {
-                    let mut lo = sites[i];
-                    for a in 0..D {
-                        lo[a] += cf.cell[a];
-                    }
-                    let mut hi = lo;
-                    hi[cf.axis] += 1;
-                    let (Some(&c), Some(&c_up)) = (index.get(&lo), index.get(&hi)) else {
-                        continue;
-                    };
-                    let m = mirror(c as usize);
-                    let (p, orientation) = if m[cf.axis] > 0.0 {
-                        (source(c as usize), 1.0)
-                    } else {
-                        // Mirrored along the face's axis: the real face lies below the
-                        // source.
-                        let mut below = sites[source(c as usize)];
-                        below[cf.axis] -= 1;
-                        match index.get(&below) {
-                            Some(&r)
-                                if (r as usize) < g.real && source(c_up as usize) == r as usize =>
-                            {
-                                (r as usize, -1.0)
-                            }
-                            _ => continue,
-                        }
-                    };
-                    let Some(&f) = face_of.get(&(p as u32, cf.axis)) else {
-                        continue;
-                    };
-                    owns[i] = true;
-                    if cracks.kind[f as usize] == FaceKind::Contact {
-                        has[i] = true;
-                    }
-                    found.push((
-                        f,
-                        Crossing::new(
-                            k as u32,
-                            i as u32,
-                            cf.direction as f64 * orientation * cf.weight,
-                            &m,
-                        ),
-                    ));
-                }
-            }
-        }
-        found.sort_by_key(|&(f, c)| (f, c.owner, c.bond));
-        let mut offsets = vec![0u32; faces + 1];
-        for &(f, _) in &found {
-            offsets[f as usize + 1] += 1;
-        }
-        for f in 0..faces {
-            offsets[f + 1] += offsets[f];
-        }
-        cracks.range = (0..faces).map(|f| (offsets[f], offsets[f + 1])).collect();
-        let end = offsets[faces];
+        cracks.finder = Finder::new(g, index, offsets, near);
+        cracks.range = vec![UNBUILT; faces];
         cracks
             .range
-            .extend(std::iter::repeat_n((end, end), entities - faces));
-        // Particles within a bond of an embedded crack own bonds that it may cut.
+            .extend(std::iter::repeat_n((0, 0), entities - faces));
+        let contact: Vec<usize> = (0..faces)
+            .filter(|&f| cracks.kind[f] == FaceKind::Contact)
+            .collect();
+        cracks.build_crossings(g, &contact);
+        // The particles that need slots from the start: the owners of the contact faces'
+        // crossings, and, with embedded cracks, the particles within a bond of one.
+        let mut has = vec![false; g.real];
+        for &f in &contact {
+            for x in cracks.crossings(f) {
+                has[x.owner as usize] = true;
+            }
+        }
         if any_embedded {
             for i in 0..g.real {
                 if embedded_of(i).is_some()
@@ -546,9 +499,13 @@ impl<const D: usize> Cracks<D> {
                 }
             }
         }
-        cracks.crossings = found.into_iter().map(|(_, c)| c).collect();
-        let lo = (0..g.real).find(|&i| owns[i] || has[i]);
-        let hi = (0..g.real).rev().find(|&i| owns[i] || has[i]);
+        // The hull of the particles that own a crossing of any face: the first and the last
+        // (the forward map of their bonds, `crossings`).
+        let keys = &cracks.key[..faces];
+        let has_face = |p: usize, a: usize| keys.binary_search(&((p * D + a) as u64)).is_ok();
+        let owner = |i: &usize| has[*i] || cracks.finder.owns(g, *i, has_face);
+        let lo = (0..g.real).into_par_iter().find_first(owner);
+        let hi = (0..g.real).into_par_iter().find_last(owner);
         cracks.owners = match (lo, hi) {
             (Some(a), Some(b)) => a..b + 1,
             _ => 0..0,
@@ -562,7 +519,88 @@ impl<const D: usize> Cracks<D> {
             cracks.add_slots(i);
         }
         cracks.refresh_cut_flags();
+        if contact.len() == faces {
+            // Every face was found now: nothing is left to find.
+            cracks.finder = Finder::default();
+        }
         cracks
+    }
+
+    /// Whether the crossings of face `f` have been found.
+    pub fn is_built(&self, f: usize) -> bool {
+        self.range[f] != UNBUILT
+    }
+
+    /// Finds the crossings of the lattice faces `faces` that have none yet (`crossings`), on
+    /// every thread, and appends them in the order of `faces`; over several ranks, marks the
+    /// faces whose crossings reach a particle another rank holds.
+    pub(super) fn build_crossings(&mut self, g: &CrackGeometry<'_, D>, faces: &[usize]) {
+        let finder = &self.finder;
+        let (sides, key, range) = (&self.sides, &self.key, &self.range);
+        let found: Vec<(usize, Vec<Crossing>)> = faces
+            .par_iter()
+            .filter(|&&f| range[f] == UNBUILT)
+            .map(|&f| {
+                let axis = (key[f] % D as u64) as usize;
+                (f, finder.find(g, sides[f][0] as usize, axis))
+            })
+            .collect();
+        for (f, list) in found {
+            if let Some(r) = self.ranks.as_mut() {
+                r.boundary[f] = list.iter().any(|x| r.is_shared(x.owner as usize));
+            }
+            let begin = self.crossings.len() as u32;
+            self.crossings.extend(list);
+            self.range[f] = (begin, self.crossings.len() as u32);
+        }
+    }
+
+    /// The crossings of lattice face `f` as `Cracks::build_crossings` finds them, without
+    /// keeping them (for the counts of the memory estimate and their tests).
+    pub fn found_crossings(
+        &self,
+        state: &crate::opening::Outputs<'_, D>,
+        f: usize,
+    ) -> Vec<Crossing> {
+        let g = Self::geometry(state.particles, state.halo, state.topology);
+        let axis = (self.key[f] % D as u64) as usize;
+        self.finder.find(&g, self.sides[f][0] as usize, axis)
+    }
+
+    /// After a restart: the crossings of the faces that had started to open, were cut or had
+    /// their traction evaluated (the others are found when they near their strength, as in the
+    /// run that wrote the checkpoint).
+    pub(crate) fn restore_crossings(&mut self, state: &crate::opening::Outputs<'_, D>) {
+        let faces: Vec<usize> = (0..self.len())
+            .filter(|&f| !self.embedded[f] && !self.is_built(f))
+            .filter(|&f| {
+                self.opening[f] != 0.0
+                    || self.cut[f]
+                    || self.evaluated[f]
+                    || self.direction[f] != Vector::<D>::zeros()
+            })
+            .collect();
+        let g = Self::geometry(state.particles, state.halo, state.topology);
+        self.build_crossings(&g, &faces);
+    }
+
+    /// The geometry of the simulation's particles, halo and topology, for the crossings found
+    /// after the set-up (`build_crossings`).
+    fn geometry<'a>(
+        particles: &'a crate::particles::Particles<D>,
+        halo: &'a crate::halo::Halo<D>,
+        topology: &'a crate::topology::Topology<D>,
+    ) -> CrackGeometry<'a, D> {
+        let ghosts = halo.ghosts();
+        CrackGeometry {
+            lattice: topology.lattice(),
+            x0: &particles.reference.x0,
+            real: halo.real(),
+            ghost_source: &ghosts.source,
+            ghost_sign: &ghosts.sign,
+            bonds: topology.bonds(),
+            periods: &[],
+        }
     }
 
     /// Adds the row of slots of real particle `i` (no jumps yet), where it has none.
@@ -580,8 +618,7 @@ impl<const D: usize> Cracks<D> {
     /// Gives the owners of face `f`'s crossings their rows of slots, in the order of the
     /// owners (so that the layout depends on no thread count), before the face opens.
     pub(super) fn ensure_slots(&mut self, f: usize) {
-        let (a, b) = self.range[f];
-        for c in a as usize..b as usize {
+        for c in self.span(f) {
             let owner = self.crossings[c].owner as usize;
             self.add_slots(owner);
         }
@@ -611,10 +648,21 @@ impl<const D: usize> Cracks<D> {
         self.kind.is_empty() && self.ranks.is_none()
     }
 
-    /// The crossings of face `f`.
+    /// The crossings of face `f` (found before they are read: a face is read only once it
+    /// has neared its strength, docs/cracks.md).
     pub fn crossings(&self, f: usize) -> &[Crossing] {
+        &self.crossings[self.span(f)]
+    }
+
+    /// Where the crossings of face `f` lie in `crossings`.
+    #[inline]
+    fn span(&self, f: usize) -> std::ops::Range<usize> {
         let (a, b) = self.range[f];
-        &self.crossings[a as usize..b as usize]
+        assert!(
+            (a, b) != UNBUILT,
+            "face {f}: its crossings are read before they were found"
+        );
+        a as usize..b as usize
     }
 
     /// The real particles that own a crossing of a face (those a face's return map may update
@@ -664,8 +712,7 @@ impl<const D: usize> Cracks<D> {
             if !self.is_cut(f) {
                 continue;
             }
-            let (a, b) = self.range[f];
-            for c in a as usize..b as usize {
+            for c in self.span(f) {
                 let x = self.crossings[c];
                 let slot = self.slot_of(&x);
                 self.jumps.slots[slot].cut = true;
@@ -676,8 +723,7 @@ impl<const D: usize> Cracks<D> {
     /// Adds `d delta` of face `f` to the jumps (or to their rates).
     fn scatter(&mut self, f: usize, d: f64, rate: bool) {
         let n = self.direction[f];
-        let (a, b) = self.range[f];
-        for c in a as usize..b as usize {
+        for c in self.span(f) {
             let x = self.crossings[c];
             let v = n.component_mul(&x.mirror::<D>()) * (x.coef * d);
             let slot = self.slot_of(&x);

@@ -163,8 +163,9 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
         v.array(CRACK_SLOTS, &mut self.jumps.slots)
     }
 
-    fn restored(&mut self, topology: &Topology<D>) {
-        self.restore_embedded(topology.bonds());
+    fn restored(&mut self, state: &Outputs<'_, D>) {
+        self.restore_embedded(state.topology.bonds());
+        self.restore_crossings(state);
     }
 }
 

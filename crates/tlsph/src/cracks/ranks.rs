@@ -45,9 +45,20 @@ pub(super) struct FaceRanks {
     pub base: usize,
     /// The global index of the first local particle (a local particle's is this plus its own).
     pub first: usize,
-    /// Of each face: whether a particle its bonds cross is held by another rank too (in a halo
-    /// or sent to one), so that a change of its opening needs a halo exchange.
+    /// Of each face whose crossings are found: whether a particle its bonds cross is held by
+    /// another rank too (in a halo or sent to one), so that a change of its opening needs a
+    /// halo exchange.
     pub boundary: Vec<bool>,
+    /// The local particles another rank holds too: the halo slots and the owned particles sent
+    /// to a halo.
+    pub shared: Vec<Range<usize>>,
+}
+
+impl FaceRanks {
+    /// Whether another rank holds local particle `i` too.
+    pub fn is_shared(&self, i: usize) -> bool {
+        self.shared.iter().any(|r| r.contains(&i))
+    }
 }
 
 impl std::fmt::Debug for FaceRanks {
@@ -90,7 +101,7 @@ impl<const D: usize> Cracks<D> {
 
     /// Takes the faces over several ranks (`ranks`): this rank's slab and halo, its owned
     /// particles `owned` (local indices) and the particles it shares with other ranks
-    /// (`shared`: halo slots and the owned particles sent to a halo). The keys become global
+    /// (`shared`: the ranges of the halo slots and of the owned particles sent to a halo). The keys become global
     /// (`first`, the global index of the first local particle). Collective; `any` whether any
     /// rank has faces (a rank without faces of its own then takes part in their return map).
     pub(crate) fn distribute(
@@ -98,7 +109,7 @@ impl<const D: usize> Cracks<D> {
         comm: std::sync::Arc<dyn crate::domain::Communicator>,
         first: usize,
         owned: std::ops::Range<usize>,
-        shared: impl Fn(usize) -> bool,
+        shared: Vec<Range<usize>>,
         any: bool,
     ) {
         if !any {
@@ -118,8 +129,15 @@ impl<const D: usize> Cracks<D> {
         let end = (start..faces)
             .find(|&f| lower(f) >= owned.end)
             .unwrap_or(faces);
+        let is_shared = |i: usize| shared.iter().any(|r| r.contains(&i));
         let boundary = (0..self.len())
-            .map(|f| self.crossings(f).iter().any(|x| shared(x.owner as usize)))
+            .map(|f| {
+                self.is_built(f)
+                    && self
+                        .crossings(f)
+                        .iter()
+                        .any(|x| is_shared(x.owner as usize))
+            })
             .collect();
         // The global index of the first owned face: the owned faces of the ranks below.
         let below = {
@@ -142,6 +160,7 @@ impl<const D: usize> Cracks<D> {
             base: below,
             first,
             boundary,
+            shared,
         });
     }
 }

@@ -108,6 +108,17 @@ impl<const D: usize> Cracks<D> {
             .iter()
             .map(|r| self.local_of(r.key).map(|f| f as u32))
             .collect();
+        // Over several ranks, the faces this rank holds of another's active ones.
+        let unbuilt: Vec<usize> = local
+            .iter()
+            .flatten()
+            .map(|&f| f as usize)
+            .filter(|&f| !self.is_built(f))
+            .collect();
+        if !unbuilt.is_empty() {
+            let g = Self::geometry(host.particles(), host.halo(), host.topology());
+            self.build_crossings(&g, &unbuilt);
+        }
         for (r, f) in records.iter().zip(&local) {
             let Some(f) = f.map(|f| f as usize) else {
                 continue;
@@ -252,19 +263,41 @@ impl<const D: usize> Cracks<D> {
         let mut records: Vec<Record<D>> = Vec::new();
         let mut dormant_candidates: Vec<u32> = Vec::new();
         // The tests of the faces, on every thread (the embedded cracks after, in order: their
-        // crossings are found as they open).
-        let examined: Vec<Option<(Vector<D>, f64, bool)>> = self
-            .owned_faces()
+        // crossings are found as they open). A face whose crossings are not found yet is
+        // tested by its particles' stress alone; where that passes, its crossings are found
+        // and it is tested again (docs/cracks.md, "The crossings built when a face nears its
+        // strength").
+        let owned = self.owned_faces();
+        // A face without crossings that nears its strength, marked in the tests' results.
+        let nearing = Some((Vector::<D>::zeros(), f64::INFINITY, false));
+        let mut examined: Vec<Option<(Vector<D>, f64, bool)>> = owned
+            .clone()
             .into_par_iter()
             .with_min_len(256)
             .map(|f| {
                 if self.embedded[f] {
                     Some((Vector::<D>::zeros(), f64::NAN, false))
-                } else {
+                } else if self.is_built(f) {
                     self.examine(f, host)
+                } else if self.opening[f] != 0.0 || self.reaches_threshold(f, host) {
+                    nearing
+                } else {
+                    None
                 }
             })
             .collect();
+        let found: Vec<usize> = owned
+            .clone()
+            .filter(|&f| !self.embedded[f] && examined[f - owned.start] == nearing)
+            .collect();
+        if !found.is_empty() {
+            let g = Self::geometry(host.particles(), host.halo(), host.topology());
+            self.build_crossings(&g, &found);
+            let again: Vec<_> = found.par_iter().map(|&f| self.examine(f, host)).collect();
+            for (&f, result) in found.iter().zip(again) {
+                examined[f - owned.start] = result;
+            }
+        }
         for (f, found) in self.owned_faces().zip(examined) {
             let Some((n, t, directed)) = found else {
                 continue;

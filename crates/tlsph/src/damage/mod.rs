@@ -268,9 +268,9 @@ impl<const D: usize> Damage<D> {
     }
 
     /// After a checkpoint was read: each model rebuilds what follows from its state.
-    pub fn restored(&mut self, topology: &Topology<D>) {
+    pub fn restored(&mut self, state: &Outputs<'_, D>) {
         for m in &mut self.models {
-            m.restored(topology);
+            m.restored(state);
         }
     }
 }

@@ -558,11 +558,21 @@ mod against_the_build {
 
     /// The counts of a built simulation, as [`Counts`] holds them.
     fn built<const D: usize>(s: &Simulation<D>) -> Counts {
+        let state = crate::opening::Outputs {
+            particles: s.particles(),
+            topology: s.topology(),
+            halo: s.halo(),
+        };
         let (faces, crossings, slots) = s.damage().faces().map_or((0, 0, 0), |c| {
             let cohesive: Vec<usize> = (0..c.len())
                 .filter(|&f| !c.embedded[f] && c.kind[f] != FaceKind::Contact)
                 .collect();
-            let crossings = cohesive.iter().map(|&f| c.crossings(f).len()).sum();
+            // The crossings of every cohesive face, as they are found when it nears its
+            // strength.
+            let crossings = cohesive
+                .iter()
+                .map(|&f| c.found_crossings(&state, f).len())
+                .sum();
             (cohesive.len(), crossings, c.jumps.slots.len())
         });
         Counts {

@@ -7,24 +7,24 @@
 //! the sizes of their elements (`size_of`, so they follow the code), at the two moments that set
 //! the peak of a run:
 //! - **the crack build** (bodies with cell faces): the set-up's per-particle arrays so far and
-//!   the bonds, and in `Cracks::build` the lattice sites and their hash index, the faces and
-//!   their index, and the crossings found bond by bond with the scratch of their stable sort
-//!   (half as many again): at 48 B per crossing and about 145 crossings per particle in 3D, this
-//!   is what a 3D case with Cochran-Banner damage costs (7-8 kB per particle);
+//!   the bonds, and in `Cracks::build` the lattice sites and their hash index, and the faces;
 //! - **the built state and the run's output**: every per-particle array of the simulation
 //!   (792 B per particle slot in 3D, ghosts included), the arrays of the set-up still held at its
 //!   end, the bonds (4 B neighbour and 1 B kernel-table offset each, plus the bonds of the
-//!   ghosts' rows, found and then dropped from the rows), the faces and crossings,
-//!   the pairs of the seed's literal bond damage, the start-of-step state of the particles a
-//!   step may update twice, the planes of the layers; and the output the run writes from memory
-//!   with all of that held (a snapshot, `final.csv`).
+//!   ghosts' rows, found and then dropped from the rows), the faces and what finds their
+//!   crossings (the site index, the ghosts by source, the particles near a face), the pairs of
+//!   the seed's literal bond damage, the start-of-step state of the particles a step may update
+//!   twice, the planes of the layers; and the output the run writes from memory with all of
+//!   that held (a snapshot, `final.csv`).
 //!
 //! The larger of the two plus the fixed part of a run ([`FIXED_BYTES`]) is the estimate. What a
-//! run adds that the geometry cannot tell is not in it: the jump slots of the particles beside
-//! the faces that open (a row of slots is added when the first face a particle's bonds cross
-//! opens, `Counts::slots` bounds them: 56 B per bond in 3D, about 3 kB per particle if every
-//! face opened) and the coupled return map of the faces that open at once;
-//! docs/performance.md measures how close the estimate is.
+//! run adds that the geometry cannot tell is not in it, only bounded: the crossings of the
+//! cohesive faces, found when a face first nears its strength (24 B each, about 145 per
+//! particle in 3D: [`Estimate::crossings_bytes`] if every face neared it), the jump slots of the
+//! particles beside the faces that open (a row of slots is added when the first face a
+//! particle's bonds cross opens, `Counts::slots` bounds them: 56 B per bond in 3D, about 3 kB
+//! per particle if every face opened) and the coupled return map of the faces that open at
+//! once; docs/performance.md measures how close the estimate is.
 
 pub mod counts;
 mod limit;
@@ -57,6 +57,9 @@ pub struct Estimate {
     pub crack_build_bytes: f64,
     /// The built state (B).
     pub state_bytes: f64,
+    /// The crossings of the cohesive faces if every face neared its strength (B): a run adds
+    /// the crossings of the faces that do, beyond the estimate.
+    pub crossings_bytes: f64,
 }
 
 /// Bytes per item, for dimension `D`.
@@ -80,14 +83,15 @@ struct Bytes {
     face: f64,
     /// A crossing in the simulation.
     crossing: f64,
-    /// A crossing while `Cracks::build` sorts them: the crossing with its face, and half of one
-    /// again for the stable sort's scratch.
-    crossing_build: f64,
-    /// The lattice site of a particle slot and its entry in the site index while the faces are
-    /// found (a hash map: a bucket and a control byte, at the map's load).
+    /// The lattice site of a particle slot while the faces are found.
     site_build: f64,
-    /// A face's entry in the face index while the crossings are found.
-    face_build: f64,
+    /// The entry of a particle slot in the site index, kept to find the crossings of a face
+    /// (a hash map: a bucket and a control byte, at the map's load).
+    site_index: f64,
+    /// What finds the crossings per ghost (its source and index) and per real particle
+    /// (whether it is near a face).
+    finder_ghost: f64,
+    finder_particle: f64,
     /// A pair of the seed's literal bond damage (`i`, `j`, area, damage) with the pair index of
     /// its two bonds.
     pair: f64,
@@ -141,11 +145,10 @@ impl Bytes {
             ghost_bond: 4.0,
             face: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 9.0 * 8.0 + 3.0 + 8.0,
             crossing: size_of::<Crossing>() as f64,
-            crossing_build: 1.5 * size_of::<(u32, Crossing)>() as f64,
-            site_build: 8.0 * D as f64
-                + buckets_per_entry(n) * (size_of::<([i64; D], u32)>() as f64 + 1.0),
-            face_build: buckets_per_entry(c.faces)
-                * (size_of::<((u32, usize), u32)>() as f64 + 1.0),
+            site_build: 8.0 * D as f64,
+            site_index: buckets_per_entry(n) * (size_of::<([i64; D], u32)>() as f64 + 1.0),
+            finder_ghost: 8.0,
+            finder_particle: 1.0,
             pair: 24.0,
             saved_particle: state + t3,
             embedded: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 5.0 * 8.0 + 3.0 + 8.0,
@@ -164,6 +167,13 @@ pub fn estimate<const D: usize>(setup: &Setup<D>) -> Estimate {
     let bonds = c.bonds * b.bond + c.ghost_bonds * b.ghost_bond;
     let pairs = c.pairs * b.pair + 4.0 * (c.bonds + c.ghost_bonds) * f64::from(c.pairs > 0.0);
     let faces = c.faces + c.embedded;
+    // What finds the crossings is kept where there are cohesive faces (the contact faces'
+    // are found at the set-up).
+    let finder = if c.faces > 0.0 {
+        n * b.site_index + c.ghosts * b.finder_ghost + c.particles * b.finder_particle
+    } else {
+        0.0
+    };
     let state_bytes = n * b.particle
         + c.layers * b.layer
         + c.particles * b.real_setup
@@ -171,18 +181,18 @@ pub fn estimate<const D: usize>(setup: &Setup<D>) -> Estimate {
         + bonds
         + pairs
         + faces * b.face
-        + c.crossings * b.crossing
+        + finder
         + c.saved_particles * b.saved_particle
         + c.embedded * b.embedded;
     let crack_build_bytes = if faces > 0.0 {
         n * (b.particle_setup + b.site_build)
+            + finder
             + c.layers * b.layer
             + c.particles * b.real_setup
             + c.ghosts * b.ghost
             + bonds
             + pairs
-            + faces * (b.face + b.face_build)
-            + c.crossings * b.crossing_build
+            + faces * b.face
             + c.embedded * b.embedded
     } else {
         0.0
@@ -193,6 +203,7 @@ pub fn estimate<const D: usize>(setup: &Setup<D>) -> Estimate {
         bytes: FIXED_BYTES + (state_bytes + output_bytes).max(crack_build_bytes),
         crack_build_bytes,
         state_bytes,
+        crossings_bytes: c.crossings * b.crossing,
     }
 }
 
@@ -253,9 +264,17 @@ pub fn budget<const D: usize>(setup: &Setup<D>, limit: Limit) -> crate::Result<B
 }
 
 impl Estimate {
-    /// The estimate and what it counts: `about 2.1 GB (162610 particles, ...)`.
+    /// The estimate and what it counts: `about 2.1 GB (162610 particles, ...)`, and the
+    /// crossings a run may add.
     pub fn describe(&self) -> String {
-        format!("about {} ({})", format_bytes(self.bytes), self.what())
+        let mut text = format!("about {} ({})", format_bytes(self.bytes), self.what());
+        if self.crossings_bytes > 0.0 {
+            text.push_str(&format!(
+                ", and up to {} more for the crossings of the faces that near their strength",
+                format_bytes(self.crossings_bytes)
+            ));
+        }
+        text
     }
 
     /// What the estimate counts: particles, ghosts, bonds, faces and crossings, pairs.

@@ -267,7 +267,7 @@ impl<const D: usize> OpeningModel<D> for Planes {
         v.array("planes.cut_time", &mut self.cut_time)
     }
 
-    fn restored(&mut self, _topology: &Topology<D>) {
+    fn restored(&mut self, _state: &Outputs<'_, D>) {
         self.find_uncut_spans();
         self.refresh_offsets();
     }
