@@ -151,13 +151,16 @@ impl<const D: usize> Band<D> {
         (within, separated)
     }
 
-    /// The faces of `grid` near face `f` (with their periodic images), appended to `out`.
+    /// The faces of `grid` near face `f` (with their periodic images), in `out`, each once and
+    /// in no order (every use below is either independent of the order or sorts what it
+    /// keeps).
     fn near(&self, grid: &Grid<D>, f: usize, out: &mut Vec<u32>) {
         out.clear();
         let images = 3usize.pow(self.periods.len() as u32);
         // The bins looked up around a point lie within two cells of it: an image farther than
         // that from every centre along a periodic axis finds none.
         let reach = 2.0 * grid.cell;
+        let mut keys: Vec<[i64; D]> = Vec::with_capacity(images * 3usize.pow(D as u32));
         for image in 0..images {
             let mut x = self.centre[f];
             let mut code = image;
@@ -178,13 +181,18 @@ impl<const D: usize> Band<D> {
                     *ka += (c % 3) as i64 - 1;
                     c /= 3;
                 }
-                if let Some(list) = grid.bins.get(&k) {
-                    out.extend_from_slice(list);
-                }
+                keys.push(k);
             }
         }
-        out.sort_unstable();
-        out.dedup();
+        // Two images of a narrow periodic column look up the same bins: each bin once, so that
+        // each face is found once.
+        keys.sort_unstable();
+        keys.dedup();
+        for k in &keys {
+            if let Some(list) = grid.bins.get(k) {
+                out.extend_from_slice(list);
+            }
+        }
     }
 
     /// The number of lattice faces `m_f` that each face of `faces` stands for, from the opening
@@ -216,7 +224,8 @@ impl<const D: usize> Band<D> {
                 let f_ = f as usize;
                 let n = direction[f_];
                 self.near(&grid, f_, near);
-                // Of each side: the distance to its comb neighbour and that neighbour.
+                // Of each side: the distance to its comb neighbour and that neighbour (the
+                // nearest, the lower index of two at the same distance).
                 let mut closest: [Option<(f64, usize)>; 2] = [None, None];
                 for &g in near.iter().filter(|&&g| g != f) {
                     let d = self.offset(g as usize, f_);
@@ -226,8 +235,9 @@ impl<const D: usize> Band<D> {
                         continue;
                     }
                     let side = &mut closest[usize::from(s > 0.0)];
-                    if side.is_none_or(|(t, _)| s.abs() < t) {
-                        *side = Some((s.abs(), g as usize));
+                    let g = g as usize;
+                    if side.is_none_or(|(t, h)| s.abs() < t || (s.abs() == t && g < h)) {
+                        *side = Some((s.abs(), g));
                     }
                 }
                 let own = increment[f_];
@@ -272,16 +282,15 @@ impl<const D: usize> Band<D> {
             .map_init(Vec::new, |near, c| {
                 let f = c.face as usize;
                 self.near(&pending, f, near);
-                let (mut sum, mut count) = (0.0, 0usize);
-                for &g in near.iter() {
+                // The candidates its plane separates, summed in ascending order.
+                near.retain(|&g| {
                     let g_ = g as usize;
                     let (within, separated) = self.relation(g_, &normal[g_], f, &direction[f]);
-                    if within && separated {
-                        sum += excess[&g];
-                        count += 1;
-                    }
-                }
-                (sum / count as f64, c.excess, c.face)
+                    within && separated
+                });
+                near.sort_unstable();
+                let sum = near.iter().fold(0.0, |sum, g| sum + excess[g]);
+                (sum / near.len() as f64, c.excess, c.face)
             })
             .collect();
         ranked.sort_by(|a, b| {
@@ -365,6 +374,10 @@ mod tests {
         let mut out = Vec::new();
         for f in 0..centre.len() {
             band.near(&grid, f, &mut out);
+            let found = out.len();
+            out.sort_unstable();
+            out.dedup();
+            assert_eq!(out.len(), found, "face {f}: found twice");
             let mut every = Vec::new();
             for shift in [-1.0, 0.0, 1.0] {
                 let mut x = centre[f];
