@@ -277,7 +277,31 @@ impl<const D: usize> Band<D> {
             pending.insert(&self.centre[c.face as usize], c.face);
             excess.insert(c.face, c.excess);
         }
-        let mut ranked: Vec<(f64, f64, u32)> = candidates
+        let mut taken = Grid::new(1.5 * self.width);
+        for &g in open {
+            taken.insert(&self.centre[g as usize], g);
+        }
+        // Whether an open or cut face, or a candidate taken before, blocks candidate `f`.
+        let blocked = |taken: &Grid<D>, f: u32, near: &mut Vec<u32>| {
+            self.near(taken, f as usize, near);
+            let f_ = f as usize;
+            near.iter().any(|&g| {
+                let (within, separated) =
+                    self.relation(f_, &normal[f_], g as usize, &direction[g as usize]);
+                g != f && within && !separated
+            })
+        };
+        // A candidate that an open or cut face blocks is refused whatever its rank (and the
+        // refused ones take nothing from the others): only the others are ranked, though every
+        // candidate counts in their ranks.
+        let free: Vec<&Candidate> = candidates
+            .par_iter()
+            .filter(|c| {
+                let mut near = Vec::new();
+                !blocked(&taken, c.face, &mut near)
+            })
+            .collect();
+        let mut ranked: Vec<(f64, f64, u32)> = free
             .par_iter()
             .map_init(Vec::new, |near, c| {
                 let f = c.face as usize;
@@ -298,20 +322,9 @@ impl<const D: usize> Band<D> {
                 .then(b.1.total_cmp(&a.1))
                 .then(a.2.cmp(&b.2))
         });
-        let mut taken = Grid::new(1.5 * self.width);
-        for &g in open {
-            taken.insert(&self.centre[g as usize], g);
-        }
         let mut accepted = Vec::new();
         for &(_, _, f) in &ranked {
-            self.near(&taken, f as usize, &mut near);
-            let f_ = f as usize;
-            let blocked = near.iter().any(|&g| {
-                let (within, separated) =
-                    self.relation(f_, &normal[f_], g as usize, &direction[g as usize]);
-                g != f && within && !separated
-            });
-            if blocked {
+            if blocked(&taken, f, &mut near) {
                 continue;
             }
             taken.insert(&self.centre[f as usize], f);
