@@ -296,10 +296,10 @@ impl<const D: usize> Band<D> {
         // candidate counts in their ranks.
         let free: Vec<&Candidate> = candidates
             .par_iter()
-            .filter(|c| {
-                let mut near = Vec::new();
-                !blocked(&taken, c.face, &mut near)
+            .map_init(Vec::new, |near, c| {
+                (!blocked(&taken, c.face, near)).then_some(c)
             })
+            .flatten()
             .collect();
         let mut ranked: Vec<(f64, f64, u32)> = free
             .par_iter()
