@@ -25,11 +25,10 @@ use crate::particles::Lattice;
 use std::collections::HashMap;
 
 /// What finds the crossings of a face after the set-up: the lattice sites of the particles,
-/// the ghosts of each particle, and the faces that each bond offset of the case crosses.
+/// the ghosts of each particle, and the faces that each bond offset of the case crosses (the
+/// lattice itself comes with the geometry, `CrackGeometry::lattice`).
 #[derive(Debug, Clone, Default)]
 pub(super) struct Finder<const D: usize> {
-    /// The lattice (its spacing, origin and rotation).
-    lattice: Option<Lattice<D>>,
     /// The particle (real or ghost) at each lattice site.
     index: HashMap<[i64; D], u32>,
     /// `(source, ghost)` of every ghost, ascending.
@@ -78,20 +77,12 @@ impl<const D: usize> Finder<D> {
             list.dedup();
         }
         Finder {
-            lattice: Some(g.lattice.clone()),
             index,
             images,
             near,
             offsets,
             by_axis,
         }
-    }
-
-    /// The lattice the finder was built on.
-    pub fn lattice(&self) -> &Lattice<D> {
-        self.lattice
-            .as_ref()
-            .expect("a finder is built with its lattice")
     }
 
     /// The forward map of bond `k` of real particle `i` (module docs): `emit(p, axis,
@@ -105,7 +96,7 @@ impl<const D: usize> Finder<D> {
         has_face: impl Fn(usize, usize) -> bool,
         mut emit: impl FnMut(usize, usize, Crossing),
     ) {
-        let lattice = self.lattice();
+        let lattice = g.lattice;
         let j = g.bonds.neighbour[k] as usize;
         let Some(o) = lattice.offset_of(&(g.x0[j] - g.x0[i])) else {
             return;
@@ -192,7 +183,7 @@ impl<const D: usize> Finder<D> {
     /// The crossings of the face of lower real particle `p` and axis `a`, those of the eager
     /// build in its order (module docs).
     pub fn find(&self, g: &CrackGeometry<'_, D>, p: usize, a: usize) -> Vec<Crossing> {
-        let lattice = self.lattice();
+        let lattice = g.lattice;
         let site_p = site_of(lattice, &g.x0[p]);
         let ghosts_of = |s: usize| {
             let from = self.images.partition_point(|&(q, _)| (q as usize) < s);
