@@ -281,10 +281,10 @@ mod tests {
                 );
             }
         }
-        eager.sort_by_key(|&(f, x)| (f, x.owner, x.bond));
+        eager.sort_by_key(|&(f, x)| (f, x.owner(), x.bond));
         // The hull of the owners, found from both ends at the set-up, is the eager build's.
-        let lo = eager.iter().map(|e| e.1.owner as usize).min();
-        let hi = eager.iter().map(|e| e.1.owner as usize + 1).max();
+        let lo = eager.iter().map(|e| e.1.owner() as usize).min();
+        let hi = eager.iter().map(|e| e.1.owner() as usize + 1).max();
         assert_eq!(
             c.particle_hull(),
             lo.zip(hi).map_or(0..0, |(a, b)| a..b),
@@ -325,7 +325,7 @@ mod tests {
             ),
             (
                 "plate_impact_3d_disc.toml",
-                &["discretisation.spacing=2.5e-4"],
+                &["discretisation.spacing=5e-4"],
             ),
             ("plate_impact_3d.toml", &[]),
         ];

@@ -125,40 +125,52 @@ pub enum FaceKind {
     },
 }
 
-/// A bond that crosses a face (24 bytes: the mirror is kept as the axes it flips; its slot in
-/// [`Jumps::slots`] follows from the owner's row, `Cracks::slot_of`).
+/// A bond that crosses a face (16 bytes: the owner and the axes its mirror flips share one
+/// word; its slot in [`Jumps::slots`] follows from the owner's row, `Cracks::slot_of`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Crossing {
     /// The directed bond (index into the CSR).
     pub bond: u32,
-    /// The particle that owns the bond's row.
-    pub owner: u32,
-    /// The axes along which the mirror `M_kf` flips (bit `a` for axis `a`).
-    flips: u8,
+    /// The particle that owns the bond's row (the low [`OWNER_BITS`] bits) and the axes along
+    /// which the mirror `M_kf` flips (bit `OWNER_BITS + a` for axis `a`).
+    owner_flips: u32,
     /// Signed weight `c_kf`.
     pub coef: f64,
 }
+
+/// The bits of [`Crossing`]'s word that hold its owner: a rank holds fewer than `2^29`
+/// particle slots (about 540 million, far beyond what one machine's memory takes).
+const OWNER_BITS: u32 = 29;
 
 impl Crossing {
     /// The crossing of `bond` (in the row of `owner`) with weight `coef` and the mirror
     /// `mirror` (diagonal signs, each `+1` or `-1`).
     pub fn new<const D: usize>(bond: u32, owner: u32, coef: f64, mirror: &Vector<D>) -> Self {
+        assert!(
+            owner < 1 << OWNER_BITS,
+            "particle {owner} is beyond the 2^{OWNER_BITS} slots a rank's crossings can name"
+        );
         let flips = (0..D)
             .filter(|&a| mirror[a] < 0.0)
-            .fold(0u8, |m, a| m | (1 << a));
+            .fold(0u32, |m, a| m | (1 << (OWNER_BITS as usize + a)));
         Crossing {
             bond,
-            owner,
-            flips,
+            owner_flips: owner | flips,
             coef,
         }
+    }
+
+    /// The particle that owns the bond's row.
+    #[inline]
+    pub fn owner(&self) -> u32 {
+        self.owner_flips & ((1 << OWNER_BITS) - 1)
     }
 
     /// Mirror `M_kf` (diagonal signs).
     #[inline]
     pub fn mirror<const D: usize>(&self) -> Vector<D> {
         Vector::<D>::from_fn(|a, _| {
-            if self.flips & (1 << a) != 0 {
+            if self.owner_flips & (1 << (OWNER_BITS as usize + a)) != 0 {
                 -1.0
             } else {
                 1.0
@@ -485,7 +497,7 @@ impl<const D: usize> Cracks<D> {
         let mut has = vec![false; g.real];
         for &f in &contact {
             for x in cracks.crossings(f) {
-                has[x.owner as usize] = true;
+                has[x.owner() as usize] = true;
             }
         }
         if any_embedded {
@@ -547,7 +559,7 @@ impl<const D: usize> Cracks<D> {
             .collect();
         for (f, list) in found {
             if let Some(r) = self.ranks.as_mut() {
-                r.boundary[f] = list.iter().any(|x| r.is_shared(x.owner as usize));
+                r.boundary[f] = list.iter().any(|x| r.is_shared(x.owner() as usize));
             }
             let begin = self.crossings.len() as u32;
             self.crossings.extend(list);
@@ -619,7 +631,7 @@ impl<const D: usize> Cracks<D> {
     /// owners (so that the layout depends on no thread count), before the face opens.
     pub(super) fn ensure_slots(&mut self, f: usize) {
         for c in self.span(f) {
-            let owner = self.crossings[c].owner as usize;
+            let owner = self.crossings[c].owner() as usize;
             self.add_slots(owner);
         }
     }
@@ -627,7 +639,7 @@ impl<const D: usize> Cracks<D> {
     /// The slot of crossing `x` in [`Jumps::slots`] (its owner has slots).
     #[inline]
     fn slot_of(&self, x: &Crossing) -> usize {
-        let o = x.owner as usize;
+        let o = x.owner() as usize;
         (self.jumps.start[o] + x.bond - self.rows[o]) as usize
     }
 

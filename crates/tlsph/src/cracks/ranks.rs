@@ -136,7 +136,7 @@ impl<const D: usize> Cracks<D> {
                     && self
                         .crossings(f)
                         .iter()
-                        .any(|x| is_shared(x.owner as usize))
+                        .any(|x| is_shared(x.owner() as usize))
             })
             .collect();
         // The global index of the first owned face: the owned faces of the ranks below.

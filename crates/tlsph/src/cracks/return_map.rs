@@ -32,7 +32,7 @@ impl<const D: usize> Cracks<D> {
     fn traction_along(&self, f: usize, n: &Vector<D>, host: &StepHost<'_, D>) -> (f64, f64) {
         let mut g = 0.0;
         for x in self.crossings(f) {
-            let force = host.pair_force(x.bond as usize, x.owner as usize);
+            let force = host.pair_force(x.bond as usize, x.owner() as usize);
             g += x.coef * n.component_mul(&x.mirror::<D>()).dot(&force);
         }
         let projected = self.area * n.dot(&self.normal[f]);
@@ -52,10 +52,10 @@ impl<const D: usize> Cracks<D> {
             None => out.push((p as u32, w)),
         };
         for x in self.crossings(f) {
-            let (j, g) = host.pair_gradient(x.bond as usize, x.owner as usize);
+            let (j, g) = host.pair_gradient(x.bond as usize, x.owner() as usize);
             let w = n.component_mul(&x.mirror::<D>()) * x.coef;
             let outer = w * g.transpose();
-            add(x.owner as usize, outer);
+            add(x.owner() as usize, outer);
             add(j, outer);
         }
         out
@@ -65,8 +65,8 @@ impl<const D: usize> Cracks<D> {
     fn stencil(&self, f: usize, out: &mut Vec<u32>) {
         out.clear();
         for x in self.crossings(f) {
-            if out.last() != Some(&x.owner) {
-                out.push(x.owner);
+            if out.last() != Some(&x.owner()) {
+                out.push(x.owner());
             }
         }
         out.sort_unstable();
@@ -279,7 +279,7 @@ impl<const D: usize> Cracks<D> {
                     Some((Vector::<D>::zeros(), f64::NAN, false))
                 } else if self.is_built(f) {
                     self.examine(f, host)
-                } else if self.opening[f] != 0.0 || self.reaches_threshold(f, host) {
+                } else if self.trial_direction(f, host).is_some() {
                     nearing
                 } else {
                     None
@@ -373,18 +373,35 @@ impl<const D: usize> Cracks<D> {
     /// the law's test in `find_active`; a face starts to open along the principal direction of
     /// its particles.
     fn examine(&self, f: usize, host: &StepHost<'_, D>) -> Option<(Vector<D>, f64, bool)> {
-        let d = self.opening[f];
-        let [p, q] = self.sides[f];
-        if d == 0.0 && !self.reaches_threshold(f, host) {
+        let (n, directed) = self.trial_direction(f, host)?;
+        let (t, _) = self.traction_along(f, &n, host);
+        match self.kind[f] {
+            FaceKind::Cohesive { spall_strength, .. } if directed => {
+                (t > spall_strength).then_some((n, t, true))
+            }
+            _ => Some((n, t, false)),
+        }
+    }
+
+    /// The tests of `examine` that come before it reads the crossings of face `f`, from the
+    /// stresses of its particles alone: `None` where it stays shut, else the direction its
+    /// traction is read along and whether the face would take it now (a dormant cohesive face:
+    /// the principal direction of its particles' mean stress, whose principal value reaches
+    /// sigma_s and which is not nearly parallel to the face). So a face needs its crossings in
+    /// a step exactly where this is `Some` (docs/cracks.md, "The crossings built when a face
+    /// nears its strength").
+    fn trial_direction(&self, f: usize, host: &StepHost<'_, D>) -> Option<(Vector<D>, bool)> {
+        if self.opening[f] == 0.0 && !self.reaches_threshold(f, host) {
             return None;
         }
         let n = self.direction[f];
         if n != Vector::<D>::zeros() {
-            return Some((n, self.traction_along(f, &n, host).0, false));
+            return Some((n, false));
         }
         let FaceKind::Cohesive { spall_strength, .. } = self.kind[f] else {
             return None;
         };
+        let [p, q] = self.sides[f];
         let mean = (host.stress(p as usize) + host.stress(q as usize)) * 0.5;
         let (s1, m) = principal::<D>(&mean);
         if s1 < spall_strength {
@@ -394,8 +411,7 @@ impl<const D: usize> Cracks<D> {
         if m.dot(&self.normal[f]) < MIN_PROJECTION {
             return None;
         }
-        let (t, _) = self.traction_along(f, &m, host);
-        (t > spall_strength).then_some((m, t, true))
+        Some((m, true))
     }
 
     /// Whether a closed face `f` may open in this step: a cohesive one only above sigma_s, a
@@ -644,9 +660,9 @@ impl<const D: usize> Cracks<D> {
             let list = self.crossings(f);
             let mut k = 0;
             while k < list.len() {
-                let owner = list[k].owner;
+                let owner = list[k].owner();
                 let mut b = Vector::<D>::zeros();
-                while k < list.len() && list[k].owner == owner {
+                while k < list.len() && list[k].owner() == owner {
                     let x = list[k];
                     b += host.bond_area(x.bond as usize, owner as usize) * x.coef;
                     k += 1;
@@ -970,7 +986,7 @@ impl<const D: usize> Cracks<D> {
     /// Collective over ranks.
     pub fn opening_work(&mut self, host: &StepHost<'_, D>, heat: &mut [f64]) {
         let weight =
-            |x: &Crossing| (host.bond_area(x.bond as usize, x.owner as usize) * x.coef).norm();
+            |x: &Crossing| (host.bond_area(x.bond as usize, x.owner() as usize) * x.coef).norm();
         // The owner's new traction, and the sum of the weights where the face did work.
         let mut mine = Vec::new();
         for f in self.owned_faces() {
@@ -1011,8 +1027,8 @@ impl<const D: usize> Cracks<D> {
                 continue;
             }
             for x in self.crossings(f) {
-                if particles.contains(&(x.owner as usize)) {
-                    heat[x.owner as usize] += work * weight(x) / total;
+                if particles.contains(&(x.owner() as usize)) {
+                    heat[x.owner() as usize] += work * weight(x) / total;
                 }
             }
         }
