@@ -408,26 +408,26 @@ fn a_radius_makes_a_box_a_quarter_disc() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/plate_impact_3d_disc.toml");
     let text = std::fs::read_to_string(path)
         .unwrap()
-        .replace("spacing = 5.0e-05", "spacing = 1.0e-04");
+        .replace("spacing = 1.0e-04", "spacing = 5.0e-04");
     let loaded = case::load_str(&text, "t", &[]).unwrap();
     let tlsph::case::Prepared::Three(p) = case::build(&loaded).unwrap() else {
         panic!("a 3D case");
     };
-    let (r, dx) = (1.5e-3, 1.0e-4);
+    let (r, dx) = (15.0e-3, 5.0e-4);
     let sim = &p.sim;
     let x0 = &sim.particles().reference.x0;
     let flyer: Vec<_> = (0..sim.len())
         .filter(|&i| sim.particles().reference.body[i] == 0)
         .collect();
     assert!(flyer.iter().all(|&i| x0[i][1].hypot(x0[i][2]) < r));
-    let per_layer = flyer.len() as f64 / 25.0;
+    let per_layer = flyer.len() as f64 / 5.0;
     let disc = std::f64::consts::PI * r * r / (4.0 * dx * dx);
     assert!(
         (per_layer / disc - 1.0).abs() < 0.03,
         "{per_layer} sites per layer against {disc}"
     );
     reject(
-        &text.replace("radius = 1.5e-3\nvelocity", "radius = -1.5e-3\nvelocity"),
+        &text.replace("radius = 15.0e-3\nvelocity", "radius = -15.0e-3\nvelocity"),
         "body.flyer.radius",
     );
     let two_d =

@@ -629,7 +629,7 @@ mod against_the_build {
             ),
             (
                 "plate_impact_3d_disc.toml",
-                &["discretisation.spacing=2.5e-4"],
+                &["discretisation.spacing=5e-4"],
                 0.05,
                 0.0,
             ),

@@ -545,3 +545,112 @@ fn a_narrow_flyer_gauges_like_the_plate_until_its_edge_release_arrives() {
     );
     assert!(energy_error.abs() < 1e-3, "energy drift {energy_error}");
 }
+
+/// The wide quarter disc of docs/validation.md section 3 in a size that fits CI:
+/// `cases/plate_impact_3d_disc.toml` (discs 30 mm across, two symmetry planes, free cylindrical
+/// edges) at dx = 250 um to 2.8 us, against 1D at the same dx. The centre gauge (averaged over
+/// the 1 mm spot about the axis) within 2 % RMS of the 1D trace until 2.8 us, before the release
+/// from the impact face's rim reaches the spot; and the spall surface at the centre: the first
+/// cut x-face within 4 mm of the axis within one dx of 1D's first cut plane and within one
+/// dx's wave transit of 1D's time, and every lattice column within 4 mm of the axis cut within
+/// 2 dx of that plane. (At this dx 1D cuts the planes at 2.0 and 3.0 mm, 56 ns apart, and the
+/// disc's centre cuts the plane between, 2.25 mm, 17 ns before 1D's first: the planes of a
+/// tensile zone a few dx thick race at the ns level. The row's +-0.1 mm is for dx = 100 um,
+/// measured in docs/cracks.md, "The 30 mm quarter disc".)
+#[test]
+fn the_wide_quarter_disc_gauges_and_cuts_like_1d_at_its_centre() {
+    const END: f64 = 2.8e-6;
+    const DX: f64 = 2.5e-4;
+    let end_set = format!("time.end={END:e}");
+    let sets = [&format!("discretisation.spacing={DX:e}"), end_set.as_str()];
+    let Prepared::Three(p) = prepare("plate_impact_3d_disc.toml", &sets) else {
+        panic!("a 3D case");
+    };
+    let mut p = *p;
+    let gauge = p
+        .gauges
+        .iter()
+        .find(|g| g.name == "gauge")
+        .expect("a gauge named `gauge`")
+        .clone();
+    let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
+    let mut trace = Trace::default();
+    let mut next = 0.0;
+    while p.sim.time() < END {
+        p.sim.step().expect("stable run");
+        if p.sim.time() >= next {
+            trace.t.push(p.sim.time());
+            trace.gpa.push(-p.sim.gauge_value(&gauge) * 1e-9);
+            next += 5e-9;
+        }
+    }
+    let s = &p.sim;
+    let energy_error = (s.kinetic_energy() + s.internal_energy()) / e0 - 1.0;
+    let dx_set = format!("discretisation.spacing={DX:e}");
+    let one = record_spall(one_d(prepare(
+        "plate_impact_1d.toml",
+        &[dx_set.as_str(), end_set.as_str()],
+    )))
+    .expect("stable 1D run");
+    let plateau = one.gauge.features().plateau;
+    let rms = rms_difference(&trace, &one.gauge, END);
+    // The cut x-faces of the target within 4 mm of the axis: the first, and each lattice
+    // column's cut nearest the first's plane.
+    let faces = s.damage().faces().expect("cell faces");
+    let x0 = &s.particles().reference.x0;
+    let mut first = (f64::INFINITY, f64::NAN);
+    let mut columns: std::collections::BTreeMap<(i64, i64), f64> = Default::default();
+    let cut: Vec<_> = (0..faces.len())
+        .filter(|&f| faces.cut[f] && faces.normal[f][0] > 0.99)
+        .map(|f| {
+            let [a, b] = faces.sides[f].map(|i| x0[i as usize]);
+            ((a + b) * 0.5, faces.cut_time[f])
+        })
+        .filter(|(c, _)| c[0] > 0.0 && c[0] < 5e-3 && c[1].hypot(c[2]) < 4e-3)
+        .collect();
+    for &(c, t) in &cut {
+        if t < first.0 {
+            first = (t, c[0]);
+        }
+    }
+    for &(c, _) in &cut {
+        let key = ((c[1] / DX).floor() as i64, (c[2] / DX).floor() as i64);
+        let off = (c[0] - first.1).abs();
+        let e = columns.entry(key).or_insert(f64::INFINITY);
+        *e = e.min(off);
+    }
+    let sites = x0[..s.len()]
+        .iter()
+        .zip(&s.particles().reference.body)
+        .filter(|(x, &b)| b == 1 && x[0] < DX && x[1].hypot(x[2]) < 4e-3)
+        .count();
+    let flat = columns.values().filter(|&&o| o <= 2.0 * DX + 1e-9).count();
+    let (x1, t1) = one.cuts[0];
+    eprintln!(
+        "quarter disc at dx = 250 um: centre gauge RMS against 1D {rms:.4} GPa = {:.2} % of the \
+         plateau ({plateau:.3} GPa) until 2.8 us; first cut within 4 mm of the axis at \
+         {:.3} mm, {:.3} us (1D: {:.3} mm, {:.3} us); {flat} of {sites} columns cut within \
+         2 dx of it ({} cut x-faces); energy error {energy_error:.2e}",
+        100.0 * rms / plateau,
+        first.1 * 1e3,
+        first.0 * 1e6,
+        x1 * 1e3,
+        t1 * 1e6,
+        cut.len()
+    );
+    assert!(rms < 0.02 * plateau, "RMS {rms} GPa against {plateau}");
+    assert!(
+        (first.1 - x1).abs() <= DX + 1e-9,
+        "first cut at {} m, 1D at {x1} m",
+        first.1
+    );
+    // One dx at copper's longitudinal sound speed (K + 4/3 G = 202 GPa, 8930 kg/m^3).
+    let transit = DX / 4.76e3;
+    assert!(
+        (first.0 - t1).abs() < transit,
+        "first cut at {} s, 1D at {t1} s",
+        first.0
+    );
+    assert_eq!(flat, sites, "columns cut within 2 dx: {columns:?}");
+    assert!(energy_error.abs() < 1e-3, "energy drift {energy_error}");
+}
