@@ -1,4 +1,4 @@
-//! Speed benchmark on the column of `../shared/peers/lammps/in.plate_impact_1d` (3D, Cu flyer
+//! Speed benchmark on the column of `docs/perf/lammps/in.plate_impact_1d` (3D, Cu flyer
 //! 2 mm at 304 m/s on a Cu target 4 mm, 10 x 10 particles across, dx = 20 um, 30,000
 //! particles), built from `cases/bench_column_3d.toml` through the library
 //! (`tlsph::case::load` + `tlsph::case::build`). See `docs/performance.md`.
