@@ -375,6 +375,16 @@ fn plate_at_100um(name: &str, end: f64) -> (Trace, tlsph::case::PreparedCase<2>,
         panic!("a 2D case");
     };
     let mut p = *p;
+    let (trace, energy_error) = centre_gauge_until(&mut p, end);
+    (trace, p, energy_error)
+}
+
+/// Runs a prepared case to `end`: the trace of its gauge named `gauge` every 5 ns, and the
+/// total energy drift.
+fn centre_gauge_until<const D: usize>(
+    p: &mut tlsph::case::PreparedCase<D>,
+    end: f64,
+) -> (Trace, f64) {
     let gauge = p
         .gauges
         .iter()
@@ -394,7 +404,7 @@ fn plate_at_100um(name: &str, end: f64) -> (Trace, tlsph::case::PreparedCase<2>,
     }
     let s = &p.sim;
     let energy_error = (s.kinetic_energy() + s.internal_energy()) / e0 - 1.0;
-    (trace, p, energy_error)
+    (trace, energy_error)
 }
 
 #[test]
@@ -567,25 +577,8 @@ fn the_wide_quarter_disc_gauges_and_cuts_like_1d_at_its_centre() {
         panic!("a 3D case");
     };
     let mut p = *p;
-    let gauge = p
-        .gauges
-        .iter()
-        .find(|g| g.name == "gauge")
-        .expect("a gauge named `gauge`")
-        .clone();
-    let e0 = p.sim.kinetic_energy() + p.sim.internal_energy();
-    let mut trace = Trace::default();
-    let mut next = 0.0;
-    while p.sim.time() < END {
-        p.sim.step().expect("stable run");
-        if p.sim.time() >= next {
-            trace.t.push(p.sim.time());
-            trace.gpa.push(-p.sim.gauge_value(&gauge) * 1e-9);
-            next += 5e-9;
-        }
-    }
+    let (trace, energy_error) = centre_gauge_until(&mut p, END);
     let s = &p.sim;
-    let energy_error = (s.kinetic_energy() + s.internal_energy()) / e0 - 1.0;
     let dx_set = format!("discretisation.spacing={DX:e}");
     let one = record_spall(one_d(prepare(
         "plate_impact_1d.toml",
