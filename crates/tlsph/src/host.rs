@@ -169,6 +169,12 @@ impl<'a, const D: usize> StepHost<'a, D> {
                 .stiffness(density, p.thermo.sound_speed[i], q, self.dt)
     }
 
+    /// Ambient shear modulus of particle `i`'s material (Pa; zero in a fluid).
+    pub fn shear_modulus(&self, i: usize) -> f64 {
+        let m = self.particles.reference.material[i] as usize;
+        self.model.materials()[m].strength.shear_modulus()
+    }
+
     /// Cauchy stress of particle `i` (ghosts included).
     pub fn stress(&self, i: usize) -> Tensor3 {
         self.particles.thermo.stress[i]

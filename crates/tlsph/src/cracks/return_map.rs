@@ -638,8 +638,8 @@ impl<const D: usize> Cracks<D> {
 
     /// The coupling of the `active` faces (at the records `column`, of the clusters
     /// `clusters`) through the particles their bonds share: the weight vectors
-    /// `b_if = sum c V0_i V0_j K_i^T g` of each face's owners give, per owner, the terms
-    /// `b_if . b_ig (n_f . n_g)` of `K_fg`, scaled by the owner's stiffness in each Newton
+    /// `b_if = sum c V0_i V0_j K_i^T g` of each face's owners give, per owner, the two terms
+    /// of `K_fg` in an isotropic solid (`Term`), scaled by the owner's moduli in each Newton
     /// iteration. The faces, their directions and the bonds' areas do not change within a
     /// step, so this is built once per step.
     fn coupling(
@@ -722,8 +722,12 @@ impl<const D: usize> Cracks<D> {
                     terms[x.1 as usize].push(Term {
                         pos,
                         group: g as u32,
-                        dot: x.2.dot(&y.2),
-                        along: self.direction[fa].dot(&self.direction[fb]),
+                        factors: Term::factors(
+                            &self.direction[fa],
+                            &self.direction[fb],
+                            &x.2,
+                            &y.2,
+                        ),
                         first,
                     });
                 }
@@ -744,6 +748,10 @@ impl<const D: usize> Cracks<D> {
             weights,
             stencils,
             tangent: vec![f64::NAN; dense.len()],
+            shear_modulus: dense
+                .iter()
+                .map(|&o| host.shear_modulus(o as usize) / host.volume0(o as usize))
+                .collect(),
             owners: dense,
             group_cluster,
             pattern,
@@ -754,8 +762,9 @@ impl<const D: usize> Cracks<D> {
     /// The openings of the active faces of the clusters `live` (`records`, at the openings
     /// `current`; the others keep theirs) after one Newton correction of each cluster: the
     /// tractions at the current openings and the coupling `K_fg = -dT_f/d delta_g` through the
-    /// particles the faces share (from the elastic stiffness of each particle,
-    /// `StepHost::tangent`) give a linear complementarity problem of the step's law per
+    /// particles the faces share (from the elastic moduli of each particle: its uniaxial
+    /// stiffness `StepHost::tangent` and its shear modulus) give a linear complementarity
+    /// problem of the step's law per
     /// cluster, which is solved by projected Gauss-Seidel on its matrix (no stress update per
     /// face), to the tolerance `tol` of each live cluster. Solving the coupled problem to
     /// convergence, rather than sweeping the faces with a stress update each, is what makes
@@ -795,6 +804,7 @@ impl<const D: usize> Cracks<D> {
             projected,
             weights,
             tangent,
+            shear_modulus,
             pattern,
             terms,
             ..
@@ -820,7 +830,8 @@ impl<const D: usize> Cracks<D> {
                     row.extend([system.column[b as usize] as f64, 0.0]);
                 }
                 for t in &terms[h] {
-                    let v = t.dot * tangent[t.group as usize] * t.along / projected[h];
+                    let g = t.group as usize;
+                    let v = t.entry::<D>(tangent[g], shear_modulus[g]) / projected[h];
                     let e = &mut row[2 + 2 * t.pos as usize + 1];
                     if t.first {
                         *e = v;
@@ -1069,24 +1080,68 @@ struct Coupling<const D: usize> {
     /// The largest stiffness `tangent / V0` of each owner in the Newton iterations of the step
     /// (Pa/m^D; NaN before the first).
     tangent: Vec<f64>,
+    /// The shear modulus `G / V0` of each owner (Pa/m^D).
+    shear_modulus: Vec<f64>,
     /// The columns (active faces) of each row's entries.
     pattern: Vec<Vec<u32>>,
     /// The terms of each row's entries, in the order they are summed.
     terms: Vec<Vec<Term>>,
 }
 
-/// One owner's term `b_f . b_g (n_f . n_g)` of an entry `K_fg` (before its stiffness and the
-/// row's projected area).
+/// One owner's term of an entry `K_fg` (before its moduli and the row's projected area).
+///
+/// An opening `delta_g` along `n_g` changes the owner's deformation gradient by
+/// `-delta_g n_g (x) b_g / V0`, and the face's traction `T_f` reads its stress through
+/// `n_f (x) b_f`. In an isotropic solid of Lame modulus `lambda` and shear modulus `G`
+/// (`lambda + 2 G` the uniaxial stiffness `StepHost::tangent`) the owner's share of `K_fg` is
+/// `(lambda (n_f . b_f)(n_g . b_g) + G ((n_f . n_g)(b_f . b_g) + (n_f . b_g)(n_g . b_f))) / V0`:
+/// for bonds along the opening it is the uniaxial stiffness, for bonds across it the shear
+/// modulus alone. (Until 2026-12-24 the coupling took the uniaxial stiffness for every bond,
+/// `(lambda + 2 G)(n_f . n_g)(b_f . b_g)`, stiffer than the solid on every oblique bond;
+/// docs/cracks.md, "The coupling of an isotropic solid".) In 1D the two forms are one, and the
+/// uniaxial one is kept as it was computed, so that 1D runs did not change.
 #[derive(Clone)]
 struct Term {
     /// The entry's place in its row.
     pos: u32,
     /// The owner (`Coupling::owners`).
     group: u32,
-    dot: f64,
-    along: f64,
+    /// In 2D and 3D `(n_f . b_f)(n_g . b_g)` and `(n_f . n_g)(b_f . b_g) + (n_f . b_g)(n_g .
+    /// b_f)`; in 1D `b_f . b_g` and `n_f . n_g` (`Term::factors`).
+    factors: [f64; 2],
     /// The first term of its entry (which it sets rather than adds to).
     first: bool,
+}
+
+impl Term {
+    /// The factors of the term of faces `f` and `g` (directions `nf`, `ng`) at an owner whose
+    /// weight vectors are `bf` and `bg`.
+    fn factors<const D: usize>(
+        nf: &Vector<D>,
+        ng: &Vector<D>,
+        bf: &Vector<D>,
+        bg: &Vector<D>,
+    ) -> [f64; 2] {
+        if D == 1 {
+            [bf.dot(bg), nf.dot(ng)]
+        } else {
+            [
+                nf.dot(bf) * ng.dot(bg),
+                nf.dot(ng) * bf.dot(bg) + nf.dot(bg) * ng.dot(bf),
+            ]
+        }
+    }
+
+    /// The term at the owner's uniaxial stiffness `uniaxial = lambda + 2 G` and shear modulus
+    /// `shear` (both per reference volume).
+    fn entry<const D: usize>(&self, uniaxial: f64, shear: f64) -> f64 {
+        let [a, b] = self.factors;
+        if D == 1 {
+            a * uniaxial * b
+        } else {
+            (uniaxial - 2.0 * shear) * a + shear * b
+        }
+    }
 }
 
 /// The state of one cluster's Newton iteration within a step.
@@ -1134,5 +1189,59 @@ impl ClusterSolve {
             *v = accelerated(k, *v, g[k]);
         }
         next
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+
+    /// An owner's term of `K_fg` is the traction change of Hooke's law: the opening
+    /// `delta_g` along `n_g` changes the strain by `-delta_g sym(n_g (x) b_g)`, the stress by
+    /// `lambda tr(eps) I + 2 G eps`, and `T_f` reads it through `n_f (x) b_f`.
+    #[test]
+    fn a_term_is_the_traction_change_of_hookes_law() {
+        let (lame, shear) = (105.0e9, 47.7e9);
+        let nf = Vector::<3>::new(0.8, 0.6, 0.0);
+        let ng = Vector::<3>::new(0.0, 0.6, 0.8);
+        let bf = Vector::<3>::new(1.0, -2.0, 0.5);
+        let bg = Vector::<3>::new(-0.3, 0.7, 1.9);
+        let grad = ng * bg.transpose();
+        let eps = 0.5 * (grad + grad.transpose());
+        let sigma = Matrix3::identity() * (lame * eps.trace()) + eps * (2.0 * shear);
+        let hooke = (nf * bf.transpose()).dot(&sigma);
+        let term = Term {
+            pos: 0,
+            group: 0,
+            factors: Term::factors(&nf, &ng, &bf, &bg),
+            first: true,
+        };
+        let entry = term.entry::<3>(lame + 2.0 * shear, shear);
+        assert!(
+            (entry - hooke).abs() <= 1e-12 * hooke.abs(),
+            "{entry} vs {hooke}"
+        );
+        // Bonds along the opening see the uniaxial stiffness, bonds across it the shear modulus.
+        let x = Vector::<3>::x();
+        let along = Term {
+            factors: Term::factors(&x, &x, &x, &x),
+            ..term.clone()
+        };
+        assert!((along.entry::<3>(lame + 2.0 * shear, shear) - (lame + 2.0 * shear)).abs() < 1.0);
+        let y = Vector::<3>::y();
+        let across = Term {
+            factors: Term::factors(&x, &x, &y, &y),
+            ..term.clone()
+        };
+        assert!((across.entry::<3>(lame + 2.0 * shear, shear) - shear).abs() < 1.0);
+        // In 1D the term is the uniaxial stiffness times b_f b_g.
+        let one = Vector::<1>::new(1.0);
+        let b1 = Vector::<1>::new(-2.5);
+        let uniaxial = Term {
+            factors: Term::factors(&one, &one, &b1, &b1),
+            ..term
+        };
+        assert_eq!(uniaxial.entry::<1>(3.0, 1.0), 6.25 * 3.0);
     }
 }
