@@ -696,46 +696,58 @@ impl<const D: usize> Cracks<D> {
         }
         // The pattern, row by row (sparse: faces that share an owner); `place[b]` is where
         // face b sits in the row being assembled. The terms of each row are kept in the order
-        // of the owners, the order their entries are summed in.
-        let mut pattern: Vec<Vec<u32>> = vec![Vec::new(); n];
-        let mut terms: Vec<Vec<Term>> = vec![Vec::new(); n];
-        let mut place = vec![u32::MAX; n];
-        let mut group_cluster = Vec::with_capacity(index.len());
+        // of the owners, the order their entries are summed in: a row visits its owners
+        // ascending (`of_row`, each owner by its entry in `grouped`).
+        let group_cluster: Vec<u32> = (0..index.len())
+            .map(|g| clusters.of[column[grouped[start[g]].1 as usize] as usize])
+            .collect();
+        let mut of_row: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n];
         for g in 0..index.len() {
-            let group = &grouped[start[g]..start[g + 1]];
-            group_cluster.push(clusters.of[column[group[0].1 as usize] as usize]);
-            for x in group {
-                let row = &mut pattern[x.1 as usize];
-                for (c, &e) in row.iter().enumerate() {
-                    place[e as usize] = c as u32;
-                }
-                for y in group {
-                    let (fa, fb) = (active[x.1 as usize] as usize, active[y.1 as usize] as usize);
-                    let (pos, first) = match place[y.1 as usize] {
-                        u32::MAX => {
-                            place[y.1 as usize] = row.len() as u32;
-                            row.push(y.1);
-                            (row.len() as u32 - 1, true)
-                        }
-                        c => (c, false),
-                    };
-                    terms[x.1 as usize].push(Term {
-                        pos,
-                        group: g as u32,
-                        factors: Term::factors(
-                            &self.direction[fa],
-                            &self.direction[fb],
-                            &x.2,
-                            &y.2,
-                        ),
-                        first,
-                    });
-                }
-                for &e in row.iter() {
-                    place[e as usize] = u32::MAX;
-                }
+            for k in start[g]..start[g + 1] {
+                of_row[grouped[k].1 as usize].push((g as u32, k as u32));
             }
         }
+        let (pattern, terms): (Vec<Vec<u32>>, Vec<Vec<Term>>) = of_row
+            .par_iter()
+            .enumerate()
+            .map_init(
+                || vec![u32::MAX; n],
+                |place, (a, groups)| {
+                    let mut row: Vec<u32> = Vec::new();
+                    let mut list: Vec<Term> = Vec::new();
+                    let fa = active[a] as usize;
+                    for &(g, k) in groups {
+                        let x = &grouped[k as usize];
+                        for y in &grouped[start[g as usize]..start[g as usize + 1]] {
+                            let fb = active[y.1 as usize] as usize;
+                            let (pos, first) = match place[y.1 as usize] {
+                                u32::MAX => {
+                                    place[y.1 as usize] = row.len() as u32;
+                                    row.push(y.1);
+                                    (row.len() as u32 - 1, true)
+                                }
+                                c => (c, false),
+                            };
+                            list.push(Term {
+                                pos,
+                                group: g,
+                                factors: Term::factors(
+                                    &self.direction[fa],
+                                    &self.direction[fb],
+                                    &x.2,
+                                    &y.2,
+                                ),
+                                first,
+                            });
+                        }
+                    }
+                    for &e in &row {
+                        place[e as usize] = u32::MAX;
+                    }
+                    (row, list)
+                },
+            )
+            .unzip();
         let stencils = (0..n)
             .map(|a| {
                 let mut part = Vec::new();
@@ -756,6 +768,9 @@ impl<const D: usize> Cracks<D> {
             group_cluster,
             pattern,
             terms,
+            group_faces: grouped.iter().map(|e| e.1).collect(),
+            group_start: start,
+            entries: vec![Vec::new(); n],
         }
     }
 
@@ -793,52 +808,57 @@ impl<const D: usize> Cracks<D> {
         // The stiffness of a particle only grows within a step: its tangent switches with its
         // state (the bulk viscosity's while it is compressed), and Newton steps from the two
         // tangents in turn would cycle (docs/cracks.md, the free-edge plate).
+        // The rows whose entries change (where an owner's stiffness grew): the others keep
+        // those of the last iteration, the same numbers.
+        let mut stale = vec![false; coupling.pattern.len()];
         for (g, &o) in coupling.owners.iter().enumerate() {
             if is_live[coupling.group_cluster[g] as usize] {
                 let m = host.tangent(o as usize) / host.volume0(o as usize);
                 let v = &mut coupling.tangent[g];
-                *v = if v.is_nan() { m } else { v.max(m) };
+                let grown = if v.is_nan() { m } else { v.max(m) };
+                if grown.to_bits() != v.to_bits() {
+                    *v = grown;
+                    for &h in
+                        &coupling.group_faces[coupling.group_start[g]..coupling.group_start[g + 1]]
+                    {
+                        stale[h as usize] = true;
+                    }
+                }
             }
         }
-        let Coupling {
-            projected,
-            weights,
-            tangent,
-            shear_modulus,
-            pattern,
-            terms,
-            ..
-        } = &*coupling;
-        // The rows of the owned faces of the live clusters, with their tractions at the current
-        // openings, each as it is sent: `[T_f, entries, (column, K_fg)...]`.
+        // The rows of the owned faces of the live clusters.
         let rows: Vec<usize> = system
             .rows
             .clone()
             .filter(|&h| is_live[clusters.of[system.column[h] as usize] as usize])
             .collect();
+        let fresh: Vec<(usize, Vec<f64>)> = rows
+            .par_iter()
+            .filter(|&&h| stale[h])
+            .map(|&h| (h, coupling.entries_of(h, system)))
+            .collect();
+        for (h, e) in fresh {
+            coupling.entries[h] = e;
+        }
+        let Coupling {
+            projected,
+            weights,
+            entries: cached,
+            ..
+        } = &*coupling;
+        // Each row with its traction at the current openings, as it is sent:
+        // `[T_f, entries, (column, K_fg)...]`.
         let built: Vec<Vec<f64>> = rows
             .par_iter()
             .map(|&h| {
-                let mut row = Vec::with_capacity(2 + 2 * pattern[h].len());
+                let mut row = Vec::with_capacity(2 + cached[h].len());
                 let g: f64 = weights[h]
                     .iter()
                     .map(|(p, w)| host.nominal_stress(*p as usize).dot(w))
                     .sum();
                 row.push(0.5 * g / projected[h]);
-                row.push(pattern[h].len() as f64);
-                for &b in &pattern[h] {
-                    row.extend([system.column[b as usize] as f64, 0.0]);
-                }
-                for t in &terms[h] {
-                    let g = t.group as usize;
-                    let v = t.entry::<D>(tangent[g], shear_modulus[g]) / projected[h];
-                    let e = &mut row[2 + 2 * t.pos as usize + 1];
-                    if t.first {
-                        *e = v;
-                    } else {
-                        *e += v;
-                    }
-                }
+                row.push((cached[h].len() / 2) as f64);
+                row.extend_from_slice(&cached[h]);
                 row
             })
             .collect();
@@ -1086,6 +1106,35 @@ struct Coupling<const D: usize> {
     pattern: Vec<Vec<u32>>,
     /// The terms of each row's entries, in the order they are summed.
     terms: Vec<Vec<Term>>,
+    /// The rows (active faces) with a term of each owner: those of owner `g` are
+    /// `group_faces[group_start[g]..group_start[g + 1]]`.
+    group_start: Vec<usize>,
+    group_faces: Vec<u32>,
+    /// Each row's entries `(column, K_fg)...` at the owners' stiffness so far (empty before the
+    /// first iteration).
+    entries: Vec<Vec<f64>>,
+}
+
+impl<const D: usize> Coupling<D> {
+    /// The entries `(column, K_fg)...` of row `h` at the owners' current stiffness, each the
+    /// sum of its terms in their order.
+    fn entries_of(&self, h: usize, system: &System) -> Vec<f64> {
+        let mut row = Vec::with_capacity(2 * self.pattern[h].len());
+        for &b in &self.pattern[h] {
+            row.extend([system.column[b as usize] as f64, 0.0]);
+        }
+        for t in &self.terms[h] {
+            let g = t.group as usize;
+            let v = t.entry::<D>(self.tangent[g], self.shear_modulus[g]) / self.projected[h];
+            let e = &mut row[2 * t.pos as usize + 1];
+            if t.first {
+                *e = v;
+            } else {
+                *e += v;
+            }
+        }
+        row
+    }
 }
 
 /// One owner's term of an entry `K_fg` (before its moduli and the row's projected area).
