@@ -779,9 +779,8 @@ impl<const D: usize> Cracks<D> {
     /// tractions at the current openings and the coupling `K_fg = -dT_f/d delta_g` through the
     /// particles the faces share (from the elastic moduli of each particle: its uniaxial
     /// stiffness `StepHost::tangent` and its shear modulus) give a linear complementarity
-    /// problem of the step's law per
-    /// cluster, which is solved by projected Gauss-Seidel on its matrix (no stress update per
-    /// face), to the tolerance `tol` of each live cluster. Solving the coupled problem to
+    /// problem of the step's law per cluster, which is solved by projected Gauss-Seidel on its
+    /// matrix (no stress update per face), to the tolerance `tol` of each live cluster. Solving the coupled problem to
     /// convergence, rather than sweeping the faces with a stress update each, is what makes
     /// the result the step's one solution: near-null patterns of openings (alternating ones,
     /// docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about
@@ -807,9 +806,9 @@ impl<const D: usize> Cracks<D> {
         }
         // The stiffness of a particle only grows within a step: its tangent switches with its
         // state (the bulk viscosity's while it is compressed), and Newton steps from the two
-        // tangents in turn would cycle (docs/cracks.md, the free-edge plate).
-        // The rows whose entries change (where an owner's stiffness grew): the others keep
-        // those of the last iteration, the same numbers.
+        // tangents in turn would cycle (docs/cracks.md, the free-edge plate). Only the rows of
+        // an owner whose stiffness grew are `stale`; the others keep the entries of the last
+        // iteration, the same numbers.
         let mut stale = vec![false; coupling.pattern.len()];
         for (g, &o) in coupling.owners.iter().enumerate() {
             if is_live[coupling.group_cluster[g] as usize] {
