@@ -187,7 +187,10 @@ fn same_on_any_ranks_at(case: &Path, extra: &[&str]) -> PathBuf {
             "{summary}"
         );
         let expected = std::fs::read_to_string(one.join("summary.json")).unwrap();
-        for key in SUMMED {
+        // The faces' clusters and their Newton iterations are the same on any ranks.
+        let faces = expected.contains("\"face_return_map\": {");
+        let counts = ["clusters", "newton_iterations", "capped"];
+        for key in SUMMED.iter().chain(counts.iter().filter(|_| faces)) {
             assert_eq!(
                 entry(&summary, key),
                 entry(&expected, key),
@@ -196,6 +199,16 @@ fn same_on_any_ranks_at(case: &Path, extra: &[&str]) -> PathBuf {
         }
     }
     one
+}
+
+/// The number of `key` in the pretty-printed JSON `text`.
+fn count(text: &str, key: &str) -> u64 {
+    let line = entry(text, key);
+    line[key.len() + 3..]
+        .trim()
+        .trim_end_matches(',')
+        .parse()
+        .unwrap_or_else(|_| panic!("{line}"))
 }
 
 /// The entries of `summary.json` that are sums or reductions over the ranks, the same as one
@@ -239,6 +252,19 @@ fn the_3d_column_with_contact_cracks_and_a_bonded_interface_is_the_same_on_1_2_a
     // with the first rank's halo.
     assert!(cut_faces(&one) >= 9, "too few faces cut");
     assert!(one.join("cracks/cracks_000006.vtu").is_file());
+    // On 3 ranks some clusters of active faces reach particles of two ranks (solved by both
+    // alike), and the others are solved by one rank alone: the same outputs either way.
+    let summary = |dir: &str| {
+        std::fs::read_to_string(one.parent().unwrap().join(dir).join("summary.json")).unwrap()
+    };
+    let three = summary("ranks3");
+    let over = count(&three, "clusters_over_ranks");
+    assert!(
+        over > 0 && over < count(&three, "clusters"),
+        "{over} of {} clusters over ranks",
+        count(&three, "clusters")
+    );
+    assert_eq!(count(&summary("single"), "clusters_over_ranks"), 0);
 }
 
 #[test]

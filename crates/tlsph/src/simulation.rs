@@ -24,6 +24,7 @@
 //!    its body and the step).
 
 use crate::bond_state::RowView;
+use crate::cracks::ClusterCounts;
 use crate::damage::Damage;
 use crate::diagnostics::Probe;
 use crate::dim::{det, Tensor, Tensor3, Vector};
@@ -240,6 +241,18 @@ impl<const D: usize> Simulation<D> {
     /// Undirected bonds between real particles fully broken by damage. Collective over ranks.
     pub fn broken_bonds(&self) -> usize {
         self.probe().broken_bonds()
+    }
+
+    /// What the Newton iterations of the faces' return map did since the run (or its restart)
+    /// began, summed over the ranks; `None` without cell faces. Collective over ranks.
+    pub fn face_return_map(&self) -> Option<ClusterCounts> {
+        let mine = self.damage.faces()?.cluster_counts();
+        Some(self.halo.domain().map_or(mine, |d| ClusterCounts {
+            clusters: d.comm.sum_u64(mine.clusters),
+            clusters_over_ranks: d.comm.sum_u64(mine.clusters_over_ranks),
+            newton_iterations: d.comm.sum_u64(mine.newton_iterations),
+            capped: d.comm.sum_u64(mine.capped),
+        }))
     }
 
     /// The planes normal to x cut by damage, whichever model cut them: (reference position X

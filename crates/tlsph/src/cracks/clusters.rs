@@ -11,9 +11,29 @@
 //! order or at once on several threads.
 //!
 //! The clusters are found from the stencils by the global particle indices, so that every rank
-//! finds the same clusters in the same order, whatever the ranks and threads.
+//! finds the same clusters in the same order, whatever the ranks and threads. Over several
+//! ranks a cluster whose faces reach no particle another rank holds is solved by the rank that
+//! owns its faces alone; a cluster that reaches a shared particle is solved alike by every rank
+//! (docs/parallel.md, "The cell faces over several ranks").
 
+use serde::Serialize;
 use std::collections::HashMap;
+
+/// What the clusters' Newton iterations did in a run (`summary.json`'s `face_return_map`), the
+/// same on any number of ranks and threads but for `clusters_over_ranks`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct ClusterCounts {
+    /// Clusters of active faces solved, summed over the steps.
+    pub clusters: u64,
+    /// Of them, those with a face whose particles another rank holds too, which every rank
+    /// holding them solves (0 in one process).
+    pub clusters_over_ranks: u64,
+    /// Newton iterations, summed over the clusters: the Newton targets computed, the last one
+    /// (within the tolerance) included.
+    pub newton_iterations: u64,
+    /// Clusters that stopped at `numerics.opening_iterations` short of the tolerance.
+    pub capped: u64,
+}
 
 /// The clusters of a step's active faces (the records of `return_map`, in their order).
 #[derive(Debug, Clone, PartialEq)]

@@ -90,6 +90,7 @@ mod model;
 mod ranks;
 mod return_map;
 
+pub use clusters::ClusterCounts;
 pub use faces::{crossed_faces, CrossedFace};
 pub use model::{CRACK_SLOTS, FACE_ARRAYS, FACE_KEYS, SLOT_NEIGHBOURS, SLOT_START};
 
@@ -263,6 +264,9 @@ pub struct Cracks<const D: usize> {
     spacing: f64,
     /// The band rule of the faces' initiation (`band`).
     band: Band<D>,
+    /// What the clusters' Newton iterations did on this rank since the run (or its restart)
+    /// began: the clusters whose first face it owns.
+    solves: ClusterCounts,
 }
 
 /// The real particles whose bonds may cross one of the faces with the sides `sides`, or `None`
@@ -652,6 +656,12 @@ impl<const D: usize> Cracks<D> {
     /// Number of faces (this rank's, over several ranks).
     pub fn len(&self) -> usize {
         self.kind.len()
+    }
+
+    /// What the Newton iterations of the clusters whose first face this rank owns did since
+    /// the run (or its restart) began.
+    pub fn cluster_counts(&self) -> ClusterCounts {
+        self.solves
     }
 
     /// Whether there are no faces (on any rank: a rank without faces of its own still takes

@@ -3,19 +3,22 @@
 //! Each rank builds the faces of its local particles (its slab and its halo). A face is owned
 //! by the owner of its lower particle; faces are keyed by `global lower particle x D + axis`,
 //! so the faces of a rank are in the global face order, and the owned faces of the ranks, in
-//! rank order, are the faces of one process in its order. The return map of a step is one
-//! coupled problem over all active faces, so its small parts are replicated and what touches
-//! particles is distributed:
+//! rank order, are the faces of one process in its order. The return map of a step falls into
+//! independent clusters of active faces (`clusters`); what every rank must agree on (the
+//! records, the band's choice, the clusters) is replicated, a cluster is solved where its
+//! faces are, and what touches particles is distributed:
 //!
 //! - each rank finds the candidates and active faces it owns and sends their [`Record`]s (the
 //!   law, openings, direction, traction) to every rank; the band's choice of the candidates
 //!   runs on every rank over all of them (with the open faces where there are candidates);
 //! - the clusters of the active faces (`clusters`) are found on every rank from the stencils
 //!   of the faces, gathered from their owners by global particle index;
-//! - in each Newton iteration each rank computes the tractions and the rows of the coupling
-//!   matrix of its owned active faces of the clusters still iterating (from its halo, which
-//!   holds every particle they touch), and every rank runs the projected Gauss-Seidel and the
-//!   Anderson mixing of each such cluster, in face order;
+//! - a cluster none of whose faces reaches a particle another rank holds is solved by the rank
+//!   that owns its faces alone; the others (*over ranks*) by every rank alike: in each Newton
+//!   iteration each rank computes the tractions and the rows of the coupling matrix of its
+//!   owned active faces of its clusters still iterating (from its halo, which holds every
+//!   particle they touch), gathers the rows of the clusters over ranks, and runs the projected
+//!   Gauss-Seidel and the Anderson mixing of each of its clusters, in face order;
 //! - every rank applies the openings to the faces it holds, restresses its owned particles and
 //!   exchanges the halo where a changed face's particles reach it;
 //! - the opening work of a face is computed by its owner and booked by each rank to its owned

@@ -153,18 +153,30 @@ impl<const D: usize> Cracks<D> {
             column: &column,
         };
         let clusters = self.clusters(&local);
+        // Over several ranks, the clusters with a face whose particles another rank holds too
+        // are solved alike by every rank, from the rows of every rank; the others by the rank
+        // that owns their faces alone (no other rank holds them).
+        let over_ranks: Vec<bool> = clusters
+            .members
+            .iter()
+            .map(|m| m.iter().any(|&a| records[a as usize].boundary))
+            .collect();
+        let owns = |a: u32| local[a as usize].is_some_and(|f| owned.contains(&(f as usize)));
         let mut coupling = self.coupling(&held, &column, &clusters, host);
         // The Newton iteration of each cluster of faces (`clusters`), accelerated by Anderson
         // mixing (`anderson`): the same fixed point, reached in fewer iterations where the
         // particles' stiffness model is stiffer than their response (plastic flow, the bulk
         // viscosity). A cluster stops when its own residual is within the tolerance.
         let mut solves: Vec<ClusterSolve> = (0..clusters.len())
-            .map(|_| ClusterSolve {
+            .map(|c| ClusterSolve {
                 mixing: Anderson::new(ANDERSON_DEPTH),
                 previous: f64::INFINITY,
-                done: false,
+                done: !over_ranks[c] && !owns(clusters.members[c][0]),
+                iterations: 0,
             })
             .collect();
+        // Each cluster counted by the rank that owns its first face.
+        let counted: Vec<bool> = clusters.members.iter().map(|m| owns(m[0])).collect();
         let mut current: Vec<f64> = records.iter().map(|r| r.opening).collect();
         for _ in 0..sweeps {
             let live: Vec<u32> = (0..clusters.len() as u32)
@@ -190,6 +202,7 @@ impl<const D: usize> Cracks<D> {
                 &mut coupling,
                 &clusters,
                 &live,
+                &over_ranks,
                 &current,
                 &inner,
                 host,
@@ -223,6 +236,13 @@ impl<const D: usize> Cracks<D> {
                 others,
             );
             current = applied(&current, &next);
+        }
+        for (c, solve) in solves.iter().enumerate().filter(|&(c, _)| counted[c]) {
+            let s = &mut self.solves;
+            s.clusters += 1;
+            s.clusters_over_ranks += u64::from(over_ranks[c]);
+            s.newton_iterations += solve.iterations;
+            s.capped += u64::from(!solve.done);
         }
         // Damage openings, cuts, rates, the faces whose traction is current.
         let damage: Vec<f64> = records
@@ -780,13 +800,13 @@ impl<const D: usize> Cracks<D> {
     /// particles the faces share (from the elastic moduli of each particle: its uniaxial
     /// stiffness `StepHost::tangent` and its shear modulus) give a linear complementarity
     /// problem of the step's law per cluster, which is solved by projected Gauss-Seidel on its
-    /// matrix (no stress update per face), to the tolerance `tol` of each live cluster. Solving the coupled problem to
-    /// convergence, rather than sweeping the faces with a stress update each, is what makes
-    /// the result the step's one solution: near-null patterns of openings (alternating ones,
-    /// docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about
+    /// matrix (no stress update per face), to the tolerance `tol` of each live cluster.
+    /// Solving the coupled problem to convergence, rather than sweeping the faces with a stress
+    /// update each, is what makes the result the step's one solution: near-null patterns of
+    /// openings (alternating ones, docs/physics.md 3.8 2(ii)) converge in Gauss-Seidel by about
     /// `(kappa - 1) sigma_s / (D_c K)` per sweep, which takes hundreds of sweeps. Each rank
-    /// computes the rows of the faces it owns; every rank solves all live clusters, each on
-    /// one thread.
+    /// computes the rows of the faces it owns, and solves its live clusters (`live`: its own
+    /// and those `over_ranks`, whose rows it gathers from every rank), each on one thread.
     #[allow(clippy::too_many_arguments)]
     fn newton_target(
         &self,
@@ -795,6 +815,7 @@ impl<const D: usize> Cracks<D> {
         coupling: &mut Coupling<D>,
         clusters: &Clusters,
         live: &[u32],
+        over_ranks: &[bool],
         current: &[f64],
         tol: &[f64],
         host: &StepHost<'_, D>,
@@ -861,24 +882,41 @@ impl<const D: usize> Cracks<D> {
                 row
             })
             .collect();
-        let all = ranks::gather(self.ranks.as_ref(), built.concat());
+        // The rows of the clusters over several ranks are gathered from every rank (while one
+        // of them is live, which every rank knows alike); the others are this rank's own.
+        let shared = |h: usize| over_ranks[clusters.of[system.column[h] as usize] as usize];
+        let mut own = Vec::new();
+        let mut sent = Vec::new();
+        for (&h, row) in rows.iter().zip(&built) {
+            if shared(h) { &mut sent } else { &mut own }.extend_from_slice(row);
+        }
+        let gathered = if live.iter().any(|&c| over_ranks[c as usize]) {
+            ranks::gather(self.ranks.as_ref(), sent)
+        } else {
+            Vec::new()
+        };
         // The rows of the live clusters' faces, in face order: the matrix as rows of
         // (column, entry).
         let mut t0 = vec![0.0; n];
         let mut span = vec![(0usize, 0usize); n];
-        let mut entries: Vec<(u32, f64)> = Vec::with_capacity(all.len() / 2);
-        let mut at = 0;
+        let mut entries: Vec<(u32, f64)> = Vec::with_capacity((own.len() + gathered.len()) / 2);
+        let (mut at_own, mut at_gathered) = (0, 0);
         for a in (0..n).filter(|&a| is_live[clusters.of[a] as usize]) {
-            t0[a] = all[at];
-            let len = all[at + 1] as usize;
+            let (all, at) = if over_ranks[clusters.of[a] as usize] {
+                (&gathered, &mut at_gathered)
+            } else {
+                (&own, &mut at_own)
+            };
+            t0[a] = all[*at];
+            let len = all[*at + 1] as usize;
             let from = entries.len();
             entries.extend(
-                all[at + 2..at + 2 + 2 * len]
+                all[*at + 2..*at + 2 + 2 * len]
                     .chunks_exact(2)
                     .map(|e| (e[0] as u32, e[1])),
             );
             span[a] = (from, entries.len());
-            at += 2 + 2 * len;
+            *at += 2 + 2 * len;
         }
         // Projected Gauss-Seidel on the linearised law, cluster by cluster.
         let solved: Vec<Vec<f64>> = live
@@ -1197,8 +1235,10 @@ struct ClusterSolve {
     mixing: Anderson,
     /// The residual of the last iteration (infinite before the first).
     previous: f64,
-    /// Whether the cluster has converged.
+    /// Whether the cluster has converged (or is another rank's to solve).
     done: bool,
+    /// The Newton targets computed for it.
+    iterations: u64,
 }
 
 impl ClusterSolve {
@@ -1213,6 +1253,7 @@ impl ClusterSolve {
         tol: f64,
         accelerated: impl Fn(usize, f64, f64) -> f64,
     ) -> Vec<f64> {
+        self.iterations += 1;
         let residual = g
             .iter()
             .zip(x)

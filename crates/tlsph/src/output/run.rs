@@ -594,6 +594,7 @@ pub fn run_collecting<const D: usize>(
             0.0
         },
         broken_bonds: sim.broken_bonds(),
+        face_return_map: sim.face_return_map(),
         energy_error: (final_energy - initial_energy) / initial_energy.abs().max(1e-300),
         initial_energy,
         final_energy,

@@ -1,6 +1,7 @@
 //! What a run reports of itself at its end: `summary.json` ([`Summary`]), kept in memory too
 //! ([`super::Collected`]).
 
+use crate::cracks::ClusterCounts;
 use crate::spall::SpallAnalysis;
 use serde::Serialize;
 
@@ -60,6 +61,11 @@ pub struct Summary {
     pub particle_steps_per_s: f64,
     /// Undirected pairs fully broken.
     pub broken_bonds: usize,
+    /// What the Newton iterations of the faces' return map did (where there are cell faces):
+    /// the clusters of active faces solved, summed over the steps, those solved over several
+    /// ranks, their Newton iterations and those stopped at `numerics.opening_iterations` short
+    /// of the tolerance; of a restarted run, since the restart.
+    pub face_return_map: Option<ClusterCounts>,
     /// Relative drift of total energy, `(E - E0) / E0`.
     pub energy_error: f64,
     /// Total energy at the start (J).
