@@ -86,17 +86,39 @@ pub fn case_hash(text: &str) -> u64 {
     })
 }
 
-struct Writer(Vec<u8>);
+/// Writes each array to the file as it is visited, so that a checkpoint holds at most one
+/// array's words in memory besides the state (the whole file, built in memory first, took a
+/// run of 7.1 GB to 12.3 GB when it was interrupted).
+struct Writer<'a> {
+    out: &'a mut dyn std::io::Write,
+    /// The first error of writing (the arrays after it are not written).
+    failed: Option<std::io::Error>,
+}
 
-impl StateVisitor for Writer {
-    fn array(&mut self, name: &str, v: &mut dyn Array) -> Result<()> {
-        self.0.extend((name.len() as u32).to_le_bytes());
-        self.0.extend(name.as_bytes());
-        self.0.extend((v.len() as u64).to_le_bytes());
-        self.0.extend((v.words() as u32).to_le_bytes());
+impl Writer<'_> {
+    fn write(&mut self, name: &str, v: &mut dyn Array) -> std::io::Result<()> {
+        let out = &mut *self.out;
+        out.write_all(&(name.len() as u32).to_le_bytes())?;
+        out.write_all(name.as_bytes())?;
+        out.write_all(&(v.len() as u64).to_le_bytes())?;
+        out.write_all(&(v.words() as u32).to_le_bytes())?;
         let mut words = Vec::new();
         v.put(&mut words);
-        self.0.extend(words.iter().flat_map(|w| w.to_le_bytes()));
+        let mut bytes = Vec::with_capacity(8 * 8192);
+        for chunk in words.chunks(8192) {
+            bytes.clear();
+            bytes.extend(chunk.iter().flat_map(|w| w.to_le_bytes()));
+            out.write_all(&bytes)?;
+        }
+        Ok(())
+    }
+}
+
+impl StateVisitor for Writer<'_> {
+    fn array(&mut self, name: &str, v: &mut dyn Array) -> Result<()> {
+        if self.failed.is_none() {
+            self.failed = self.write(name, v).err();
+        }
         Ok(())
     }
 }
@@ -219,14 +241,26 @@ pub fn write<const D: usize>(
             planes.traction = d.pick(&planes.traction, &mine);
         }
     }
-    let mut w = Writer(MAGIC.to_vec());
-    w.0.extend(VERSION.to_le_bytes());
-    for (_, n) in header_counts(sim) {
-        w.0.extend(n.to_le_bytes());
-    }
-    w.0.extend(case_hash.to_le_bytes());
-    state_arrays(sim, driver, &mut w)?;
-    super::files::write_atomic(path, &w.0)
+    let counts = header_counts(sim);
+    // An error of the state itself (not of the file), returned as it is.
+    let mut visited = Ok(());
+    let written = super::files::write_atomic_with(path, |out| {
+        out.write_all(MAGIC)?;
+        out.write_all(&VERSION.to_le_bytes())?;
+        for (_, n) in counts {
+            out.write_all(&n.to_le_bytes())?;
+        }
+        out.write_all(&case_hash.to_le_bytes())?;
+        let mut w = Writer { out, failed: None };
+        visited = state_arrays(sim, driver, &mut w);
+        match (w.failed, &visited) {
+            (Some(e), _) => Err(e),
+            (None, Err(_)) => Err(std::io::Error::other("the state could not be visited")),
+            (None, Ok(())) => Ok(()),
+        }
+    });
+    visited?;
+    written
 }
 
 /// Reads the checkpoint at `path` into `sim` (built from the same case) and returns the run
