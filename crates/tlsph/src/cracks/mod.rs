@@ -742,22 +742,6 @@ impl<const D: usize> Cracks<D> {
         }
     }
 
-    /// Adds `d delta` of face `f` to the jumps (or to their rates).
-    fn scatter(&mut self, f: usize, d: f64, rate: bool) {
-        let n = self.direction[f];
-        for c in self.span(f) {
-            let x = self.crossings[c];
-            let v = n.component_mul(&x.mirror::<D>()) * (x.coef * d);
-            let slot = self.slot_of(&x);
-            let slot = &mut self.jumps.slots[slot];
-            if rate {
-                slot.rate += v;
-            } else {
-                slot.jump += v;
-            }
-        }
-    }
-
     /// The directed bonds that cross a cohesive face cut by damage.
     pub fn damage_cut_bonds(&self) -> std::collections::HashSet<u32> {
         let mut out = std::collections::HashSet::new();

@@ -7,7 +7,7 @@ use super::clusters::Clusters;
 use super::law::Law;
 use super::ranks::{self, Record};
 use super::{bound, principal, Cracks, Crossing, FaceKind, MIN_PROJECTION};
-use crate::bond_state::RowView;
+use crate::bond_state::{RowView, Slot};
 use crate::dim::{Tensor, Vector};
 use crate::host::StepHost;
 use rayon::prelude::*;
@@ -163,6 +163,7 @@ impl<const D: usize> Cracks<D> {
             .collect();
         let owns = |a: u32| local[a as usize].is_some_and(|f| owned.contains(&(f as usize)));
         let mut coupling = self.coupling(&held, &column, &clusters, host);
+        let parts = self.jump_parts(&held);
         // The Newton iteration of each cluster of faces (`clusters`), accelerated by Anderson
         // mixing (`anderson`): the same fixed point, reached in fewer iterations where the
         // particles' stiffness model is stiffer than their response (plastic flow, the bulk
@@ -229,7 +230,7 @@ impl<const D: usize> Cracks<D> {
             self.apply_openings(
                 &records,
                 &local,
-                &coupling.stencils,
+                (&held, &coupling.stencils, &parts),
                 &current,
                 &next,
                 host,
@@ -258,15 +259,25 @@ impl<const D: usize> Cracks<D> {
         self.cut_where(&mut records, &local, &damage, time, |w, dc| {
             w > 0.0 && w >= dc
         });
-        for s in &mut self.jumps.slots {
-            s.rate = Vector::<D>::zeros();
+        let reset = |s: &mut Slot<D>| s.rate = Vector::<D>::zeros();
+        if self.jumps.slots.len() < PARALLEL_SLOTS {
+            self.jumps.slots.iter_mut().for_each(reset);
+        } else {
+            self.jumps.slots.par_iter_mut().for_each(reset);
         }
-        for f in 0..self.len() {
-            let d = self.opening[f] - self.opening_old[f];
-            if d != 0.0 {
-                self.scatter(f, d / dt, true);
-            }
-        }
+        // Only the held active faces open or close in a step.
+        let rates: Vec<f64> = held
+            .iter()
+            .map(|&f| {
+                let d = self.opening[f as usize] - self.opening_old[f as usize];
+                if d != 0.0 {
+                    d / dt
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        self.add_jumps(&parts, &held, &rates, true);
         self.evaluated.iter_mut().for_each(|e| *e = false);
         for &f in &held {
             self.evaluated[f as usize] = true;
@@ -970,7 +981,7 @@ impl<const D: usize> Cracks<D> {
         &mut self,
         records: &[Record<D>],
         local: &[Option<u32>],
-        stencils: &[Vec<u32>],
+        (held, stencils, parts): (&[u32], &[Vec<u32>], &JumpParts),
         current: &[f64],
         d: &[f64],
         host: &mut StepHost<'_, D>,
@@ -980,6 +991,7 @@ impl<const D: usize> Cracks<D> {
         let mut stencil: Vec<u32> = Vec::new();
         let mut seen = vec![false; particles.len()];
         let mut exchange = false;
+        let mut change = vec![0.0; held.len()];
         let mut h = 0;
         for (a, r) in records.iter().enumerate() {
             exchange |= r.boundary && d[a] != current[a];
@@ -989,7 +1001,7 @@ impl<const D: usize> Cracks<D> {
             let dd = d[a] - self.opening[f];
             if dd != 0.0 {
                 self.opening[f] = d[a];
-                self.scatter(f, dd, false);
+                change[h] = dd;
                 for &i in &stencils[h] {
                     if particles.contains(&(i as usize)) {
                         let s = &mut seen[i as usize - particles.start];
@@ -1002,6 +1014,7 @@ impl<const D: usize> Cracks<D> {
             }
             h += 1;
         }
+        self.add_jumps(parts, held, &change, false);
         if !stencil.is_empty() {
             stencil.sort_unstable();
             let view = RowView {
@@ -1012,6 +1025,69 @@ impl<const D: usize> Cracks<D> {
         }
         if exchange {
             host.exchange_restressed();
+        }
+    }
+
+    /// The crossings of the faces `held` by the slot each adds its jump to, in ranges of
+    /// slots (`JumpParts`).
+    fn jump_parts(&self, held: &[u32]) -> JumpParts {
+        let len = self.jumps.slots.len();
+        let parts = if len < PARALLEL_SLOTS {
+            1
+        } else {
+            4 * rayon::current_num_threads()
+        };
+        let width = len.div_ceil(parts).max(1);
+        let mut entries = vec![Vec::new(); len.div_ceil(width)];
+        for (h, &f) in held.iter().enumerate() {
+            for c in self.span(f as usize) {
+                let s = self.slot_of(&self.crossings[c]);
+                entries[s / width].push([h as u32, c as u32, (s % width) as u32]);
+            }
+        }
+        JumpParts { width, entries }
+    }
+
+    /// Adds `d delta_h n_h` of each held face `held[h]` (`change[h]`, zero where it did not
+    /// change) to the jumps of the bonds that cross it (or to their rates), on the threads by
+    /// ranges of slots (`parts`): each slot takes its faces' terms in face order, as a loop
+    /// over the faces adds them.
+    fn add_jumps(&mut self, parts: &JumpParts, held: &[u32], change: &[f64], rate: bool) {
+        let Cracks {
+            jumps,
+            crossings,
+            direction,
+            ..
+        } = self;
+        let fill = |(slots, entries): (&mut [Slot<D>], &Vec<[u32; 3]>)| {
+            for &[h, c, s] in entries {
+                let d = change[h as usize];
+                if d == 0.0 {
+                    continue;
+                }
+                let x = crossings[c as usize];
+                let n = direction[held[h as usize] as usize];
+                let v = n.component_mul(&x.mirror::<D>()) * (x.coef * d);
+                let slot = &mut slots[s as usize];
+                if rate {
+                    slot.rate += v;
+                } else {
+                    slot.jump += v;
+                }
+            }
+        };
+        if parts.entries.len() > 1 {
+            jumps
+                .slots
+                .par_chunks_mut(parts.width)
+                .zip(&parts.entries)
+                .for_each(fill);
+        } else {
+            jumps
+                .slots
+                .chunks_mut(parts.width)
+                .zip(&parts.entries)
+                .for_each(fill);
         }
     }
 
@@ -1111,6 +1187,18 @@ fn applied(current: &[f64], d: &[f64]) -> Vec<f64> {
         .zip(d)
         .map(|(&c, &n)| if n - c != 0.0 { n } else { c })
         .collect()
+}
+
+/// Below this many jump slots the jumps are added and their rates cleared on one thread (the
+/// 1D cases: a parallel loop over a few hundred slots in each of 20,000 steps cost them 2 %).
+const PARALLEL_SLOTS: usize = 1 << 14;
+
+/// The crossings of a step's held active faces by the slots their jumps add to: of each range
+/// of `width` slots, `[held face, crossing, slot within the range]` in face order, so that the
+/// threads fill the ranges at once and each slot sums its terms in the order of one thread.
+struct JumpParts {
+    width: usize,
+    entries: Vec<Vec<[u32; 3]>>,
 }
 
 /// Where a rank's faces sit in the step's system of all active faces.
