@@ -896,10 +896,14 @@ impl<const D: usize> Cracks<D> {
         // The rows of the clusters over several ranks are gathered from every rank (while one
         // of them is live, which every rank knows alike); the others are this rank's own.
         let shared = |h: usize| over_ranks[clusters.of[system.column[h] as usize] as usize];
-        let mut own = Vec::new();
+        let mut own: Vec<&[f64]> = Vec::new();
         let mut sent = Vec::new();
         for (&h, row) in rows.iter().zip(&built) {
-            if shared(h) { &mut sent } else { &mut own }.extend_from_slice(row);
+            if shared(h) {
+                sent.extend_from_slice(row);
+            } else {
+                own.push(row);
+            }
         }
         let gathered = if live.iter().any(|&c| over_ranks[c as usize]) {
             ranks::gather(self.ranks.as_ref(), sent)
@@ -910,24 +914,23 @@ impl<const D: usize> Cracks<D> {
         // (column, entry).
         let mut t0 = vec![0.0; n];
         let mut span = vec![(0usize, 0usize); n];
-        let mut entries: Vec<(u32, f64)> = Vec::with_capacity((own.len() + gathered.len()) / 2);
-        let (mut at_own, mut at_gathered) = (0, 0);
+        let words = own.iter().map(|r| r.len()).sum::<usize>() + gathered.len();
+        let mut entries: Vec<(u32, f64)> = Vec::with_capacity(words / 2);
+        let mut own = own.into_iter();
+        let mut at = 0;
         for a in (0..n).filter(|&a| is_live[clusters.of[a] as usize]) {
-            let (all, at) = if over_ranks[clusters.of[a] as usize] {
-                (&gathered, &mut at_gathered)
+            let row = if over_ranks[clusters.of[a] as usize] {
+                let len = 2 + 2 * gathered[at + 1] as usize;
+                at += len;
+                &gathered[at - len..at]
             } else {
-                (&own, &mut at_own)
+                own.next()
+                    .expect("a row of each face of this rank's own live clusters")
             };
-            t0[a] = all[*at];
-            let len = all[*at + 1] as usize;
+            t0[a] = row[0];
             let from = entries.len();
-            entries.extend(
-                all[*at + 2..*at + 2 + 2 * len]
-                    .chunks_exact(2)
-                    .map(|e| (e[0] as u32, e[1])),
-            );
+            entries.extend(row[2..].chunks_exact(2).map(|e| (e[0] as u32, e[1])));
             span[a] = (from, entries.len());
-            *at += 2 + 2 * len;
         }
         // Projected Gauss-Seidel on the linearised law, cluster by cluster.
         let solved: Vec<Vec<f64>> = live
