@@ -6,20 +6,39 @@
 //! apart: left free, a crack's opening spreads over two or three stacked faces, each of them has
 //! to reach `D_c` by itself, and the crack is that much tougher than the law (docs/cracks.md).
 //!
-//! An open face `g` (centre `c_g`, opening along `n_g`) stands for the crack plane
-//! `(x - c_g) . n_g = 0`. The faces of that crack are the faces whose two sites the plane
-//! separates: on a turned lattice these are the faces of one staircase, x- and y-faces at
-//! several depths. A face `f` between the sites `x_p = c_f - N_f dx/2` and `x_q = c_f + N_f
-//! dx/2` does not start to open where an open or cut cohesive face `g` near it does not separate
-//! them:
+//! An open face `g` (centre `c_g`, opening along `n_g`) stands for its crack plane
+//! `(x - c_g) . n_g = o_g`, which passes `o_g` from the face's centre along `n_g`: the faces of
+//! that crack are the faces whose two sites the plane separates (on a turned lattice the faces
+//! of one staircase, x- and y-faces at several depths). A face `f` between the sites
+//! `x_p = c_f - N_f dx/2` and `x_q = c_f + N_f dx/2` is blocked by an open or cut cohesive face
+//! `g` within its band whose plane does not separate them:
 //! ```text
-//! blocked  if  |d . n_g| <= W,  |d - (d . n_g) n_g| <= W  and  (x_p - c_g) . n_g (x_q - c_g) . n_g > 0
+//! |d . n_g| <= W,  |d - (d . n_g) n_g| <= W  and  (s - N_f . n_g dx/2)(s + N_f . n_g dx/2) > 0,
+//! s = d . n_g - o_g
 //! ```
 //! with `d = c_f - c_g` (periodic axes wrapped) and `W = (2 r - 1 + 1/2) dx` for bonds that
-//! reach `r` lattice steps (the faces whose crossing bonds share a particle). A site on the
-//! plane (within `1e-3 dx^2` of the product) counts as on either side. So the crack that starts
-//! first decides the staircase its neighbours may open on: the faces of a staircase are picked
-//! together, not line by line, and a second crack is at least the band's width away.
+//! reach `r` lattice steps (the faces whose crossing bonds share a particle); a site on the
+//! plane (within `1e-3 dx^2` of the product) counts as on either side. Of the crack of the
+//! nearest face within the band (by centre distance; of several at that distance, the lowest
+//! index) only that nearest face counts (every face at that distance); every face of another
+//! crack counts.
+//!
+//! A face that starts to open joins the crack of that nearest face, and its plane passes
+//! through the point of the nearest face's plane next to its centre, `o_f = -s (n_g . n_f)`,
+//! with its own direction; with no open or cut face within its band it starts a crack of its
+//! own (named by its key), its plane through its centre (`o_f = 0`). So a crack is a chain of
+//! planes, each through the last: its staircase follows the crack's line, not the lattice's,
+//! and it turns as the principal direction at its tip turns. The first face to open decides the
+//! staircase its neighbours may open on: the faces of a staircase are picked together, not line
+//! by line, and a second crack is at least the band's width away.
+//!
+//! Why (docs/cracks.md, "The band at a crack tip"): a running crack opens its faces one at a
+//! time, each along the principal direction at the tip when it starts, and these turn by 5-25
+//! degrees from face to face. With every face's plane counted, each through its own centre (the
+//! rule before), the tip could open only faces on all of the planes behind it at once, and the
+//! Kalthoff-Winkler crack stopped after 2-4 faces; with the nearest face's plane through its
+//! own centre, the tip forgets where the crack's line lies and runs on a lattice line; with the
+//! nearest face's plane for every crack, a second spall plane grows beside the first.
 //!
 //! **The comb's share.** Within a spall zone the band leaves a comb of open faces `W + dx/2`
 //! apart, and each of them carries the opening of the lattice faces around it that the band keeps
@@ -53,6 +72,16 @@ pub(super) struct Band<const D: usize> {
     bounds: Vec<(f64, f64)>,
     /// The bonds' reach `r` in lattice steps.
     reach: i64,
+}
+
+/// The crack plane of an open face `g`, `(x - c_g) . n_g = offset`, and the crack it belongs
+/// to: the key of the face that started it.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(super) struct CrackPlane {
+    /// `o_g` (m).
+    pub offset: f64,
+    /// The key of the crack's first face.
+    pub crack: u64,
 }
 
 /// A face that reaches the criterion in a step: its excess `T_f - sigma_lim` (Pa) and index.
@@ -141,14 +170,71 @@ impl<const D: usize> Band<D> {
     }
 
     /// Whether face `f` (normal `n_f`) lies within the band of the crack plane of face `g`
-    /// along `n`, and whether that plane separates `f`'s two sites.
-    fn relation(&self, f: usize, n_f: &Vector<D>, g: usize, n: &Vector<D>) -> (bool, bool) {
+    /// along `n`, `o` from `g`'s centre, and whether that plane separates `f`'s two sites; and
+    /// `s`, how far `f`'s centre lies from the plane along `n` (m).
+    fn relation(
+        &self,
+        f: usize,
+        n_f: &Vector<D>,
+        g: usize,
+        n: &Vector<D>,
+        o: f64,
+    ) -> (bool, bool, f64) {
         let d = self.offset(f, g);
-        let s = d.dot(n);
-        let within = s.abs() <= self.width && (d - n * s).norm() <= self.width;
+        let along = d.dot(n);
+        let s = along - o;
+        let within = along.abs() <= self.width && (d - n * along).norm() <= self.width;
         let half = n_f.dot(n) * 0.5 * self.spacing;
         let separated = (s - half) * (s + half) <= 1e-3 * self.spacing * self.spacing;
-        (within, separated)
+        (within, separated, s)
+    }
+
+    /// Whether the open or cut faces of `taken` (and the candidates taken before) block face
+    /// `f` (`None`), or else the crack plane `f` takes if it starts to open: see the module
+    /// docs. `plane` holds every face's crack plane (a candidate's: offset 0 and its own key,
+    /// the crack it starts where no face lies within its band), `direction` its `n_g`,
+    /// `normal` its `N_g`.
+    fn judge(
+        &self,
+        taken: &Grid<D>,
+        f: u32,
+        direction: &[Vector<D>],
+        normal: &[Vector<D>],
+        plane: &[CrackPlane],
+        near: &mut Vec<u32>,
+    ) -> Option<CrackPlane> {
+        self.near(taken, f as usize, near);
+        near.sort_unstable();
+        let f_ = f as usize;
+        let tie = 1e-6 * self.spacing;
+        // The faces within the band: their distance, whether each separates `f`, and the
+        // offset of `f`'s plane through the point of theirs next to its centre.
+        let within: Vec<(u32, f64, bool, f64)> = near
+            .iter()
+            .filter(|&&g| g != f)
+            .filter_map(|&g| {
+                let g_ = g as usize;
+                let n = &direction[g_];
+                let (within, separated, s) =
+                    self.relation(f_, &normal[f_], g_, n, plane[g_].offset);
+                let r = self.offset(f_, g_).norm();
+                within.then_some((g, r, separated, -s * n.dot(&direction[f_])))
+            })
+            .collect();
+        let Some(closest) = within.iter().map(|e| e.1).min_by(f64::total_cmp) else {
+            return Some(plane[f_]);
+        };
+        // The first of the nearest faces (the lowest index) gives `f` its crack and its plane.
+        let &(first, _, _, offset) = within
+            .iter()
+            .find(|e| e.1 <= closest + tie)
+            .expect("a nearest face");
+        let crack = plane[first as usize].crack;
+        // Of that crack only the nearest faces' planes count; of any other, every face's.
+        let blocked = within.iter().any(|&(g, r, separated, _)| {
+            !separated && (r <= closest + tie || plane[g as usize].crack != crack)
+        });
+        (!blocked).then_some(CrackPlane { offset, crack })
     }
 
     /// The faces of `grid` near face `f` (with their periodic images), in `out`, each once and
@@ -199,7 +285,7 @@ impl<const D: usize> Band<D> {
     /// of every face in the last step `increment` (m) and the opening directions `direction`.
     ///
     /// On each side of `f` along `n_f`, the comb neighbour is the nearest face `g` that opened
-    /// in the last step with `0.5 dx < |s| <= W + dx`, `s = (c_g - c_f) . n_f`, and within `W`
+    /// in the last step with `dx < |s| <= W + dx`, `s = (c_g - c_f) . n_f`, and within `W`
     /// of `f` across `n_f` (periodic axes wrapped). The `(|s|/dx - 1)` lattice faces between
     /// them are kept shut by the band and shared by the two, half each, and they open as fast
     /// as the slower of the two does:
@@ -231,7 +317,9 @@ impl<const D: usize> Band<D> {
                     let d = self.offset(g as usize, f_);
                     let s = d.dot(&n);
                     let across = (d - n * s).norm();
-                    if s.abs() <= 0.5 * self.spacing || s.abs() > reach || across > self.width {
+                    // Within dx along `n_f`: a face of `f`'s own staircase (the faces a plane
+                    // separates lie within dx/2 of it), not a comb neighbour.
+                    if s.abs() <= self.spacing || s.abs() > reach || across > self.width {
                         continue;
                     }
                     let side = &mut closest[usize::from(s > 0.0)];
@@ -259,17 +347,19 @@ impl<const D: usize> Band<D> {
             .collect()
     }
 
-    /// The candidates that may start to open, ascending: ranked as in the module docs and taken
-    /// in that order unless an open or cut face of `open`, or a candidate taken before, blocks
-    /// them. `direction` holds every face's opening direction (set for the candidates), `normal`
-    /// every face's normal `N_f`.
+    /// The candidates that may start to open, ascending, each with its crack plane: ranked as
+    /// in the module docs and taken in that order unless an open or cut face of `open`, or a
+    /// candidate taken before, blocks them. `direction` holds every face's opening direction
+    /// (set for the candidates), `normal` every face's normal `N_f`, `plane` every face's crack
+    /// plane (a candidate's: offset 0 and its own key).
     pub fn select(
         &self,
         candidates: &[Candidate],
         open: &[u32],
         direction: &[Vector<D>],
         normal: &[Vector<D>],
-    ) -> Vec<u32> {
+        plane: &[CrackPlane],
+    ) -> Vec<(u32, CrackPlane)> {
         let mut near = Vec::new();
         let mut pending = Grid::new(1.5 * self.width);
         let mut excess: HashMap<u32, f64> = HashMap::with_capacity(candidates.len());
@@ -281,23 +371,14 @@ impl<const D: usize> Band<D> {
         for &g in open {
             taken.insert(&self.centre[g as usize], g);
         }
-        // Whether an open or cut face, or a candidate taken before, blocks candidate `f`.
-        let blocked = |taken: &Grid<D>, f: u32, near: &mut Vec<u32>| {
-            self.near(taken, f as usize, near);
-            let f_ = f as usize;
-            near.iter().any(|&g| {
-                let (within, separated) =
-                    self.relation(f_, &normal[f_], g as usize, &direction[g as usize]);
-                g != f && within && !separated
-            })
-        };
         // A candidate that an open or cut face blocks is refused whatever its rank (and the
         // refused ones take nothing from the others): only the others are ranked, though every
         // candidate counts in their ranks.
         let free: Vec<&Candidate> = candidates
             .par_iter()
             .map_init(Vec::new, |near, c| {
-                (!blocked(&taken, c.face, near)).then_some(c)
+                self.judge(&taken, c.face, direction, normal, plane, near)
+                    .map(|_| c)
             })
             .flatten()
             .collect();
@@ -306,10 +387,12 @@ impl<const D: usize> Band<D> {
             .map_init(Vec::new, |near, c| {
                 let f = c.face as usize;
                 self.near(&pending, f, near);
-                // The candidates its plane separates, summed in ascending order.
+                // The candidates its plane (through its own centre) separates, summed in
+                // ascending order.
                 near.retain(|&g| {
                     let g_ = g as usize;
-                    let (within, separated) = self.relation(g_, &normal[g_], f, &direction[f]);
+                    let (within, separated, _) =
+                        self.relation(g_, &normal[g_], f, &direction[f], 0.0);
                     within && separated
                 });
                 near.sort_unstable();
@@ -322,15 +405,17 @@ impl<const D: usize> Band<D> {
                 .then(b.1.total_cmp(&a.1))
                 .then(a.2.cmp(&b.2))
         });
+        let mut plane = plane.to_vec();
         let mut accepted = Vec::new();
         for &(_, _, f) in &ranked {
-            if blocked(&taken, f, &mut near) {
+            let Some(p) = self.judge(&taken, f, direction, normal, &plane, &mut near) else {
                 continue;
-            }
+            };
+            plane[f as usize] = p;
             taken.insert(&self.centre[f as usize], f);
-            accepted.push(f);
+            accepted.push((f, p));
         }
-        accepted.sort_unstable();
+        accepted.sort_unstable_by_key(|e| e.0);
         accepted
     }
 }
@@ -416,7 +501,17 @@ mod tests {
         let normal = vec![Vector::<1>::new(1.0); 11];
         let band = Band::new(centre, vec![], DX, 2);
         let all = candidates((0..11).filter(|&k| k != 5));
-        let accepted = band.select(&all, &[5], &normal, &normal);
+        let plane: Vec<CrackPlane> = (0..11)
+            .map(|k| CrackPlane {
+                offset: 0.0,
+                crack: k,
+            })
+            .collect();
+        let accepted: Vec<u32> = band
+            .select(&all, &[5], &normal, &normal, &plane)
+            .into_iter()
+            .map(|e| e.0)
+            .collect();
         assert_eq!(accepted, vec![0, 9]);
     }
 
@@ -487,6 +582,7 @@ mod tests {
                 &[g as u32],
                 &direction,
                 &normal,
+                &vec![CrackPlane::default(); centre.len()],
             );
             assert_eq!(
                 !accepted.is_empty(),

@@ -51,10 +51,12 @@
 //! left free, a crack's opening spreads over two or three of them, each has to reach `D_c` by
 //! itself, and the crack is that much tougher than the law (docs/cracks.md measures it in 1D: a
 //! cut 0.03 us late and a crack too many). A face therefore starts to open only where the crack
-//! plane of every cohesive face open or cut within its band separates the face's two sites
-//! (`band`): the crack that opens first decides the staircase its neighbours may open on, so
-//! that a staircase on a turned lattice is picked as a whole. In 1D this is the band of a
-//! lattice line.
+//! plane of the nearest open or cut cohesive face within its band separates the face's two
+//! sites, and so do those of the other cracks there (`band`): the crack that opens first
+//! decides the staircase its neighbours may open on, so that a staircase on a turned lattice is
+//! picked as a whole, and a crack tip that opens its faces one at a time follows its own line
+//! (each face's plane through the point of the last one's next to it) as it turns. In 1D this is
+//! the band of a lattice line.
 //!
 //! **The comb's share.** In a spall zone the band leaves a comb of open faces, each
 //! `W + dx/2` from the next, and each carries the opening of the lattice faces around it that the
@@ -221,6 +223,10 @@ pub struct Cracks<const D: usize> {
     pub normal: Vec<Vector<D>>,
     /// Opening direction `n_f` (zero while a cohesive face has not started to open).
     pub direction: Vec<Vector<D>>,
+    /// The offset `o_f` of each face's crack plane `(x - c_f) . n_f = o_f` (m) and the crack it
+    /// belongs to (the key of the crack's first face), set when it starts to open (`band`).
+    plane_offset: Vec<f64>,
+    crack: Vec<u64>,
     /// Opening `delta_f` (m).
     pub opening: Vec<f64>,
     /// Opening at the start of the step (m).
@@ -435,6 +441,8 @@ impl<const D: usize> Cracks<D> {
                 cracks.sides.push([p as u32, q]);
                 cracks.normal.push(normal);
                 cracks.direction.push(direction);
+                cracks.plane_offset.push(0.0);
+                cracks.crack.push(0);
             }
         }
         let faces = cracks.kind.len();
@@ -464,6 +472,8 @@ impl<const D: usize> Cracks<D> {
                 cracks.sides.push([p as u32, p as u32]);
                 cracks.normal.push(Vector::<D>::zeros());
                 cracks.direction.push(Vector::<D>::zeros());
+                cracks.plane_offset.push(0.0);
+                cracks.crack.push(0);
             }
         }
         let entities = cracks.kind.len();

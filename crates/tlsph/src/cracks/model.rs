@@ -149,7 +149,7 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
         v.array(FACE_KEYS, &mut keys)?;
         let mut neighbours = self.slot_neighbours(layout);
         v.array(SLOT_NEIGHBOURS, &mut neighbours)?;
-        let [opening, opening_old, damage_opening, traction, cut, cut_time, direction, evaluated] =
+        let [opening, opening_old, damage_opening, traction, cut, cut_time, direction, plane_offset, crack, evaluated] =
             FACE_ARRAYS;
         v.array(opening, &mut self.opening)?;
         v.array(opening_old, &mut self.opening_old)?;
@@ -158,6 +158,8 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
         v.array(cut, &mut self.cut)?;
         v.array(cut_time, &mut self.cut_time)?;
         v.array(direction, &mut self.direction)?;
+        v.array(plane_offset, &mut self.plane_offset)?;
+        v.array(crack, &mut self.crack)?;
         v.array(evaluated, &mut self.evaluated)?;
         v.array(SLOT_START, &mut self.jumps.start)?;
         v.array(CRACK_SLOTS, &mut self.jumps.slots)
@@ -188,7 +190,7 @@ impl<const D: usize> Cracks<D> {
 }
 
 /// The checkpoint's arrays of the faces, one entry per face, in the order of the faces' keys.
-pub const FACE_ARRAYS: [&str; 8] = [
+pub const FACE_ARRAYS: [&str; 10] = [
     "cracks.opening",
     "cracks.opening_old",
     "cracks.damage_opening",
@@ -196,6 +198,8 @@ pub const FACE_ARRAYS: [&str; 8] = [
     "cracks.cut",
     "cracks.cut_time",
     "cracks.direction",
+    "cracks.plane_offset",
+    "cracks.crack",
     "cracks.evaluated",
 ];
 

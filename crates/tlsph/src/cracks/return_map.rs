@@ -2,7 +2,7 @@
 //! of the step's law (see the module docs of `cracks`), cuts, rates and the opening work.
 
 use super::anderson::Anderson;
-use super::band::Candidate;
+use super::band::{Candidate, CrackPlane};
 use super::clusters::Clusters;
 use super::law::Law;
 use super::ranks::{self, Record};
@@ -92,7 +92,8 @@ impl<const D: usize> Cracks<D> {
         let (records, dormant) = self.find_active(host);
         let mut records_all = ranks::gather_records(self.ranks.as_ref(), records);
         self.share_combs(&mut records_all);
-        let accepted = self.choose(&records_all);
+        let chosen = self.choose(&records_all);
+        let accepted: Vec<u64> = chosen.iter().map(|e| e.0).collect();
         let mut records: Vec<Record<D>> = records_all
             .into_iter()
             .filter(|r| !r.candidate || accepted.binary_search(&r.key).is_ok())
@@ -126,6 +127,10 @@ impl<const D: usize> Cracks<D> {
             self.direction[f] = r.direction;
             self.traction[f] = r.traction;
             if r.candidate {
+                if let Ok(at) = accepted.binary_search(&r.key) {
+                    self.plane_offset[f] = chosen[at].1.offset;
+                    self.crack[f] = chosen[at].1.crack;
+                }
                 self.ensure_slots(f);
             }
         }
@@ -580,8 +585,9 @@ impl<const D: usize> Cracks<D> {
 
     /// One opening per band (`band`): of the candidates among `records` (all ranks'), the keys
     /// of those that no open or cut cohesive face (or one taken before them) blocks, ascending,
-    /// so the rule depends on no order. Collective over ranks where any rank has a candidate.
-    fn choose(&self, records: &[Record<D>]) -> Vec<u64> {
+    /// so the rule depends on no order, each with its crack plane. Collective over ranks where
+    /// any rank has a candidate.
+    fn choose(&self, records: &[Record<D>]) -> Vec<(u64, CrackPlane)> {
         if !records.iter().any(|r| r.candidate) {
             return Vec::new();
         }
@@ -596,24 +602,46 @@ impl<const D: usize> Cracks<D> {
                 mine.extend(self.band.centre(f).iter());
                 mine.extend(self.normal[f].iter());
                 mine.extend(self.direction[f].iter());
+                mine.push(self.plane_offset[f]);
+                mine.push(self.crack[f] as f64);
             }
         }
-        let words = 1 + 3 * D;
+        let words = 3 + 3 * D;
         let open = ranks::gather(self.ranks.as_ref(), mine);
         // Candidates and open faces together, in face order.
-        let mut faces: Vec<(u64, Vector<D>, Vector<D>, Vector<D>, Option<f64>)> = open
+        // (key, centre, normal, direction, the excess of a candidate, the crack plane)
+        let mut faces: Vec<(
+            u64,
+            Vector<D>,
+            Vector<D>,
+            Vector<D>,
+            Option<f64>,
+            CrackPlane,
+        )> = open
             .chunks_exact(words)
             .map(|w| {
                 let v = |at: usize| Vector::<D>::from_fn(|a, _| w[at + a]);
-                (w[0] as u64, v(1), v(1 + D), v(1 + 2 * D), None)
+                let plane = CrackPlane {
+                    offset: w[1 + 3 * D],
+                    crack: w[2 + 3 * D] as u64,
+                };
+                (w[0] as u64, v(1), v(1 + D), v(1 + 2 * D), None, plane)
             })
             .collect();
-        faces.extend(
-            records
-                .iter()
-                .filter(|r| r.candidate)
-                .map(|r| (r.key, r.centre, r.normal, r.direction, Some(r.excess))),
-        );
+        faces.extend(records.iter().filter(|r| r.candidate).map(|r| {
+            let plane = CrackPlane {
+                offset: 0.0,
+                crack: r.key,
+            };
+            (
+                r.key,
+                r.centre,
+                r.normal,
+                r.direction,
+                Some(r.excess),
+                plane,
+            )
+        }));
         faces.sort_by_key(|e| e.0);
         let band = self.band.with_centres(faces.iter().map(|e| e.1).collect());
         let normal: Vec<Vector<D>> = faces.iter().map(|e| e.2).collect();
@@ -629,9 +657,10 @@ impl<const D: usize> Cracks<D> {
                 None => open.push(i as u32),
             }
         }
-        band.select(&candidates, &open, &direction, &normal)
+        let plane: Vec<CrackPlane> = faces.iter().map(|e| e.5).collect();
+        band.select(&candidates, &open, &direction, &normal, &plane)
             .into_iter()
-            .map(|i| faces[i as usize].0)
+            .map(|(i, o)| (faces[i as usize].0, o))
             .collect()
     }
 

@@ -236,7 +236,8 @@ pub fn crack_tips<const D: usize>(
         0
     };
     let mut samples: Vec<f64> = (1..=n).map(|k| k as f64 * interval).collect();
-    if samples.last().is_none_or(|&t| t < end) {
+    // The end itself, unless the last sample is the end up to round-off.
+    if samples.last().is_none_or(|&t| end - t > 1e-9 * interval) {
         samples.push(end);
     }
     let axes = ["x", "y", "z"];

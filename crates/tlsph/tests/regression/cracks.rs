@@ -1,5 +1,6 @@
 //! Cracks in any direction (docs/validation.md section 3): the canonical impact in a periodic 2D
-//! column on a lattice turned by 0, atan(1/2) and 45 degrees (`cases/plate_impact_2d_turned.toml`,
+//! column on a lattice turned by 0, atan(1/2) and 45 degrees, and by atan(1/3), atan(3/5) and
+//! atan(3/4) (`cases/plate_impact_2d_turned.toml`,
 //! Cochran-Banner openings on the cell faces), at dx = 20 um, against tlsph's own 1D run at
 //! the same dx (which section 2 validates):
 //!
@@ -70,11 +71,17 @@ fn run_3d() -> TurnedRecord {
 }
 
 fn run(degrees: f64) -> TurnedRecord {
-    // Widths: 5 periods of sqrt(5) dx at atan(1/2), 8 of sqrt(2) dx at 45, 10 dx at 0.
+    // Widths: 5 periods of sqrt(5) dx at atan(1/2), 8 of sqrt(2) dx at 45, 10 dx at 0; at
+    // atan(p/q) the fewest periods sqrt(p^2 + q^2) dx that make 10 dx.
     let dx = 2.0e-5;
+    let rational =
+        |p: f64, q: f64, periods: f64| (p.atan2(q).to_degrees(), periods * p.hypot(q) * dx);
     let (angle, width) = match degrees as i64 {
         0 => (0.0, 10.0 * dx),
         45 => (45.0, 8.0 * 2f64.sqrt() * dx),
+        18 => rational(1.0, 3.0, 4.0),
+        31 => rational(3.0, 5.0, 2.0),
+        37 => rational(3.0, 4.0, 2.0),
         _ => (0.5f64.atan().to_degrees(), 5.0 * 5f64.sqrt() * dx),
     };
     let sets = tlsph::validation::cases::turned_2d_overrides(angle, width);
@@ -85,16 +92,23 @@ fn run(degrees: f64) -> TurnedRecord {
     record(*p, degrees)
 }
 
-/// The 2D record at 0, 26.57 (`26`) or 45 degrees, or the 3D one (`3`).
+/// The 2D record at 0, 26.57 (`26`), 45, 18.43 (`18`), 30.96 (`31`) or 36.87 (`37`) degrees,
+/// or the 3D one (`3`).
 pub fn turned(degrees: u32) -> &'static TurnedRecord {
     static R0: OnceLock<TurnedRecord> = OnceLock::new();
     static R26: OnceLock<TurnedRecord> = OnceLock::new();
     static R45: OnceLock<TurnedRecord> = OnceLock::new();
     static R3D: OnceLock<TurnedRecord> = OnceLock::new();
+    static R18: OnceLock<TurnedRecord> = OnceLock::new();
+    static R31: OnceLock<TurnedRecord> = OnceLock::new();
+    static R37: OnceLock<TurnedRecord> = OnceLock::new();
     match degrees {
         0 => R0.get_or_init(|| run(0.0)),
         3 => R3D.get_or_init(run_3d),
         45 => R45.get_or_init(|| run(45.0)),
+        18 => R18.get_or_init(|| run(18.0)),
+        31 => R31.get_or_init(|| run(31.0)),
+        37 => R37.get_or_init(|| run(37.0)),
         _ => R26.get_or_init(|| run(26.0)),
     }
 }
@@ -168,18 +182,36 @@ fn turned_column_at_45_degrees() {
     check(45);
 }
 
+/// Three angles whose lattice period is longer (sqrt(10), sqrt(34) and 5 dx), where a
+/// staircase's faces lie at several depths (docs/cracks.md, "Lattice invariance at eleven
+/// angles"): atan(1/3) = 18.43, atan(3/5) = 30.96 and atan(3/4) = 36.87 degrees.
+#[test]
+fn turned_column_at_atan_one_third() {
+    check(18);
+}
+
+#[test]
+fn turned_column_at_atan_three_fifths() {
+    check(31);
+}
+
+#[test]
+fn turned_column_at_atan_three_quarters() {
+    check(37);
+}
+
 /// The 3D column turned about z by atan(1/2) meets the same rows.
 #[test]
 fn turned_column_in_3d() {
     check(3);
 }
 
-/// The turned lattice changes nothing: the pullback minimum at 26.57 and 45 degrees within
-/// 0.03 GPa of the one at 0 degrees.
+/// The turned lattice changes nothing: the pullback minimum at 26.57, 45, 18.43, 30.96 and
+/// 36.87 degrees within 0.03 GPa of the one at 0 degrees.
 #[test]
 fn the_turned_lattice_keeps_the_pullback() {
     let p0 = turned(0).gauge.features().pullback_min;
-    for d in [26, 45] {
+    for d in [26, 45, 18, 31, 37] {
         let p = turned(d).gauge.features().pullback_min;
         assert!(
             (p - p0).abs() <= 0.03,

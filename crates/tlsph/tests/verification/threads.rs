@@ -307,3 +307,41 @@ fn velocity_boundaries_on_one_and_two_threads_give_identical_bits() {
     assert_eq!(a.boundary_work().to_bits(), b.boundary_work().to_bits());
     same_particles(&a, &b);
 }
+
+/// The same for a crack that runs from a notch (`cases/kalthoff_winkler.toml` at dx = 1 mm to
+/// 45 us: a notch without contact, a driven edge, and the faces cut one at a time as the crack
+/// kinks away from the notch's tip, docs/kalthoff-winkler.md): the particles, the faces'
+/// openings and cut times, and the driven edge's work, bit for bit.
+fn run_notched(threads: usize) -> (Simulation<2>, f64) {
+    let build = || {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../cases/kalthoff_winkler.toml");
+        let overrides = [
+            "discretisation.spacing=1e-3".to_string(),
+            "time.end=45e-6".to_string(),
+        ];
+        let loaded = case::load(&path, &overrides).expect("case loads");
+        let Prepared::Two(p) = case::build(&loaded).expect("case builds") else {
+            panic!("expected a 2D case");
+        };
+        *p
+    };
+    run_in(threads, build, |s| s.boundary_work())
+}
+
+#[test]
+fn a_crack_from_a_notch_on_one_and_two_threads_gives_identical_bits() {
+    let (a, work_a) = run_notched(1);
+    let (b, work_b) = run_notched(2);
+    assert_eq!(a.steps(), b.steps());
+    assert_eq!(work_a.to_bits(), work_b.to_bits());
+    same_particles(&a, &b);
+    let (fa, fb) = (
+        a.damage().faces().expect("cell faces"),
+        b.damage().faces().expect("cell faces"),
+    );
+    let grown = fa.cut_time.iter().filter(|t| **t > 0.0).count();
+    assert!(grown >= 5, "{grown} faces cut beyond the notch");
+    assert_eq!(bits(&fa.opening), bits(&fb.opening));
+    assert_eq!(bits(&fa.cut_time), bits(&fb.cut_time));
+}
