@@ -79,7 +79,8 @@ struct Bytes {
     /// A directed bond of a ghost's row (found, then dropped from the rows).
     ghost_bond: f64,
     /// A cell face: kind, sides, normal, direction, band centre, openings, damage openings,
-    /// last increment, share, traction, flags, cut time, crossing range.
+    /// last increment, share, traction, flags, cut time, crack plane and crack, crossing
+    /// range.
     face: f64,
     /// A crossing in the simulation.
     crossing: f64,
@@ -143,7 +144,7 @@ impl Bytes {
             ghost: 4.0 + 2.0 * v,
             bond: 5.0,
             ghost_bond: 4.0,
-            face: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 9.0 * 8.0 + 3.0 + 8.0,
+            face: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 11.0 * 8.0 + 3.0 + 8.0,
             crossing: size_of::<Crossing>() as f64,
             site_build: 8.0 * D as f64,
             site_index: buckets_per_entry(n) * (size_of::<([i64; D], u32)>() as f64 + 1.0),
@@ -151,7 +152,7 @@ impl Bytes {
             finder_particle: 1.0,
             pair: 24.0,
             saved_particle: state + t3,
-            embedded: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 5.0 * 8.0 + 3.0 + 8.0,
+            embedded: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 7.0 * 8.0 + 3.0 + 8.0,
             layer: size_of::<PlaneKind>() as f64 + 24.0 + 9.0 * 8.0 + 1.0 + 4.0,
             output: 16.0 + 22.0 * (3 * D + 4) as f64 + 8.0,
         }

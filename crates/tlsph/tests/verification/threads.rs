@@ -224,14 +224,16 @@ history_interval = 1.0e-8
 snapshot_interval = 0.0
 "#;
 
-fn run_turned(threads: usize) -> (Simulation<2>, f64) {
-    let build = || {
-        let loaded = case::load_str(TURNED, "threads", &[]).expect("case loads");
-        let Prepared::Two(p) = case::build(&loaded).expect("case builds") else {
-            panic!("expected a 2D case");
-        };
-        *p
+/// The 2D case `loaded`, built.
+fn two_d(loaded: &case::LoadedCase) -> tlsph::case::PreparedCase<2> {
+    let Prepared::Two(p) = case::build(loaded).expect("case builds") else {
+        panic!("expected a 2D case");
     };
+    *p
+}
+
+fn run_turned(threads: usize) -> (Simulation<2>, f64) {
+    let build = || two_d(&case::load_str(TURNED, "threads", &[]).expect("case loads"));
     run_in(threads, build, |s| {
         (0..s.damage().faces().expect("cell faces").len())
             .map(|f| s.damage().faces().expect("cell faces").damage(f))
@@ -286,13 +288,7 @@ history_interval = 1.0e-8
 "#;
 
 fn run_driven(threads: usize) -> (Simulation<2>, f64) {
-    let build = || {
-        let loaded = case::load_str(DRIVEN, "threads", &[]).expect("case loads");
-        let Prepared::Two(p) = case::build(&loaded).expect("case builds") else {
-            panic!("expected a 2D case");
-        };
-        *p
-    };
+    let build = || two_d(&case::load_str(DRIVEN, "threads", &[]).expect("case loads"));
     run_in(threads, build, |s| s.boundary_work())
 }
 
@@ -320,11 +316,7 @@ fn run_notched(threads: usize) -> (Simulation<2>, f64) {
             "discretisation.spacing=1e-3".to_string(),
             "time.end=45e-6".to_string(),
         ];
-        let loaded = case::load(&path, &overrides).expect("case loads");
-        let Prepared::Two(p) = case::build(&loaded).expect("case builds") else {
-            panic!("expected a 2D case");
-        };
-        *p
+        two_d(&case::load(&path, &overrides).expect("case loads"))
     };
     run_in(threads, build, |s| s.boundary_work())
 }
