@@ -92,16 +92,21 @@ impl<const D: usize> Cracks<D> {
         let (records, dormant) = self.find_active(host);
         let mut records_all = ranks::gather_records(self.ranks.as_ref(), records);
         self.share_combs(&mut records_all);
-        let chosen = self.choose(&records_all);
-        let accepted: Vec<u64> = chosen.iter().map(|e| e.0).collect();
+        let accepted = self.choose(&records_all);
+        let plane_of = |key: u64| {
+            accepted
+                .binary_search_by_key(&key, |e| e.0)
+                .ok()
+                .map(|at| accepted[at].1)
+        };
         let mut records: Vec<Record<D>> = records_all
             .into_iter()
-            .filter(|r| !r.candidate || accepted.binary_search(&r.key).is_ok())
+            .filter(|r| !r.candidate || plane_of(r.key).is_some())
             .collect();
         // The candidates the band refuses close again; the others take their state from the
         // faces' owners.
         for f in dormant {
-            if accepted.binary_search(&self.key[f as usize]).is_err() {
+            if plane_of(self.key[f as usize]).is_none() {
                 self.direction[f as usize] = Vector::<D>::zeros();
             }
         }
@@ -126,11 +131,9 @@ impl<const D: usize> Cracks<D> {
             };
             self.direction[f] = r.direction;
             self.traction[f] = r.traction;
-            if r.candidate {
-                if let Ok(at) = accepted.binary_search(&r.key) {
-                    self.plane_offset[f] = chosen[at].1.offset;
-                    self.crack[f] = chosen[at].1.crack;
-                }
+            if let Some(plane) = plane_of(r.key).filter(|_| r.candidate) {
+                self.plane_offset[f] = plane.offset;
+                self.crack[f] = plane.crack;
                 self.ensure_slots(f);
             }
         }
