@@ -713,25 +713,45 @@ impl<const D: usize> Cracks<D> {
         host: &StepHost<'_, D>,
     ) -> Coupling<D> {
         let n = active.len();
-        let mut projected = vec![0.0; n];
-        let mut owners: Vec<(u32, u32, Vector<D>)> = Vec::new();
-        let mut weights = vec![Vec::new(); n];
-        for (a, &f) in active.iter().enumerate() {
-            let f = f as usize;
-            projected[a] = self.area * self.direction[f].dot(&self.normal[f]);
-            weights[a] = self.traction_weights(f, host);
-            let list = self.crossings(f);
-            let mut k = 0;
-            while k < list.len() {
-                let owner = list[k].owner();
-                let mut b = Vector::<D>::zeros();
-                while k < list.len() && list[k].owner() == owner {
-                    let x = list[k];
-                    b += host.bond_area(x.bond as usize, owner as usize) * x.coef;
-                    k += 1;
+        // Each face on its own, on the threads: its projected area, its traction weights, the
+        // weight vector of each of its owners (in the order of its crossings) and its stencil.
+        type Face<const D: usize> = (f64, Vec<(u32, Tensor<D>)>, Vec<(u32, Vector<D>)>, Vec<u32>);
+        let faces: Vec<Face<D>> = active
+            .par_iter()
+            .map(|&f| {
+                let f = f as usize;
+                let list = self.crossings(f);
+                let mut of_face = Vec::new();
+                let mut k = 0;
+                while k < list.len() {
+                    let owner = list[k].owner();
+                    let mut b = Vector::<D>::zeros();
+                    while k < list.len() && list[k].owner() == owner {
+                        let x = list[k];
+                        b += host.bond_area(x.bond as usize, owner as usize) * x.coef;
+                        k += 1;
+                    }
+                    of_face.push((owner, b));
                 }
-                owners.push((owner, a as u32, b));
-            }
+                let mut stencil = Vec::new();
+                self.stencil(f, &mut stencil);
+                (
+                    self.area * self.direction[f].dot(&self.normal[f]),
+                    self.traction_weights(f, host),
+                    of_face,
+                    stencil,
+                )
+            })
+            .collect();
+        let mut projected = Vec::with_capacity(n);
+        let mut weights = Vec::with_capacity(n);
+        let mut stencils = Vec::with_capacity(n);
+        let mut owners: Vec<(u32, u32, Vector<D>)> = Vec::new();
+        for (a, (area, w, of_face, stencil)) in faces.into_iter().enumerate() {
+            projected.push(area);
+            weights.push(w);
+            stencils.push(stencil);
+            owners.extend(of_face.into_iter().map(|(o, b)| (o, a as u32, b)));
         }
         // Grouped by owner (a counting sort by a dense index of the owners).
         let mut index: HashMap<u32, u32> = HashMap::with_capacity(owners.len());
@@ -811,13 +831,6 @@ impl<const D: usize> Cracks<D> {
                 },
             )
             .unzip();
-        let stencils = (0..n)
-            .map(|a| {
-                let mut part = Vec::new();
-                self.stencil(active[a] as usize, &mut part);
-                part
-            })
-            .collect();
         Coupling {
             projected,
             weights,
@@ -909,32 +922,29 @@ impl<const D: usize> Cracks<D> {
             entries: cached,
             ..
         } = &*coupling;
-        // Each row with its traction at the current openings, as it is sent:
-        // `[T_f, entries, (column, K_fg)...]`.
-        let built: Vec<Vec<f64>> = rows
+        // Each row's traction at the current openings.
+        let traction: Vec<f64> = rows
             .par_iter()
             .map(|&h| {
-                let mut row = Vec::with_capacity(2 + cached[h].len());
                 let g: f64 = weights[h]
                     .iter()
                     .map(|(p, w)| host.nominal_stress(*p as usize).dot(w))
                     .sum();
-                row.push(0.5 * g / projected[h]);
-                row.push((cached[h].len() / 2) as f64);
-                row.extend_from_slice(&cached[h]);
-                row
+                0.5 * g / projected[h]
             })
             .collect();
         // The rows of the clusters over several ranks are gathered from every rank (while one
-        // of them is live, which every rank knows alike); the others are this rank's own.
+        // of them is live, which every rank knows alike), as they are sent:
+        // `[T_f, entries, (column, K_fg)...]`; the others are this rank's own.
         let shared = |h: usize| over_ranks[clusters.of[system.column[h] as usize] as usize];
-        let mut own: Vec<&[f64]> = Vec::new();
+        let mut own: Vec<(f64, &[f64])> = Vec::new();
         let mut sent = Vec::new();
-        for (&h, row) in rows.iter().zip(&built) {
+        for (&h, &t) in rows.iter().zip(&traction) {
             if shared(h) {
-                sent.extend_from_slice(row);
+                sent.extend([t, (cached[h].len() / 2) as f64]);
+                sent.extend_from_slice(&cached[h]);
             } else {
-                own.push(row);
+                own.push((t, &cached[h]));
             }
         }
         let gathered = if live.iter().any(|&c| over_ranks[c as usize]) {
@@ -946,22 +956,22 @@ impl<const D: usize> Cracks<D> {
         // (column, entry).
         let mut t0 = vec![0.0; n];
         let mut span = vec![(0usize, 0usize); n];
-        let words = own.iter().map(|r| r.len()).sum::<usize>() + gathered.len();
+        let words = own.iter().map(|r| r.1.len()).sum::<usize>() + gathered.len();
         let mut entries: Vec<(u32, f64)> = Vec::with_capacity(words / 2);
         let mut own = own.into_iter();
         let mut at = 0;
         for a in (0..n).filter(|&a| is_live[clusters.of[a] as usize]) {
-            let row = if over_ranks[clusters.of[a] as usize] {
+            let (t, row) = if over_ranks[clusters.of[a] as usize] {
                 let len = 2 + 2 * gathered[at + 1] as usize;
                 at += len;
-                &gathered[at - len..at]
+                (gathered[at - len], &gathered[at - len + 2..at])
             } else {
                 own.next()
                     .expect("a row of each face of this rank's own live clusters")
             };
-            t0[a] = row[0];
+            t0[a] = t;
             let from = entries.len();
-            entries.extend(row[2..].chunks_exact(2).map(|e| (e[0] as u32, e[1])));
+            entries.extend(row.chunks_exact(2).map(|e| (e[0] as u32, e[1])));
             span[a] = (from, entries.len());
         }
         // Projected Gauss-Seidel on the linearised law, cluster by cluster.
@@ -1073,14 +1083,26 @@ impl<const D: usize> Cracks<D> {
             4 * rayon::current_num_threads()
         };
         let width = len.div_ceil(parts).max(1);
-        let mut entries = vec![Vec::new(); len.div_ceil(width)];
-        for (h, &f) in held.iter().enumerate() {
+        let ranges = len.div_ceil(width);
+        let mut entries = vec![Vec::new(); ranges];
+        let mut starts = vec![Vec::with_capacity(held.len() + 1); ranges];
+        for &f in held {
+            for (e, s) in entries.iter().zip(&mut starts) {
+                s.push(e.len() as u32);
+            }
             for c in self.span(f as usize) {
                 let s = self.slot_of(&self.crossings[c]);
-                entries[s / width].push([h as u32, c as u32, (s % width) as u32]);
+                entries[s / width].push([c as u32, (s % width) as u32]);
             }
         }
-        JumpParts { width, entries }
+        for (e, s) in entries.iter().zip(&mut starts) {
+            s.push(e.len() as u32);
+        }
+        JumpParts {
+            width,
+            entries,
+            starts,
+        }
     }
 
     /// Adds `d delta_h n_h` of each held face `held[h]` (`change[h]`, zero where it did not
@@ -1094,34 +1116,37 @@ impl<const D: usize> Cracks<D> {
             direction,
             ..
         } = self;
-        let fill = |(slots, entries): (&mut [Slot<D>], &Vec<[u32; 3]>)| {
-            for &[h, c, s] in entries {
-                let d = change[h as usize];
-                if d == 0.0 {
-                    continue;
-                }
-                let x = crossings[c as usize];
-                let n = direction[held[h as usize] as usize];
-                let v = n.component_mul(&x.mirror::<D>()) * (x.coef * d);
-                let slot = &mut slots[s as usize];
-                if rate {
-                    slot.rate += v;
-                } else {
-                    slot.jump += v;
+        // The faces that changed: the others add nothing.
+        let changed: Vec<usize> = (0..held.len()).filter(|&h| change[h] != 0.0).collect();
+        type Range<'a> = (&'a Vec<[u32; 2]>, &'a Vec<u32>);
+        let fill = |(slots, (entries, starts)): (&mut [Slot<D>], Range)| {
+            for &h in &changed {
+                let d = change[h];
+                let n = direction[held[h] as usize];
+                for &[c, s] in &entries[starts[h] as usize..starts[h + 1] as usize] {
+                    let x = crossings[c as usize];
+                    let v = n.component_mul(&x.mirror::<D>()) * (x.coef * d);
+                    let slot = &mut slots[s as usize];
+                    if rate {
+                        slot.rate += v;
+                    } else {
+                        slot.jump += v;
+                    }
                 }
             }
         };
+        let ranges = parts.entries.iter().zip(&parts.starts);
         if parts.entries.len() > 1 {
             jumps
                 .slots
                 .par_chunks_mut(parts.width)
-                .zip(&parts.entries)
+                .zip(ranges.collect::<Vec<_>>())
                 .for_each(fill);
         } else {
             jumps
                 .slots
                 .chunks_mut(parts.width)
-                .zip(&parts.entries)
+                .zip(ranges)
                 .for_each(fill);
         }
     }
@@ -1229,11 +1254,13 @@ fn applied(current: &[f64], d: &[f64]) -> Vec<f64> {
 const PARALLEL_SLOTS: usize = 1 << 14;
 
 /// The crossings of a step's held active faces by the slots their jumps add to: of each range
-/// of `width` slots, `[held face, crossing, slot within the range]` in face order, so that the
-/// threads fill the ranges at once and each slot sums its terms in the order of one thread.
+/// of `width` slots, `[crossing, slot within the range]` in face order, so that the threads
+/// fill the ranges at once and each slot sums its terms in the order of one thread; `starts`
+/// gives where each held face's entries begin in each range (and where the last ones end).
 struct JumpParts {
     width: usize,
-    entries: Vec<Vec<[u32; 3]>>,
+    entries: Vec<Vec<[u32; 2]>>,
+    starts: Vec<Vec<u32>>,
 }
 
 /// Where a rank's faces sit in the step's system of all active faces.
