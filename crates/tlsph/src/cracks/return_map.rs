@@ -11,7 +11,6 @@ use crate::bond_state::{RowView, Slot};
 use crate::dim::{Tensor, Vector};
 use crate::host::StepHost;
 use rayon::prelude::*;
-use std::collections::HashMap;
 
 /// The depth of the Anderson mixing of the faces' Newton iteration (`anderson`).
 const ANDERSON_DEPTH: usize = 5;
@@ -46,7 +45,7 @@ impl<const D: usize> Cracks<D> {
     /// source's). The weights do not change within a step, and a particle is read once.
     fn traction_weights(&self, f: usize, host: &StepHost<'_, D>) -> Vec<(u32, Tensor<D>)> {
         let n = self.direction[f];
-        let mut out: Vec<(u32, Tensor<D>)> = Vec::new();
+        let mut out: Vec<(u32, Tensor<D>)> = Vec::with_capacity(2 * self.crossings(f).len());
         let mut add = |p: usize, w: Tensor<D>| match out.iter_mut().find(|e| e.0 as usize == p) {
             Some(e) => e.1 += w,
             None => out.push((p as u32, w)),
@@ -721,7 +720,7 @@ impl<const D: usize> Cracks<D> {
             .map(|&f| {
                 let f = f as usize;
                 let list = self.crossings(f);
-                let mut of_face = Vec::new();
+                let mut of_face = Vec::with_capacity(list.len());
                 let mut k = 0;
                 while k < list.len() {
                     let owner = list[k].owner();
@@ -753,27 +752,28 @@ impl<const D: usize> Cracks<D> {
             stencils.push(stencil);
             owners.extend(of_face.into_iter().map(|(o, b)| (o, a as u32, b)));
         }
-        // Grouped by owner (a counting sort by a dense index of the owners).
-        let mut index: HashMap<u32, u32> = HashMap::with_capacity(owners.len());
+        // Grouped by owner (a counting sort by a dense index of the owners, numbered in the
+        // order they first appear).
+        let slots = owners.iter().map(|e| e.0 as usize + 1).max().unwrap_or(0);
+        let mut index = vec![u32::MAX; slots];
         let mut dense: Vec<u32> = Vec::new();
         for &(o, _, _) in &owners {
-            let next = index.len() as u32;
-            index.entry(o).or_insert_with(|| {
+            if index[o as usize] == u32::MAX {
+                index[o as usize] = dense.len() as u32;
                 dense.push(o);
-                next
-            });
+            }
         }
-        let mut start = vec![0usize; index.len() + 1];
+        let mut start = vec![0usize; dense.len() + 1];
         for &(o, _, _) in &owners {
-            start[index[&o] as usize + 1] += 1;
+            start[index[o as usize] as usize + 1] += 1;
         }
-        for g in 0..index.len() {
+        for g in 0..dense.len() {
             start[g + 1] += start[g];
         }
         let mut fill = start.clone();
         let mut grouped = vec![(0u32, 0u32, Vector::<D>::zeros()); owners.len()];
         for &e in &owners {
-            let g = index[&e.0] as usize;
+            let g = index[e.0 as usize] as usize;
             grouped[fill[g]] = e;
             fill[g] += 1;
         }
@@ -781,11 +781,11 @@ impl<const D: usize> Cracks<D> {
         // face b sits in the row being assembled. The terms of each row are kept in the order
         // of the owners, the order their entries are summed in: a row visits its owners
         // ascending (`of_row`, each owner by its entry in `grouped`).
-        let group_cluster: Vec<u32> = (0..index.len())
+        let group_cluster: Vec<u32> = (0..dense.len())
             .map(|g| clusters.of[column[grouped[start[g]].1 as usize] as usize])
             .collect();
         let mut of_row: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n];
-        for g in 0..index.len() {
+        for g in 0..dense.len() {
             for k in start[g]..start[g + 1] {
                 of_row[grouped[k].1 as usize].push((g as u32, k as u32));
             }
@@ -796,8 +796,12 @@ impl<const D: usize> Cracks<D> {
             .map_init(
                 || vec![u32::MAX; n],
                 |place, (a, groups)| {
-                    let mut row: Vec<u32> = Vec::new();
-                    let mut list: Vec<Term> = Vec::new();
+                    let terms: usize = groups
+                        .iter()
+                        .map(|&(g, _)| start[g as usize + 1] - start[g as usize])
+                        .sum();
+                    let mut row: Vec<u32> = Vec::with_capacity(terms);
+                    let mut list: Vec<Term> = Vec::with_capacity(terms);
                     let fa = active[a] as usize;
                     for &(g, k) in groups {
                         let x = &grouped[k as usize];
