@@ -127,15 +127,21 @@ impl<const D: usize> Default for Slot<D> {
     }
 }
 
-/// The jumps of the bonds of the particles whose bonds cross an open, cut or contact face, row
-/// by row (`start[i]` is the slot of the first bond of particle `i`, `u32::MAX` for particles
-/// without). A particle's row of slots is added when the first face its bonds cross starts to
-/// open (`cracks::Cracks::ensure_slots`): a row without slots has no jump, and the bond loops take the
-/// plain path for it, so that a crack costs memory only where it opens.
+/// The jumps of the bonds that cross an open, cut or contact face. A bond's slot is added when
+/// the first face it crosses starts to open (`cracks::Cracks::ensure_slots`), and found through
+/// its particle's row of slot indices: `start[i]` is where the indices of particle `i`'s bonds
+/// begin in `index` (`u32::MAX` for a particle none of whose bonds has a slot), and
+/// `index[start[i] + k]` the slot of its `k`-th bond (`u32::MAX` for a bond without). A row
+/// without slots has no jump, and the bond loops take the plain path for it; in a row with
+/// them, a bond without a slot has none either: a crack costs 4 bytes a bond of the particles
+/// beside it and a slot only for the bonds it crosses.
 #[derive(Debug, Clone, Default)]
 pub struct Jumps<const D: usize> {
-    /// The slot of the first bond of each particle, `u32::MAX` for particles without.
+    /// Where the slot indices of each particle's bonds begin in `index`, `u32::MAX` for
+    /// particles without.
     pub(crate) start: Vec<u32>,
+    /// The slot of each bond of the rows that have slots, `u32::MAX` for a bond without.
+    pub(crate) index: Vec<u32>,
     /// The slots.
     pub slots: Vec<Slot<D>>,
 }
@@ -143,9 +149,12 @@ pub struct Jumps<const D: usize> {
 impl<const D: usize> Jumps<D> {
     /// The slots of the `len` bonds of particle `i`, if it has any.
     #[inline]
-    pub fn row(&self, i: usize, len: usize) -> Option<&[Slot<D>]> {
+    pub fn row(&self, i: usize, len: usize) -> Option<RowSlots<'_, D>> {
         let s = *self.start.get(i)?;
-        (s != u32::MAX).then(|| &self.slots[s as usize..s as usize + len])
+        (s != u32::MAX).then(|| RowSlots {
+            index: &self.index[s as usize..s as usize + len],
+            slots: &self.slots,
+        })
     }
 
     /// Whether particle `i` has slots.
@@ -155,11 +164,20 @@ impl<const D: usize> Jumps<D> {
     }
 }
 
+/// The slots of one row of bonds (`Jumps::row`).
+#[derive(Debug, Clone, Copy)]
+pub struct RowSlots<'a, const D: usize> {
+    /// The slot of each bond of the row, `u32::MAX` for a bond without.
+    index: &'a [u32],
+    /// Every slot.
+    slots: &'a [Slot<D>],
+}
+
 /// The slots of one bond row as the bond loops read them: `()` for a row without slots, so that
 /// the loops are monomorphised without the test (a run without cracks pays nothing), or the
 /// row's slots.
 pub trait RowJumps<const D: usize> {
-    /// The slot of the row's `k`-th bond, if the row has slots.
+    /// The slot of the row's `k`-th bond, if it has one.
     fn slot(&self, k: usize) -> Option<&Slot<D>>;
 }
 
@@ -170,9 +188,10 @@ impl<const D: usize> RowJumps<D> for () {
     }
 }
 
-impl<const D: usize> RowJumps<D> for &[Slot<D>] {
+impl<const D: usize> RowJumps<D> for RowSlots<'_, D> {
     #[inline(always)]
     fn slot(&self, k: usize) -> Option<&Slot<D>> {
-        Some(&self[k])
+        let s = self.index[k];
+        (s != u32::MAX).then(|| &self.slots[s as usize])
     }
 }

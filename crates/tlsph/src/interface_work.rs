@@ -11,7 +11,7 @@
 //! ```
 //! is booked into the particle's internal energy, so that total energy stays conserved.
 
-use crate::bond_state::RowView;
+use crate::bond_state::{RowJumps, RowView};
 use crate::dim::{det, project, Tensor, Tensor3, Vector};
 use crate::error::Result;
 use crate::particles::{Particles, Thermo};
@@ -69,7 +69,9 @@ impl<const D: usize> InterfaceWork<D> {
         for (n, k) in row.enumerate() {
             let j = bonds.neighbour[k] as usize;
             let g = kernels.bond(k, &r.x0, i, j).grad_w0;
-            let jump = slots.map_or_else(Vector::<D>::zeros, |s| s[n].jump);
+            let jump = slots
+                .and_then(|s| s.slot(n).map(|s| s.jump))
+                .unwrap_or_else(Vector::<D>::zeros);
             sum += (xi(j) - xi_i - jump) * g.transpose() * r.volume0[j];
         }
         sum * r.correction[i]

@@ -2,6 +2,7 @@
 //!
 //! The builder is dimension-generic; the case loader (`case`) is the one place that picks `D`.
 
+use crate::bond_state::RowJumps;
 use crate::bonds;
 use crate::cracks::{CrackGeometry, Cracks, FaceKind, Notch};
 use crate::damage::bond::BondDamage;
@@ -860,8 +861,8 @@ impl<const D: usize> Simulation<D> {
         for i in 0..real {
             let row = bonds.row(i);
             if let Some(slots) = cracks.jumps.row(i, row.len()) {
-                for (k, s) in row.zip(slots) {
-                    if s.cut {
+                for (n, k) in row.enumerate() {
+                    if slots.slot(n).is_some_and(|s| s.cut) {
                         contact_pairs.insert((i, bonds.neighbour[k] as usize));
                     }
                 }

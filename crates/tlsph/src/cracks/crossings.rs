@@ -244,6 +244,68 @@ impl<const D: usize> Finder<D> {
     }
 }
 
+/// Steps between two releases of the crossings of the faces that have fallen back
+/// (`Cracks::release_crossings`).
+const RELEASE_EVERY: u32 = 32;
+
+impl<const D: usize> super::Cracks<D> {
+    /// Every [`RELEASE_EVERY`] steps, drops the crossings of the faces this rank owns that no
+    /// step since the last release has tested near their strength and that keep no state of
+    /// their own (a cohesive face, shut, never opened, without a direction, not cut and not
+    /// evaluated), and packs the others' in place. Such a face is read again only once its
+    /// first test passes, and its crossings are then found again, the same entries in the
+    /// same order (docs/cracks.md, "The crossings released where a face falls back"); so a
+    /// run's results do not depend on when this runs.
+    pub(super) fn release_crossings(&mut self) {
+        self.since_release += 1;
+        if self.since_release < RELEASE_EVERY {
+            return;
+        }
+        self.since_release = 0;
+        let zero = Vector::<D>::zeros();
+        for f in self.owned_faces() {
+            let quiet = !self.embedded[f]
+                && !self.neared[f]
+                && self.is_built(f)
+                && matches!(self.kind[f], super::FaceKind::Cohesive { .. })
+                && !self.cut[f]
+                && !self.evaluated[f]
+                && self.opening[f] == 0.0
+                && self.opening_old[f] == 0.0
+                && self.damage_opening[f] == 0.0
+                && self.direction[f] == zero;
+            if quiet {
+                self.range[f] = super::UNBUILT;
+            }
+            self.neared[f] = false;
+        }
+        // The kept spans, moved down in the order they lie in (an empty one to the start).
+        let mut kept: Vec<usize> = Vec::new();
+        for f in 0..self.range.len() {
+            let (a, b) = self.range[f];
+            if (a, b) == super::UNBUILT {
+                continue;
+            }
+            if a == b {
+                self.range[f] = (0, 0);
+            } else {
+                kept.push(f);
+            }
+        }
+        kept.sort_unstable_by_key(|&f| self.range[f].0);
+        let mut end = 0u32;
+        for f in kept {
+            let (a, b) = self.range[f];
+            self.crossings
+                .copy_within(a as usize..b as usize, end as usize);
+            self.range[f] = (end, end + b - a);
+            end += b - a;
+        }
+        self.crossings.truncate(end as usize);
+        self.crossings.shrink_to(end as usize + end as usize / 4);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::case::{self, Prepared};

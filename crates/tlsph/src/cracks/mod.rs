@@ -95,10 +95,10 @@ mod return_map;
 
 pub use clusters::ClusterCounts;
 pub use faces::{crossed_faces, CrossedFace};
-pub use model::{CRACK_SLOTS, FACE_ARRAYS, FACE_KEYS, SLOT_NEIGHBOURS, SLOT_START};
+pub use model::{CRACK_SLOTS, FACE_ARRAYS, FACE_KEYS, SLOT_INDEX, SLOT_NEIGHBOURS, SLOT_START};
 pub use notch::{Notch, ANGLE_WINDOW};
 
-use crate::bond_state::{Jumps, Slot};
+use crate::bond_state::{Jumps, RowJumps, Slot};
 use crate::bonds::Bonds;
 use crate::dim::{Tensor3, Vector};
 use crate::halo::Period;
@@ -260,6 +260,10 @@ pub struct Cracks<const D: usize> {
     crossings: Vec<Crossing>,
     /// What finds the crossings of a face when they are first needed (`crossings`).
     finder: Finder<D>,
+    /// Whether each face passed the first test of its step (its particles' stress) since the
+    /// crossings were last released, and the steps since then (`Cracks::release_crossings`).
+    neared: Vec<bool>,
+    since_release: u32,
     /// The jumps of the bonds.
     pub jumps: Jumps<D>,
     /// The bond rows of the real particles (`Bonds::offsets`), to place a row of slots.
@@ -487,6 +491,7 @@ impl<const D: usize> Cracks<D> {
         cracks.cut = vec![false; entities];
         cracks.cut_time = vec![f64::NAN; entities];
         cracks.evaluated = vec![false; entities];
+        cracks.neared = vec![false; entities];
         if entities == 0 {
             return cracks;
         }
@@ -527,14 +532,15 @@ impl<const D: usize> Cracks<D> {
             }
         }
         cracks.build_crossings(g, &contact);
-        // The particles that need slots from the start: the owners of the contact faces'
-        // crossings, and, with embedded cracks, the particles within a bond of one.
+        // The bonds that need slots from the start: those of the contact faces' crossings,
+        // and, with embedded cracks, every bond of the particles within a bond of one.
         let mut has = vec![false; g.real];
         for &f in &contact {
             for x in cracks.crossings(f) {
                 has[x.owner() as usize] = true;
             }
         }
+        let mut beside_embedded = vec![false; g.real];
         if any_embedded {
             for i in 0..g.real {
                 if embedded_of(i).is_some()
@@ -543,6 +549,7 @@ impl<const D: usize> Cracks<D> {
                         .any(|k| embedded_of(source(g.bonds.neighbour[k] as usize)).is_some())
                 {
                     has[i] = true;
+                    beside_embedded[i] = true;
                 }
             }
         }
@@ -560,10 +567,16 @@ impl<const D: usize> Cracks<D> {
         cracks.rows = g.bonds.offsets[..=g.real].to_vec();
         cracks.jumps = Jumps {
             start: vec![u32::MAX; n],
+            index: Vec::new(),
             slots: Vec::new(),
         };
-        for i in (0..g.real).filter(|&i| has[i]) {
-            cracks.add_slots(i);
+        for &f in &contact {
+            cracks.ensure_slots(f);
+        }
+        for i in (0..g.real).filter(|&i| beside_embedded[i]) {
+            for k in cracks.rows[i]..cracks.rows[i + 1] {
+                cracks.add_slot(i, k);
+            }
         }
         cracks.refresh_cut_flags();
         if contact.len() == faces {
@@ -676,32 +689,36 @@ impl<const D: usize> Cracks<D> {
         }
     }
 
-    /// Adds the row of slots of real particle `i` (no jumps yet), where it has none.
-    fn add_slots(&mut self, i: usize) {
-        if self.jumps.start[i] != u32::MAX {
-            return;
+    /// Gives bond `k` (its index in the bonds' CSR) of real particle `i` its slot (no jump
+    /// yet), where it has none, and `i` its row of slot indices, where it has none.
+    fn add_slot(&mut self, i: usize, k: u32) {
+        let jumps = &mut self.jumps;
+        if jumps.start[i] == u32::MAX {
+            let len = (self.rows[i + 1] - self.rows[i]) as usize;
+            jumps.start[i] = jumps.index.len() as u32;
+            jumps.index.extend(std::iter::repeat_n(u32::MAX, len));
         }
-        let len = (self.rows[i + 1] - self.rows[i]) as usize;
-        self.jumps.start[i] = self.jumps.slots.len() as u32;
-        self.jumps
-            .slots
-            .extend(std::iter::repeat_n(Slot::default(), len));
+        let at = (jumps.start[i] + k - self.rows[i]) as usize;
+        if jumps.index[at] == u32::MAX {
+            jumps.index[at] = jumps.slots.len() as u32;
+            jumps.slots.push(Slot::default());
+        }
     }
 
-    /// Gives the owners of face `f`'s crossings their rows of slots, in the order of the
-    /// owners (so that the layout depends on no thread count), before the face opens.
+    /// Gives the bonds of face `f`'s crossings their slots, in the order of the crossings (so
+    /// that the layout depends on no thread count), before the face opens.
     pub(super) fn ensure_slots(&mut self, f: usize) {
         for c in self.span(f) {
-            let owner = self.crossings[c].owner() as usize;
-            self.add_slots(owner);
+            let x = self.crossings[c];
+            self.add_slot(x.owner() as usize, x.bond);
         }
     }
 
-    /// The slot of crossing `x` in [`Jumps::slots`] (its owner has slots).
+    /// The slot of crossing `x` in [`Jumps::slots`] (its bond has a slot).
     #[inline]
     fn slot_of(&self, x: &Crossing) -> usize {
         let o = x.owner() as usize;
-        (self.jumps.start[o] + x.bond - self.rows[o]) as usize
+        self.jumps.index[(self.jumps.start[o] + x.bond - self.rows[o]) as usize] as usize
     }
 
     /// The key of each face, `global lower particle x D + axis` (the embedded cracks after the
@@ -817,7 +834,8 @@ impl<const D: usize> Cracks<D> {
     pub fn crosses_cut(&self, i: usize, k: usize, row_start: usize) -> bool {
         self.jumps
             .row(i, k - row_start + 1)
-            .is_some_and(|s| s[k - row_start].cut)
+            .and_then(|s| s.slot(k - row_start).copied())
+            .is_some_and(|s| s.cut)
     }
 
     /// The particle damage of every real particle: the largest damage of the faces of its

@@ -162,6 +162,7 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
         v.array(crack, &mut self.crack)?;
         v.array(evaluated, &mut self.evaluated)?;
         v.array(SLOT_START, &mut self.jumps.start)?;
+        v.array(SLOT_INDEX, &mut self.jumps.index)?;
         v.array(CRACK_SLOTS, &mut self.jumps.slots)
     }
 
@@ -182,7 +183,10 @@ impl<const D: usize> Cracks<D> {
                 continue;
             }
             for (n, k) in bonds.row(i).enumerate() {
-                out[s as usize + n] = x0[bonds.neighbour[k] as usize];
+                let slot = self.jumps.index[s as usize + n];
+                if slot != u32::MAX {
+                    out[slot as usize] = x0[bonds.neighbour[k] as usize];
+                }
             }
         }
         out
@@ -206,8 +210,12 @@ pub const FACE_ARRAYS: [&str; 10] = [
 /// The checkpoint's array of the faces' global keys (`global lower particle x D + axis`).
 pub const FACE_KEYS: &str = "cracks.keys";
 
-/// The checkpoint's array of the slot of each particle's first bond (`u32::MAX` without).
+/// The checkpoint's array of where each particle's slot indices begin (`u32::MAX` without).
 pub const SLOT_START: &str = "cracks.slot_start";
+
+/// The checkpoint's array of the slot of each bond of the rows with slots (`u32::MAX` for a
+/// bond without).
+pub const SLOT_INDEX: &str = "cracks.slot_index";
 
 /// The checkpoint's array of the crack slots: a row is added where a crack starts to open, so
 /// their number depends on the run so far (a checkpoint's reader takes its length from the

@@ -26,6 +26,10 @@ const SAFEGUARD: f64 = 10.0;
 /// is smaller.
 const INNER_RATIO: f64 = 0.01;
 
+/// What `examine` finds of a face that may open: the direction its traction is read along, the
+/// traction, and whether the face takes that direction now.
+type Examined<const D: usize> = (Vector<D>, f64, bool);
+
 impl<const D: usize> Cracks<D> {
     /// `G_f / (A_f n_f . N_f)` along the direction `n` (Pa), and the projected area.
     fn traction_along(&self, f: usize, n: &Vector<D>, host: &StepHost<'_, D>) -> (f64, f64) {
@@ -290,6 +294,7 @@ impl<const D: usize> Cracks<D> {
             self.evaluated[f as usize] = true;
         }
         self.last_active = local;
+        self.release_crossings();
     }
 
     /// The faces this rank owns that are active in this step, and the candidates that may start
@@ -308,22 +313,26 @@ impl<const D: usize> Cracks<D> {
         let owned = self.owned_faces();
         // A face without crossings that nears its strength, marked in the tests' results.
         let nearing = Some((Vector::<D>::zeros(), f64::INFINITY, false));
-        let mut examined: Vec<Option<(Vector<D>, f64, bool)>> = owned
+        let (mut examined, near): (Vec<Option<Examined<D>>>, Vec<bool>) = owned
             .clone()
             .into_par_iter()
             .with_min_len(256)
             .map(|f| {
                 if self.embedded[f] {
-                    Some((Vector::<D>::zeros(), f64::NAN, false))
-                } else if self.is_built(f) {
-                    self.examine(f, host)
-                } else if self.trial_direction(f, host).is_some() {
-                    nearing
-                } else {
-                    None
+                    return (Some((Vector::<D>::zeros(), f64::NAN, false)), true);
+                }
+                match self.trial_direction(f, host) {
+                    None => (None, false),
+                    Some((n, directed)) if self.is_built(f) => {
+                        (self.examine_along(f, n, directed, host), true)
+                    }
+                    Some(_) => (nearing, true),
                 }
             })
-            .collect();
+            .unzip();
+        for (f, near) in owned.clone().zip(near) {
+            self.neared[f] |= near;
+        }
         let found: Vec<usize> = owned
             .clone()
             .filter(|&f| !self.embedded[f] && examined[f - owned.start] == nearing)
@@ -412,6 +421,18 @@ impl<const D: usize> Cracks<D> {
     /// its particles.
     fn examine(&self, f: usize, host: &StepHost<'_, D>) -> Option<(Vector<D>, f64, bool)> {
         let (n, directed) = self.trial_direction(f, host)?;
+        self.examine_along(f, n, directed, host)
+    }
+
+    /// The test of `examine` after its first (`trial_direction`): the traction of face `f`
+    /// along `n`, and whether a dormant cohesive face takes `n` now (`directed`).
+    fn examine_along(
+        &self,
+        f: usize,
+        n: Vector<D>,
+        directed: bool,
+        host: &StepHost<'_, D>,
+    ) -> Option<(Vector<D>, f64, bool)> {
         let (t, _) = self.traction_along(f, &n, host);
         match self.kind[f] {
             FaceKind::Cohesive { spall_strength, .. } if directed => {

@@ -71,7 +71,8 @@ pub struct Counts {
     /// Crossings of the faces by the bonds (`cracks::Crossing`).
     pub crossings: f64,
     /// Bonds that may get a jump slot (`cracks::Slot`): every bond of a particle whose bonds
-    /// cross a face. A row of slots is added only where a face opens, so this bounds them.
+    /// cross a face. A slot is added only for a bond that crosses a face that opens (and a
+    /// row of slot indices for its particle), so this bounds them.
     pub slots: f64,
     /// Undirected pairs of the seed's literal bond damage (`bonds::Pairs`).
     pub pairs: f64,

@@ -19,12 +19,13 @@
 //!
 //! The larger of the two plus the fixed part of a run ([`FIXED_BYTES`]) is the estimate. What a
 //! run adds that the geometry cannot tell is not in it, only bounded: the crossings of the
-//! cohesive faces, found when a face first nears its strength (24 B each, about 145 per
-//! particle in 3D: [`Estimate::crossings_bytes`] if every face neared it), the jump slots of the
-//! particles beside the faces that open (a row of slots is added when the first face a
-//! particle's bonds cross opens, `Counts::slots` bounds them: 56 B per bond in 3D, about 3 kB
-//! per particle if every face opened) and the coupled return map of the faces that open at
-//! once; docs/performance.md measures how close the estimate is.
+//! cohesive faces, found when a face first nears its strength (16 B each, about 145 per
+//! particle in 3D: [`Estimate::crossings_bytes`] if every face neared it; released again where
+//! a face falls back), the jump slots of the bonds that cross the faces that open (a slot of
+//! 56 B in 3D for each such bond, and a 4-byte slot index for every bond of its particle;
+//! `Counts::slots` bounds the bonds, about 3.4 kB per particle if every face opened) and the
+//! coupled return map of the faces that open at once; docs/performance.md measures how close
+//! the estimate is.
 
 pub mod counts;
 mod limit;
@@ -144,7 +145,7 @@ impl Bytes {
             ghost: 4.0 + 2.0 * v,
             bond: 5.0,
             ghost_bond: 4.0,
-            face: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 11.0 * 8.0 + 3.0 + 8.0,
+            face: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 11.0 * 8.0 + 4.0 + 8.0,
             crossing: size_of::<Crossing>() as f64,
             site_build: 8.0 * D as f64,
             site_index: buckets_per_entry(n) * (size_of::<([i64; D], u32)>() as f64 + 1.0),
@@ -152,7 +153,7 @@ impl Bytes {
             finder_particle: 1.0,
             pair: 24.0,
             saved_particle: state + t3,
-            embedded: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 7.0 * 8.0 + 3.0 + 8.0,
+            embedded: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 7.0 * 8.0 + 4.0 + 8.0,
             layer: size_of::<PlaneKind>() as f64 + 24.0 + 9.0 * 8.0 + 1.0 + 4.0,
             output: 16.0 + 22.0 * (3 * D + 4) as f64 + 8.0,
         }

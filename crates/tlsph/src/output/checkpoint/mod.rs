@@ -14,7 +14,7 @@ mod redistribute;
 
 pub use redistribute::read_any;
 
-use crate::cracks::{CRACK_SLOTS, SLOT_NEIGHBOURS};
+use crate::cracks::{CRACK_SLOTS, SLOT_INDEX, SLOT_NEIGHBOURS};
 use crate::error::{Error, Result};
 use crate::planes::Planes;
 use crate::simulation::Simulation;
@@ -34,8 +34,9 @@ pub fn path_of<const D: usize>(dir: &Path, sim: &Simulation<D>) -> std::path::Pa
 }
 const MAGIC: &[u8; 8] = b"TLSPHCKP";
 /// The format's version: 8 lists the arrays by component (`Simulation::visit_state`), the
-/// damage models' under their names.
-const VERSION: u32 = 8;
+/// damage models' under their names; 9 gives a crack slot only to the bonds that cross an open
+/// face (`cracks.slot_index`).
+const VERSION: u32 = 9;
 const SNAPSHOT_TIMES: &str = "driver.snapshot_times";
 
 /// The run driver's own state: when the next sample, snapshot and checkpoint are due, the
@@ -176,9 +177,9 @@ impl StateVisitor for Reader<'_> {
             return Err(self.bad(format!("found array `{found}` where `{name}` belongs")));
         }
         let count = self.u64()?;
-        // The snapshot list and the crack slots (with their bonds' neighbours) are the arrays
-        // whose length only the file knows.
-        if name != SNAPSHOT_TIMES && name != CRACK_SLOTS && name != SLOT_NEIGHBOURS {
+        // The snapshot list and the crack slots (with their rows' indices and their bonds'
+        // neighbours) are the arrays whose length only the file knows.
+        if ![SNAPSHOT_TIMES, CRACK_SLOTS, SLOT_INDEX, SLOT_NEIGHBOURS].contains(&name) {
             self.expect(&format!("the length of `{name}`"), v.len() as u64, count)?;
         }
         let count = count as usize;

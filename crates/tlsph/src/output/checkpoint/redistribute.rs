@@ -6,7 +6,7 @@
 //! planes, the run driver) is the same in every file.
 
 use super::{read, state_arrays, DriverState, CHECKPOINT, MAGIC, SNAPSHOT_TIMES, VERSION};
-use crate::cracks::{CRACK_SLOTS, FACE_ARRAYS, FACE_KEYS, SLOT_NEIGHBOURS, SLOT_START};
+use crate::cracks::{CRACK_SLOTS, FACE_ARRAYS, FACE_KEYS, SLOT_INDEX, SLOT_NEIGHBOURS, SLOT_START};
 use crate::dim::Vector;
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
@@ -267,6 +267,7 @@ fn redistribute<const D: usize>(
         .collect::<Result<_>>()?;
     let mut remap = Remap {
         faces: FacePlan::of(sim),
+        index: Vec::new(),
         slots: Vec::new(),
         files: &parsed,
         first: sim.halo().global_index(0),
@@ -340,7 +341,9 @@ impl FacePlan {
 struct Remap<'a> {
     /// The faces of this layout, where there are faces.
     faces: Option<FacePlan>,
-    /// The slots of this layout, built with their row starts for the array after them.
+    /// The slot indices of the rows and the slots of this layout, built with their row starts
+    /// for the arrays after them.
+    index: Vec<u64>,
     slots: Vec<u64>,
     files: &'a [Parsed],
     /// Global index of local particle 0, and the local real particles.
@@ -425,12 +428,16 @@ impl Remap<'_> {
         Ok(())
     }
 
-    /// The slots' row starts and the slots of this layout: a real particle has a row where it
-    /// had one in the file that owned it (with its whole neighbourhood), and each slot of its
-    /// row is that file's slot of the bond to the same neighbour (found by the neighbour's
-    /// reference position); the slots are kept for the array after the starts.
+    /// The slots' row starts, slot indices and slots of this layout: a real particle has a row
+    /// where it had one in the file that owned it (with its whole neighbourhood), and the bond
+    /// of its row to a neighbour has a slot where that file's bond to the same neighbour (found
+    /// by the neighbour's reference position) had one, with its words (a row in a halo may hold
+    /// fewer bonds than the owner's: the slots of the others are left); the indices and the
+    /// slots are kept for the arrays after the starts.
     fn slot_rows(&mut self, plan: &FacePlan, slot_words: usize) -> Result<Vec<u64>> {
-        let mut start = vec![u64::from(u32::MAX); plan.particles];
+        let none = u64::from(u32::MAX);
+        let mut start = vec![none; plan.particles];
+        let mut index: Vec<u64> = Vec::new();
         let mut slots: Vec<u64> = Vec::new();
         // Of each file, the start of every row, to find a row's end (the next start).
         let ends: Vec<Vec<u64>> = self
@@ -441,12 +448,13 @@ impl Remap<'_> {
                     .array(SLOT_START)
                     .map_or(Vec::new(), |a| a.2.clone())
                     .into_iter()
-                    .filter(|&s| s != u64::from(u32::MAX))
+                    .filter(|&s| s != none)
                     .collect();
                 s.sort_unstable();
                 s
             })
             .collect();
+        let dimension = plan.dimension;
         for (i, (g, neighbours)) in plan.rows.iter().enumerate() {
             let (file, k) = self.owner(*g);
             let bad = |reason: String| Error::Checkpoint {
@@ -457,8 +465,8 @@ impl Remap<'_> {
             let s = file
                 .array(SLOT_START)
                 .and_then(|a| a.2.get(k).copied())
-                .unwrap_or(u64::from(u32::MAX));
-            if s == u64::from(u32::MAX) {
+                .unwrap_or(none);
+            if s == none {
                 continue;
             }
             let f = self
@@ -466,19 +474,26 @@ impl Remap<'_> {
                 .iter()
                 .position(|p| std::ptr::eq(p, file))
                 .unwrap_or(0);
+            let their_index = file.array(SLOT_INDEX).map_or(&[][..], |a| &a.2[..]);
             let all = file.array(CRACK_SLOTS).map_or(&[][..], |a| &a.2[..]);
-            let total = (all.len() / slot_words.max(1)) as u64;
-            let end = ends[f].iter().copied().find(|&e| e > s).unwrap_or(total);
-            let dimension = plan.dimension;
             let theirs = file.array(SLOT_NEIGHBOURS).map_or(&[][..], |a| &a.2[..]);
-            start[i] = (slots.len() / slot_words.max(1)) as u64;
+            let total = their_index.len() as u64;
+            let end = ends[f].iter().copied().find(|&e| e > s).unwrap_or(total);
+            let row = their_index
+                .get(s as usize..end as usize)
+                .ok_or_else(|| bad(format!("`{SLOT_INDEX}` is too short")))?;
+            let held: Vec<u64> = row.iter().copied().filter(|&x| x != none).collect();
+            start[i] = index.len() as u64;
             for n in neighbours {
-                let at = (s..end)
-                    .find(|&t| {
-                        let t = t as usize * dimension;
-                        theirs.get(t..t + dimension) == Some(&n[..])
-                    })
-                    .ok_or_else(|| bad(format!("it has no slot of a bond of particle {g}")))?;
+                let at = held.iter().copied().find(|&x| {
+                    let t = x as usize * dimension;
+                    theirs.get(t..t + dimension) == Some(&n[..])
+                });
+                let Some(at) = at else {
+                    index.push(none);
+                    continue;
+                };
+                index.push((slots.len() / slot_words.max(1)) as u64);
                 let at = at as usize * slot_words;
                 let words = all
                     .get(at..at + slot_words)
@@ -486,6 +501,7 @@ impl Remap<'_> {
                 slots.extend_from_slice(words);
             }
         }
+        self.index = index;
         self.slots = slots;
         Ok(start)
     }
@@ -506,6 +522,9 @@ impl StateVisitor for Remap<'_> {
                     v.set(&start);
                     true
                 })
+            } else if name == SLOT_INDEX {
+                v.set(&self.index);
+                Ok(true)
             } else if name == CRACK_SLOTS {
                 v.set(&self.slots);
                 Ok(true)
