@@ -281,7 +281,12 @@ pub fn read<const D: usize>(
         return Err(r.bad("not a tlsph checkpoint".into()));
     }
     let version = r.u32()?;
-    r.expect("the format version", u64::from(VERSION), u64::from(version))?;
+    if version != VERSION {
+        return Err(r.bad(format!(
+            "its format version is {version}, and this tlsph reads version {VERSION} only \
+             (run the case again from the start)"
+        )));
+    }
     for (what, want) in header_counts(sim) {
         let got = r.u64()?;
         r.expect(what, want, got)?;
