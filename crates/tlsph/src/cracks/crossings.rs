@@ -254,8 +254,8 @@ impl<const D: usize> super::Cracks<D> {
     /// their own (a cohesive face, shut, never opened, without a direction, not cut and not
     /// evaluated), and packs the others' in place. Such a face is read again only once its
     /// first test passes, and its crossings are then found again, the same entries in the
-    /// same order (docs/cracks.md, "The crossings released where a face falls back"); so a
-    /// run's results do not depend on when this runs.
+    /// same order (docs/cracks.md, "The crack state released and packed"); so a run's results
+    /// do not depend on when this runs.
     pub(super) fn release_crossings(&mut self) {
         self.since_release += 1;
         if self.since_release < RELEASE_EVERY {
