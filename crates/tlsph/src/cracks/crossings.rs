@@ -19,7 +19,7 @@
 //! then the order of `crossed_faces`).
 
 use super::faces::{crossed_faces, CrossedFace};
-use super::{CrackGeometry, Crossing};
+use super::{CrackGeometry, Crossing, Weights};
 use crate::dim::Vector;
 use crate::particles::Lattice;
 use std::collections::HashMap;
@@ -33,6 +33,8 @@ pub(super) struct Finder<const D: usize> {
     index: HashMap<[i64; D], u32>,
     /// `(source, ghost)` of every ghost, ascending.
     images: Vec<(u32, u32)>,
+    /// The signed weights the crossings name (`Weights`).
+    weights: Weights,
     /// The real particles whose bonds may cross a face (`None`: all of them), as the eager build
     /// searched them (`near_faces`).
     near: Option<Vec<bool>>,
@@ -55,6 +57,7 @@ impl<const D: usize> Finder<D> {
         g: &CrackGeometry<'_, D>,
         index: HashMap<[i64; D], u32>,
         offsets: impl IntoIterator<Item = [i64; D]>,
+        weights: Weights,
         near: Option<Vec<bool>>,
     ) -> Self {
         let mut images: Vec<(u32, u32)> = g
@@ -79,6 +82,7 @@ impl<const D: usize> Finder<D> {
         Finder {
             index,
             images,
+            weights,
             near,
             offsets,
             by_axis,
@@ -150,9 +154,10 @@ impl<const D: usize> Finder<D> {
                 p,
                 cf.axis,
                 Crossing::new(
-                    k as u32,
+                    k - g.bonds.offsets[i] as usize,
                     i as u32,
-                    cf.direction as f64 * orientation * cf.weight,
+                    self.weights
+                        .id(cf.direction as f64 * orientation * cf.weight),
                     &m,
                 ),
             );
@@ -343,7 +348,7 @@ mod tests {
                 );
             }
         }
-        eager.sort_by_key(|&(f, x)| (f, x.owner(), x.bond));
+        eager.sort_by_key(|&(f, x)| (f, x.owner(), x.row_bond()));
         // The hull of the owners, found from both ends at the set-up, is the eager build's.
         let lo = eager.iter().map(|e| e.1.owner() as usize).min();
         let hi = eager.iter().map(|e| e.1.owner() as usize + 1).max();

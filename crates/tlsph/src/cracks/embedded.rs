@@ -82,7 +82,12 @@ impl<const D: usize> Cracks<D> {
                         0.0
                     };
                     if coef != 0.0 {
-                        found.push(Crossing::new(k as u32, a as u32, coef, m));
+                        found.push(Crossing::new(
+                            k - bonds.offsets[a] as usize,
+                            a as u32,
+                            self.weights.id(coef),
+                            m,
+                        ));
                     }
                 }
             }

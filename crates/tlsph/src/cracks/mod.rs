@@ -140,17 +140,62 @@ impl FaceKind {
     }
 }
 
-/// A bond that crosses a face (16 bytes: the owner and the axes its mirror flips share one
-/// word; its slot in [`Jumps::slots`] follows from the owner's row, `Cracks::slot_of`).
+/// A bond that crosses a face (8 bytes: the owner and the axes its mirror flips share one
+/// word; the bond is named by its place in its owner's row, `Cracks::bond_of`, and its signed
+/// weight by its place among the case's weights, [`Weights`]; its slot in [`Jumps::slots`]
+/// follows from the owner's row, `Cracks::slot_of`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Crossing {
-    /// The directed bond (index into the CSR).
-    pub bond: u32,
     /// The particle that owns the bond's row (the low [`OWNER_BITS`] bits) and the axes along
     /// which the mirror `M_kf` flips (bit `OWNER_BITS + a` for axis `a`).
     owner_flips: u32,
-    /// Signed weight `c_kf`.
-    pub coef: f64,
+    /// The directed bond's place in its owner's row of the CSR.
+    row_bond: u16,
+    /// The signed weight `c_kf`, as its index in the case's [`Weights`].
+    weight: u16,
+}
+
+/// The signed weights `c_kf` a case's crossings can take, ascending and each once: `+-w` of
+/// every face a bond offset of the case crosses (`crossed_faces`: 1, or the sums of `1/n!` where
+/// a segment passes an edge or a corner) and the `+-1/2` and `+-1` of the embedded cracks. A
+/// [`Crossing`] names its weight by its index here, so that it holds the value to the bit in two
+/// bytes.
+#[derive(Debug, Clone, Default)]
+pub struct Weights(Vec<f64>);
+
+impl Weights {
+    /// The weights of the crossings of bonds at the lattice offsets `offsets`.
+    pub fn of<const D: usize>(offsets: impl IntoIterator<Item = [i64; D]>) -> Self {
+        let mut all = vec![-1.0, -0.5, 0.5, 1.0];
+        for o in offsets {
+            for cf in crossed_faces(o) {
+                all.extend([-cf.weight, cf.weight]);
+            }
+        }
+        all.sort_by(f64::total_cmp);
+        all.dedup_by(|a, b| a.to_bits() == b.to_bits());
+        assert!(
+            all.len() <= usize::from(u16::MAX),
+            "{} distinct crossing weights exceed what a crossing can name",
+            all.len()
+        );
+        Weights(all)
+    }
+
+    /// The index of weight `c` (one of these).
+    pub fn id(&self, c: f64) -> u16 {
+        let id = self
+            .0
+            .binary_search_by(|w| w.total_cmp(&c))
+            .unwrap_or_else(|_| panic!("a crossing weight {c} outside the case's weights"));
+        id as u16
+    }
+
+    /// The weight of index `id`.
+    #[inline]
+    pub fn value(&self, id: u16) -> f64 {
+        self.0[usize::from(id)]
+    }
 }
 
 /// The bits of [`Crossing`]'s word that hold its owner: a rank holds fewer than `2^29`
@@ -158,21 +203,38 @@ pub struct Crossing {
 const OWNER_BITS: u32 = 29;
 
 impl Crossing {
-    /// The crossing of `bond` (in the row of `owner`) with weight `coef` and the mirror
-    /// `mirror` (diagonal signs, each `+1` or `-1`).
-    pub fn new<const D: usize>(bond: u32, owner: u32, coef: f64, mirror: &Vector<D>) -> Self {
+    /// The crossing of the bond at place `row_bond` in the row of `owner`, with the weight of
+    /// index `weight` ([`Weights::id`]) and the mirror `mirror` (diagonal signs, each `+1` or
+    /// `-1`).
+    pub fn new<const D: usize>(
+        row_bond: usize,
+        owner: u32,
+        weight: u16,
+        mirror: &Vector<D>,
+    ) -> Self {
         assert!(
             owner < 1 << OWNER_BITS,
             "particle {owner} is beyond the 2^{OWNER_BITS} slots a rank's crossings can name"
         );
+        let row_bond = u16::try_from(row_bond).unwrap_or_else(|_| {
+            panic!(
+                "bond {row_bond} of particle {owner}: a crossing names at most 65536 bonds a row"
+            )
+        });
         let flips = (0..D)
             .filter(|&a| mirror[a] < 0.0)
             .fold(0u32, |m, a| m | (1 << (OWNER_BITS as usize + a)));
         Crossing {
-            bond,
             owner_flips: owner | flips,
-            coef,
+            row_bond,
+            weight,
         }
+    }
+
+    /// The bond's place in its owner's row.
+    #[inline]
+    pub fn row_bond(&self) -> u32 {
+        u32::from(self.row_bond)
     }
 
     /// The particle that owns the bond's row.
@@ -258,6 +320,8 @@ pub struct Cracks<const D: usize> {
     /// face first nears its strength).
     range: Vec<(u32, u32)>,
     crossings: Vec<Crossing>,
+    /// The signed weights the crossings name.
+    weights: Weights,
     /// What finds the crossings of a face when they are first needed (`crossings`).
     finder: Finder<D>,
     /// Whether each face passed the first test of its step (its particles' stress) since the
@@ -518,7 +582,8 @@ impl<const D: usize> Cracks<D> {
                 a
             });
         let near = near_faces(lattice, g, &cracks.sides[..faces], reach);
-        cracks.finder = Finder::new(g, index, offsets, near);
+        cracks.weights = Weights::of(offsets.iter().copied());
+        cracks.finder = Finder::new(g, index, offsets, cracks.weights.clone(), near);
         cracks.range = vec![UNBUILT; faces];
         cracks
             .range
@@ -710,7 +775,7 @@ impl<const D: usize> Cracks<D> {
     pub(super) fn ensure_slots(&mut self, f: usize) {
         for c in self.span(f) {
             let x = self.crossings[c];
-            self.add_slot(x.owner() as usize, x.bond);
+            self.add_slot(x.owner() as usize, self.bond_of(&x) as u32);
         }
     }
 
@@ -718,7 +783,19 @@ impl<const D: usize> Cracks<D> {
     #[inline]
     fn slot_of(&self, x: &Crossing) -> usize {
         let o = x.owner() as usize;
-        self.jumps.index[(self.jumps.start[o] + x.bond - self.rows[o]) as usize] as usize
+        self.jumps.index[(self.jumps.start[o] + x.row_bond()) as usize] as usize
+    }
+
+    /// The directed bond of crossing `x` (its index in the bonds' CSR).
+    #[inline]
+    pub fn bond_of(&self, x: &Crossing) -> usize {
+        (self.rows[x.owner() as usize] + x.row_bond()) as usize
+    }
+
+    /// The signed weight `c_kf` of crossing `x`.
+    #[inline]
+    pub fn coef_of(&self, x: &Crossing) -> f64 {
+        self.weights.value(x.weight)
     }
 
     /// The key of each face, `global lower particle x D + axis` (the embedded cracks after the
@@ -824,7 +901,7 @@ impl<const D: usize> Cracks<D> {
         let mut out = std::collections::HashSet::new();
         for f in 0..self.len() {
             if self.cut[f] {
-                out.extend(self.crossings(f).iter().map(|x| x.bond));
+                out.extend(self.crossings(f).iter().map(|x| self.bond_of(x) as u32));
             }
         }
         out

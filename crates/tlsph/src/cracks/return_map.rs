@@ -35,8 +35,8 @@ impl<const D: usize> Cracks<D> {
     fn traction_along(&self, f: usize, n: &Vector<D>, host: &StepHost<'_, D>) -> (f64, f64) {
         let mut g = 0.0;
         for x in self.crossings(f) {
-            let force = host.pair_force(x.bond as usize, x.owner() as usize);
-            g += x.coef * n.component_mul(&x.mirror::<D>()).dot(&force);
+            let force = host.pair_force(self.bond_of(x), x.owner() as usize);
+            g += self.coef_of(x) * n.component_mul(&x.mirror::<D>()).dot(&force);
         }
         let projected = self.area * n.dot(&self.normal[f]);
         (0.5 * g / projected, projected)
@@ -55,12 +55,13 @@ impl<const D: usize> Cracks<D> {
             None => out.push((p as u32, w)),
         };
         for x in self.crossings(f) {
-            let (j, g) = host.pair_gradient(x.bond as usize, x.owner() as usize);
-            let w = n.component_mul(&x.mirror::<D>()) * x.coef;
+            let (j, g) = host.pair_gradient(self.bond_of(x), x.owner() as usize);
+            let w = n.component_mul(&x.mirror::<D>()) * self.coef_of(x);
             let outer = w * g.transpose();
             add(x.owner() as usize, outer);
             add(j, outer);
         }
+        out.shrink_to_fit();
         out
     }
 
@@ -313,39 +314,50 @@ impl<const D: usize> Cracks<D> {
         let owned = self.owned_faces();
         // A face without crossings that nears its strength, marked in the tests' results.
         let nearing = Some((Vector::<D>::zeros(), f64::INFINITY, false));
-        let (mut examined, near): (Vec<Option<Examined<D>>>, Vec<bool>) = owned
+        // Only the faces that pass the first test are listed (in face order): the others stay
+        // shut.
+        let mut examined: Vec<(usize, Option<Examined<D>>)> = owned
             .clone()
             .into_par_iter()
             .with_min_len(256)
-            .map(|f| {
+            .filter_map(|f| {
                 if self.embedded[f] {
-                    return (Some((Vector::<D>::zeros(), f64::NAN, false)), true);
+                    return Some((f, Some((Vector::<D>::zeros(), f64::NAN, false))));
                 }
-                match self.trial_direction(f, host) {
-                    None => (None, false),
-                    Some((n, directed)) if self.is_built(f) => {
-                        (self.examine_along(f, n, directed, host), true)
+                match self.trial_direction(f, host)? {
+                    (n, directed) if self.is_built(f) => {
+                        Some((f, self.examine_along(f, n, directed, host)))
                     }
-                    Some(_) => (nearing, true),
+                    _ => Some((f, nearing)),
                 }
             })
-            .unzip();
-        for (f, near) in owned.clone().zip(near) {
-            self.neared[f] |= near;
+            .collect();
+        for &(f, _) in &examined {
+            self.neared[f] = true;
         }
-        let found: Vec<usize> = owned
-            .clone()
-            .filter(|&f| !self.embedded[f] && examined[f - owned.start] == nearing)
+        let found: Vec<usize> = examined
+            .iter()
+            .filter(|&&(f, e)| !self.embedded[f] && e == nearing)
+            .map(|e| e.0)
             .collect();
         if !found.is_empty() {
             let g = Self::geometry(host.particles(), host.halo(), host.topology());
             self.build_crossings(&g, &found);
-            let again: Vec<_> = found.par_iter().map(|&f| self.examine(f, host)).collect();
-            for (&f, result) in found.iter().zip(again) {
-                examined[f - owned.start] = result;
+            let mut again = found
+                .par_iter()
+                .map(|&f| self.examine(f, host))
+                .collect::<Vec<_>>();
+            let mut again = again.drain(..);
+            for e in examined
+                .iter_mut()
+                .filter(|e| e.1 == nearing && !self.embedded[e.0])
+            {
+                e.1 = again
+                    .next()
+                    .expect("a second test of each face found nearing");
             }
         }
-        for (f, found) in self.owned_faces().zip(examined) {
+        for (f, found) in examined {
             let Some((n, t, directed)) = found else {
                 continue;
             };
@@ -748,7 +760,7 @@ impl<const D: usize> Cracks<D> {
                     let mut b = Vector::<D>::zeros();
                     while k < list.len() && list[k].owner() == owner {
                         let x = list[k];
-                        b += host.bond_area(x.bond as usize, owner as usize) * x.coef;
+                        b += host.bond_area(self.bond_of(&x), owner as usize) * self.coef_of(&x);
                         k += 1;
                     }
                     of_face.push((owner, b));
@@ -798,10 +810,11 @@ impl<const D: usize> Cracks<D> {
             grouped[fill[g]] = e;
             fill[g] += 1;
         }
-        // The pattern, row by row (sparse: faces that share an owner); `place[b]` is where
-        // face b sits in the row being assembled. The terms of each row are kept in the order
-        // of the owners, the order their entries are summed in: a row visits its owners
-        // ascending (`of_row`, each owner by its entry in `grouped`).
+        // The pattern, row by row (sparse: faces that share an owner), each column in the order
+        // it first appears as a row visits its owners ascending (`of_row`, each owner by its
+        // entry in `grouped`) and their faces; `place[b]` marks a face already in the row
+        // being assembled. The terms themselves are not kept: `Coupling::entries_of` forms
+        // them again in this order, the order their entries are summed in.
         let group_cluster: Vec<u32> = (0..dense.len())
             .map(|g| clusters.of[column[grouped[start[g]].1 as usize] as usize])
             .collect();
@@ -811,51 +824,31 @@ impl<const D: usize> Cracks<D> {
                 of_row[grouped[k].1 as usize].push((g as u32, k as u32));
             }
         }
-        let (pattern, terms): (Vec<Vec<u32>>, Vec<Vec<Term>>) = of_row
+        for groups in &mut of_row {
+            groups.shrink_to_fit();
+        }
+        let pattern: Vec<Vec<u32>> = of_row
             .par_iter()
-            .enumerate()
             .map_init(
-                || vec![u32::MAX; n],
-                |place, (a, groups)| {
-                    let terms: usize = groups
-                        .iter()
-                        .map(|&(g, _)| start[g as usize + 1] - start[g as usize])
-                        .sum();
-                    let mut row: Vec<u32> = Vec::with_capacity(terms);
-                    let mut list: Vec<Term> = Vec::with_capacity(terms);
-                    let fa = active[a] as usize;
-                    for &(g, k) in groups {
-                        let x = &grouped[k as usize];
+                || vec![false; n],
+                |placed, groups| {
+                    let mut row: Vec<u32> = Vec::new();
+                    for &(g, _) in groups {
                         for y in &grouped[start[g as usize]..start[g as usize + 1]] {
-                            let fb = active[y.1 as usize] as usize;
-                            let (pos, first) = match place[y.1 as usize] {
-                                u32::MAX => {
-                                    place[y.1 as usize] = row.len() as u32;
-                                    row.push(y.1);
-                                    (row.len() as u32 - 1, true)
-                                }
-                                c => (c, false),
-                            };
-                            list.push(Term {
-                                pos,
-                                group: g,
-                                factors: Term::factors(
-                                    &self.direction[fa],
-                                    &self.direction[fb],
-                                    &x.2,
-                                    &y.2,
-                                ),
-                                first,
-                            });
+                            if !placed[y.1 as usize] {
+                                placed[y.1 as usize] = true;
+                                row.push(y.1);
+                            }
                         }
                     }
                     for &e in &row {
-                        place[e as usize] = u32::MAX;
+                        placed[e as usize] = false;
                     }
-                    (row, list)
+                    row.shrink_to_fit();
+                    row
                 },
             )
-            .unzip();
+            .collect();
         Coupling {
             projected,
             weights,
@@ -867,9 +860,11 @@ impl<const D: usize> Cracks<D> {
                 .collect(),
             owners: dense,
             group_cluster,
+            direction: active.iter().map(|&f| self.direction[f as usize]).collect(),
             pattern,
-            terms,
+            of_row,
             group_faces: grouped.iter().map(|e| e.1).collect(),
+            group_weight: grouped.iter().map(|e| e.2).collect(),
             group_start: start,
             entries: vec![Vec::new(); n],
         }
@@ -936,7 +931,10 @@ impl<const D: usize> Cracks<D> {
         let fresh: Vec<(usize, Vec<f64>)> = rows
             .par_iter()
             .filter(|&&h| stale[h])
-            .map(|&h| (h, coupling.entries_of(h, system)))
+            .map_init(
+                || vec![u32::MAX; coupling.pattern.len()],
+                |place, &h| (h, coupling.entries_of(h, system, place)),
+            )
             .collect();
         for (h, e) in fresh {
             coupling.entries[h] = e;
@@ -1139,6 +1137,7 @@ impl<const D: usize> Cracks<D> {
             jumps,
             crossings,
             direction,
+            weights,
             ..
         } = self;
         // The faces that changed: the others add nothing.
@@ -1150,7 +1149,7 @@ impl<const D: usize> Cracks<D> {
                 let n = direction[held[h] as usize];
                 for &[c, s] in &entries[starts[h] as usize..starts[h + 1] as usize] {
                     let x = crossings[c as usize];
-                    let v = n.component_mul(&x.mirror::<D>()) * (x.coef * d);
+                    let v = n.component_mul(&x.mirror::<D>()) * (weights.value(x.weight) * d);
                     let slot = &mut slots[s as usize];
                     if rate {
                         slot.rate += v;
@@ -1214,8 +1213,11 @@ impl<const D: usize> Cracks<D> {
     /// tractions and the sums of the weights of the faces' owners); stores the new tractions.
     /// Collective over ranks.
     pub fn opening_work(&mut self, host: &StepHost<'_, D>, heat: &mut [f64]) {
-        let weight =
-            |x: &Crossing| (host.bond_area(x.bond as usize, x.owner() as usize) * x.coef).norm();
+        let (rows, weights) = (&self.rows, &self.weights);
+        let weight = |x: &Crossing| {
+            let bond = (rows[x.owner() as usize] + x.row_bond()) as usize;
+            (host.bond_area(bond, x.owner() as usize) * weights.value(x.weight)).norm()
+        };
         // The owner's new traction, and the sum of the weights where the face did work.
         let mut mine = Vec::new();
         for f in self.owned_faces() {
@@ -1314,14 +1316,19 @@ struct Coupling<const D: usize> {
     tangent: Vec<f64>,
     /// The shear modulus `G / V0` of each owner (Pa/m^D).
     shear_modulus: Vec<f64>,
-    /// The columns (active faces) of each row's entries.
+    /// The direction `n_f` of each active face.
+    direction: Vec<Vector<D>>,
+    /// The columns (active faces) of each row's entries, in the order they first appear in
+    /// its terms.
     pattern: Vec<Vec<u32>>,
-    /// The terms of each row's entries, in the order they are summed.
-    terms: Vec<Vec<Term>>,
-    /// The rows (active faces) with a term of each owner: those of owner `g` are
-    /// `group_faces[group_start[g]..group_start[g + 1]]`.
+    /// The owners of each row, ascending, as `(owner, the row's entry in group_faces)`: the
+    /// terms of row `f` are those of its owners `g` with each face of `g`, in this order.
+    of_row: Vec<Vec<(u32, u32)>>,
+    /// The rows (active faces) with a term of each owner, and the owner's weight vector `b_f`
+    /// of each: those of owner `g` are `group_faces[group_start[g]..group_start[g + 1]]`.
     group_start: Vec<usize>,
     group_faces: Vec<u32>,
+    group_weight: Vec<Vector<D>>,
     /// Each row's entries `(column, K_fg)...` at the owners' stiffness so far (empty before the
     /// first iteration).
     entries: Vec<Vec<f64>>,
@@ -1329,21 +1336,40 @@ struct Coupling<const D: usize> {
 
 impl<const D: usize> Coupling<D> {
     /// The entries `(column, K_fg)...` of row `h` at the owners' current stiffness, each the
-    /// sum of its terms in their order.
-    fn entries_of(&self, h: usize, system: &System) -> Vec<f64> {
+    /// sum of its terms in their order (`of_row`); `place` is a scratch of one slot per active
+    /// face, all `u32::MAX`, and is left so.
+    fn entries_of(&self, h: usize, system: &System, place: &mut [u32]) -> Vec<f64> {
         let mut row = Vec::with_capacity(2 * self.pattern[h].len());
-        for &b in &self.pattern[h] {
-            row.extend([system.column[b as usize] as f64, 0.0]);
+        for (pos, &b) in self.pattern[h].iter().enumerate() {
+            row.extend([system.column[b as usize] as f64, f64::NAN]);
+            place[b as usize] = pos as u32;
         }
-        for t in &self.terms[h] {
-            let g = t.group as usize;
-            let v = t.entry::<D>(self.tangent[g], self.shear_modulus[g]) / self.projected[h];
-            let e = &mut row[2 * t.pos as usize + 1];
-            if t.first {
-                *e = v;
-            } else {
-                *e += v;
+        let mut set = vec![false; self.pattern[h].len()];
+        for &(g, k) in &self.of_row[h] {
+            let g = g as usize;
+            let bf = &self.group_weight[k as usize];
+            let (uniaxial, shear) = (self.tangent[g], self.shear_modulus[g]);
+            for e in self.group_start[g]..self.group_start[g + 1] {
+                let b = self.group_faces[e] as usize;
+                let term = Term::new(
+                    &self.direction[h],
+                    &self.direction[b],
+                    bf,
+                    &self.group_weight[e],
+                );
+                let v = term.entry::<D>(uniaxial, shear) / self.projected[h];
+                let pos = place[b] as usize;
+                let entry = &mut row[2 * pos + 1];
+                if set[pos] {
+                    *entry += v;
+                } else {
+                    *entry = v;
+                    set[pos] = true;
+                }
             }
+        }
+        for &b in &self.pattern[h] {
+            place[b as usize] = u32::MAX;
         }
         row
     }
@@ -1361,20 +1387,21 @@ impl<const D: usize> Coupling<D> {
 /// `(lambda + 2 G)(n_f . n_g)(b_f . b_g)`, stiffer than the solid on every oblique bond;
 /// docs/cracks.md, "The coupling of an isotropic solid".) In 1D the two forms are one, and the
 /// uniaxial one is kept as it was computed, so that 1D runs did not change.
-#[derive(Clone)]
 struct Term {
-    /// The entry's place in its row.
-    pos: u32,
-    /// The owner (`Coupling::owners`).
-    group: u32,
     /// In 2D and 3D `(n_f . b_f)(n_g . b_g)` and `(n_f . n_g)(b_f . b_g) + (n_f . b_g)(n_g .
     /// b_f)`; in 1D `b_f . b_g` and `n_f . n_g` (`Term::factors`).
     factors: [f64; 2],
-    /// The first term of its entry (which it sets rather than adds to).
-    first: bool,
 }
 
 impl Term {
+    /// The term of faces `f` and `g` (directions `nf`, `ng`) at an owner whose weight vectors
+    /// are `bf` and `bg`.
+    fn new<const D: usize>(nf: &Vector<D>, ng: &Vector<D>, bf: &Vector<D>, bg: &Vector<D>) -> Self {
+        Term {
+            factors: Self::factors(nf, ng, bf, bg),
+        }
+    }
+
     /// The factors of the term of faces `f` and `g` (directions `nf`, `ng`) at an owner whose
     /// weight vectors are `bf` and `bg`.
     fn factors<const D: usize>(
@@ -1475,12 +1502,7 @@ mod tests {
         let eps = 0.5 * (grad + grad.transpose());
         let sigma = Matrix3::identity() * (lame * eps.trace()) + eps * (2.0 * shear);
         let hooke = (nf * bf.transpose()).dot(&sigma);
-        let term = Term {
-            pos: 0,
-            group: 0,
-            factors: Term::factors(&nf, &ng, &bf, &bg),
-            first: true,
-        };
+        let term = Term::new(&nf, &ng, &bf, &bg);
         let entry = term.entry::<3>(lame + 2.0 * shear, shear);
         assert!(
             (entry - hooke).abs() <= 1e-12 * hooke.abs(),
@@ -1488,24 +1510,15 @@ mod tests {
         );
         // Bonds along the opening see the uniaxial stiffness, bonds across it the shear modulus.
         let x = Vector::<3>::x();
-        let along = Term {
-            factors: Term::factors(&x, &x, &x, &x),
-            ..term.clone()
-        };
+        let along = Term::new(&x, &x, &x, &x);
         assert!((along.entry::<3>(lame + 2.0 * shear, shear) - (lame + 2.0 * shear)).abs() < 1.0);
         let y = Vector::<3>::y();
-        let across = Term {
-            factors: Term::factors(&x, &x, &y, &y),
-            ..term.clone()
-        };
+        let across = Term::new(&x, &x, &y, &y);
         assert!((across.entry::<3>(lame + 2.0 * shear, shear) - shear).abs() < 1.0);
         // In 1D the term is the uniaxial stiffness times b_f b_g.
         let one = Vector::<1>::new(1.0);
         let b1 = Vector::<1>::new(-2.5);
-        let uniaxial = Term {
-            factors: Term::factors(&one, &one, &b1, &b1),
-            ..term
-        };
+        let uniaxial = Term::new(&one, &one, &b1, &b1);
         assert_eq!(uniaxial.entry::<1>(3.0, 1.0), 6.25 * 3.0);
     }
 }

@@ -19,7 +19,7 @@
 //!
 //! The larger of the two plus the fixed part of a run ([`FIXED_BYTES`]) is the estimate. What a
 //! run adds that the geometry cannot tell is not in it, only bounded: the crossings of the
-//! cohesive faces, found when a face first nears its strength (16 B each, about 145 per
+//! cohesive faces, found when a face first nears its strength (8 B each, about 145 per
 //! particle in 3D: [`Estimate::crossings_bytes`] if every face neared it; released again where
 //! a face falls back), the jump slots of the bonds that cross the faces that open (a slot of
 //! 56 B in 3D for each such bond, and a 4-byte slot index for every bond of its particle;

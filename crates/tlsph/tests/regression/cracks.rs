@@ -276,15 +276,9 @@ history_interval = 1.0e-8
     let dx = s0.topology().lattice().spacing;
     // The pairs across the interface: every bond that crosses a contact face.
     let across: Vec<(usize, usize)> = {
-        let cut = (0..s0.damage().faces().expect("cell faces").len())
-            .flat_map(|f| {
-                s0.damage()
-                    .faces()
-                    .expect("cell faces")
-                    .crossings(f)
-                    .iter()
-                    .map(|x| x.bond)
-            })
+        let faces = s0.damage().faces().expect("cell faces");
+        let cut = (0..faces.len())
+            .flat_map(|f| faces.crossings(f).iter().map(|x| faces.bond_of(x) as u32))
             .collect::<std::collections::HashSet<u32>>();
         (0..s0.len())
             .flat_map(|i| s0.topology().bonds().row(i).map(move |k| (i, k)))
