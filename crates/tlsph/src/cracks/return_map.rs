@@ -346,8 +346,8 @@ impl<const D: usize> Cracks<D> {
             let mut again = found
                 .par_iter()
                 .map(|&f| self.examine(f, host))
-                .collect::<Vec<_>>();
-            let mut again = again.drain(..);
+                .collect::<Vec<_>>()
+                .into_iter();
             for e in examined
                 .iter_mut()
                 .filter(|e| e.1 == nearing && !self.embedded[e.0])
@@ -812,7 +812,7 @@ impl<const D: usize> Cracks<D> {
         }
         // The pattern, row by row (sparse: faces that share an owner), each column in the order
         // it first appears as a row visits its owners ascending (`of_row`, each owner by its
-        // entry in `grouped`) and their faces; `place[b]` marks a face already in the row
+        // entry in `grouped`) and their faces; `placed[b]` marks a face already in the row
         // being assembled. The terms themselves are not kept: `Coupling::entries_of` forms
         // them again in this order, the order their entries are summed in.
         let group_cluster: Vec<u32> = (0..dense.len())
