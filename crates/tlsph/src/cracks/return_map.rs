@@ -932,7 +932,7 @@ impl<const D: usize> Cracks<D> {
             .par_iter()
             .filter(|&&h| stale[h])
             .map_init(
-                || vec![u32::MAX; coupling.pattern.len()],
+                || vec![0; coupling.pattern.len()],
                 |place, &h| (h, coupling.entries_of(h, system, place)),
             )
             .collect();
@@ -1337,14 +1337,16 @@ struct Coupling<const D: usize> {
 impl<const D: usize> Coupling<D> {
     /// The entries `(column, K_fg)...` of row `h` at the owners' current stiffness, each the
     /// sum of its terms in their order (`of_row`); `place` is a scratch of one slot per active
-    /// face, all `u32::MAX`, and is left so.
+    /// face. The pattern lists the columns in the order they first appear in that order, so a
+    /// term is the first of its entry (which it sets rather than adds to) where its column is
+    /// the next not yet set.
     fn entries_of(&self, h: usize, system: &System, place: &mut [u32]) -> Vec<f64> {
         let mut row = Vec::with_capacity(2 * self.pattern[h].len());
         for (pos, &b) in self.pattern[h].iter().enumerate() {
             row.extend([system.column[b as usize] as f64, f64::NAN]);
             place[b as usize] = pos as u32;
         }
-        let mut set = vec![false; self.pattern[h].len()];
+        let mut set = 0;
         for &(g, k) in &self.of_row[h] {
             let g = g as usize;
             let bf = &self.group_weight[k as usize];
@@ -1360,16 +1362,13 @@ impl<const D: usize> Coupling<D> {
                 let v = term.entry::<D>(uniaxial, shear) / self.projected[h];
                 let pos = place[b] as usize;
                 let entry = &mut row[2 * pos + 1];
-                if set[pos] {
+                if pos < set {
                     *entry += v;
                 } else {
                     *entry = v;
-                    set[pos] = true;
+                    set += 1;
                 }
             }
-        }
-        for &b in &self.pattern[h] {
-            place[b as usize] = u32::MAX;
         }
         row
     }
