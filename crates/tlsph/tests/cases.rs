@@ -672,10 +672,7 @@ fn spall_in_a_plate_with_free_edges_is_on_the_cell_faces() {
     // The faces left are the contact between flyer and target: no cohesive face.
     let faces = p.sim.damage().faces().expect("the contact faces");
     assert!(!faces.is_empty());
-    assert!(faces
-        .kind
-        .iter()
-        .all(|k| matches!(k, tlsph::cracks::FaceKind::Contact)));
+    assert!((0..faces.len()).all(|f| matches!(faces.kind(f), tlsph::cracks::FaceKind::Contact)));
     assert!(p.sim.damage().planes().map_or(0, cohesive) > 100);
 }
 
@@ -695,7 +692,7 @@ fn notches_are_checked() {
         .sim
         .damage()
         .faces()
-        .is_some_and(|c| (0..c.len()).any(|f| c.kind[f] == tlsph::cracks::FaceKind::Notch)));
+        .is_some_and(|c| (0..c.len()).any(|f| c.kind(f) == tlsph::cracks::FaceKind::Notch)));
     for (crack, key, what) in [
         (notch.replace("target", "plate"), "crack.0.body", "no body"),
         (

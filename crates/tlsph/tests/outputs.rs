@@ -172,10 +172,10 @@ fn check_cracks<const D: usize>(dir: &Path, sim: &tlsph::Simulation<D>, shape: u
     for (k, &f) in damaged.iter().enumerate() {
         assert_eq!(face[k], f as f64);
         assert_eq!(damage[k], c.damage(f));
-        assert_eq!(opening[k], c.opening[f]);
+        assert_eq!(opening[k], c.opening(f));
         assert_eq!(cut[k], f64::from(u8::from(c.cut[f])));
         for a in 0..D {
-            assert_eq!(direction[3 * k + a], c.direction[f][a]);
+            assert_eq!(direction[3 * k + a], c.direction(f)[a]);
             let [p, q] = c.sides[f];
             let mid = 0.5 * (x[p as usize][a] + x[q as usize][a]);
             let centre: f64 = (0..points)

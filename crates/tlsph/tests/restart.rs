@@ -75,7 +75,7 @@ fn bits<const D: usize>(s: &Simulation<D>) -> Vec<u64> {
         out.extend(planes.opening.iter().map(|v| v.to_bits()));
     }
     if let Some(c) = damage.faces() {
-        out.extend(c.opening.iter().map(|v| v.to_bits()));
+        out.extend(c.all_openings().iter().map(|v| v.to_bits()));
         out.extend(c.cut.iter().map(|&c| u64::from(c)));
     }
     out

@@ -231,10 +231,8 @@ fn openable<const D: usize>(s: &Simulation<D>) -> Openable {
     let cracks = s.damage().model::<Cracks<D>>();
     let faces = |kind: fn(&FaceKind) -> bool| {
         cracks.map_or(0, |c| {
-            c.kind
-                .iter()
-                .zip(&c.embedded)
-                .filter(|(k, &e)| !e && kind(k))
+            (0..c.len())
+                .filter(|&f| !c.embedded[f] && kind(&c.kind(f)))
                 .count()
         })
     };

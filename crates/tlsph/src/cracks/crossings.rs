@@ -272,13 +272,13 @@ impl<const D: usize> super::Cracks<D> {
             let quiet = !self.embedded[f]
                 && !self.neared[f]
                 && self.is_built(f)
-                && matches!(self.kind[f], super::FaceKind::Cohesive { .. })
+                && matches!(self.kind(f), super::FaceKind::Cohesive { .. })
                 && !self.cut[f]
                 && !self.evaluated[f]
-                && self.opening[f] == 0.0
-                && self.opening_old[f] == 0.0
-                && self.damage_opening[f] == 0.0
-                && self.direction[f] == zero;
+                && self.openings.get(f).opening == 0.0
+                && self.openings.get(f).opening_old == 0.0
+                && self.openings.get(f).damage_opening == 0.0
+                && self.openings.get(f).direction == zero;
             if quiet {
                 self.range[f] = super::UNBUILT;
             }
@@ -308,6 +308,7 @@ impl<const D: usize> super::Cracks<D> {
         }
         self.crossings.truncate(end as usize);
         self.crossings.shrink_to(end as usize + end as usize / 4);
+        self.openings.release();
     }
 }
 

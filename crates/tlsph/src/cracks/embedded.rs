@@ -14,7 +14,6 @@ impl<const D: usize> Cracks<D> {
     /// its ghost images) carries the whole jump, a bond that ends at the particle half of it.
     pub(super) fn embed(&mut self, f: usize, n: Vector<D>, bonds: &Bonds) {
         let i = self.sides[f][0] as usize;
-        self.normal[f] = n;
         let (x0, ghost_source, ghost_sign) = &self.geometry;
         let real = x0.len() - ghost_source.len();
         let source = |p: usize| {
@@ -103,8 +102,9 @@ impl<const D: usize> Cracks<D> {
     pub(crate) fn restore_embedded(&mut self, bonds: &Bonds) {
         for f in 0..self.len() {
             let (a, b) = self.range[f];
-            if self.embedded[f] && a == b && self.direction[f] != Vector::<D>::zeros() {
-                let n = self.direction[f];
+            if self.embedded[f] && a == b && self.openings.get(f).direction != Vector::<D>::zeros()
+            {
+                let n = self.openings.get(f).direction;
                 self.embed(f, n, bonds);
             }
         }

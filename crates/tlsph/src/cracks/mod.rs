@@ -90,6 +90,7 @@ mod faces;
 mod law;
 mod model;
 mod notch;
+mod openings;
 mod ranks;
 mod return_map;
 
@@ -105,6 +106,8 @@ use crate::halo::Period;
 use crate::particles::Lattice;
 use band::Band;
 use crossings::{site_of, Finder};
+pub use openings::FaceOpening;
+use openings::Openings;
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -277,30 +280,21 @@ pub struct CrackGeometry<'a, const D: usize> {
 /// The faces of a simulation and their state.
 #[derive(Debug, Clone, Default)]
 pub struct Cracks<const D: usize> {
-    /// Kind of each face.
-    pub kind: Vec<FaceKind>,
+    /// The kinds of the case's faces, each once (`kind_index` names them).
+    kinds: Vec<FaceKind>,
+    /// The kind of each face, its place in `kinds`.
+    kind_index: Vec<u16>,
     /// Lower and upper particle of each face (the upper may be a ghost).
     pub sides: Vec<[u32; 2]>,
-    /// Normal `N_f` of each face, from its lower to its upper cell, in the case's frame.
-    pub normal: Vec<Vector<D>>,
-    /// Opening direction `n_f` (zero while a cohesive face has not started to open).
-    pub direction: Vec<Vector<D>>,
-    /// The offset `o_f` of each face's crack plane `(x - c_f) . n_f = o_f` (m) and the crack it
-    /// belongs to (the key of the crack's first face), set when it starts to open (`band`).
-    plane_offset: Vec<f64>,
-    crack: Vec<u64>,
-    /// Opening `delta_f` (m).
-    pub opening: Vec<f64>,
-    /// Opening at the start of the step (m).
-    pub opening_old: Vec<f64>,
-    /// The damage opening `omega_f <= delta_f` (m): the face's own share of its opening, which
-    /// its Cochran-Banner law softens with and which cuts it at `D_c` (the opening itself where
-    /// the face stands for itself alone, see "The comb's share" in the module docs).
-    pub damage_opening: Vec<f64>,
-    /// `omega_f` at the start of the step (m).
-    damage_opening_old: Vec<f64>,
-    /// How much each face opened in the last step (m; 0 where it did not).
-    increment: Vec<f64>,
+    /// The lattice's axes in the case's frame: the normal `N_f` of a face normal to axis `a`,
+    /// from its lower to its upper cell (`Cracks::normal`).
+    axes: Vec<Vector<D>>,
+    /// The state of the faces that have left their rest: their opening directions, crack
+    /// planes, openings, damage openings (the face's own share of its opening, which its
+    /// Cochran-Banner law softens with and which cuts it at `D_c`: the opening itself where the
+    /// face stands for itself alone, see "The comb's share" in the module docs), increments,
+    /// tractions and cut times (`openings`).
+    openings: Openings<D>,
     /// The key of each face, `global lower particle x D + axis` (the embedded cracks after the
     /// faces): ascending, the global face order (`ranks`).
     key: Vec<u64>,
@@ -309,12 +303,8 @@ pub struct Cracks<const D: usize> {
     /// The face this rank holds of each active face of the last step, in the global order
     /// (`None` where it holds none).
     last_active: Vec<Option<u32>>,
-    /// Traction `T_f` at the end of the last step where it was evaluated (Pa), NaN elsewhere.
-    pub traction: Vec<f64>,
     /// Cohesive faces cut by damage.
     pub cut: Vec<bool>,
-    /// Time each face was cut (s), NaN while intact.
-    pub cut_time: Vec<f64>,
     /// Crossings of each face: `crossings[range[f].0..range[f].1]`, by owner; [`UNBUILT`]
     /// while a face's crossings have not been found (`crossings`: they are found when the
     /// face first nears its strength).
@@ -468,8 +458,13 @@ impl<const D: usize> Cracks<D> {
             area: lattice.spacing.powi(D as i32 - 1),
             regularisation,
             spacing: lattice.spacing,
+            axes: (0..D)
+                .map(|a| lattice.rotation.column(a).into_owned())
+                .collect(),
             ..Default::default()
         };
+        // The directions of the contact and notch faces.
+        let mut directions = Vec::new();
         let n = g.x0.len();
         let sites: Vec<[i64; D]> = g.x0.iter().map(|x| site_of(lattice, x)).collect();
         let index: HashMap<[i64; D], u32> = sites
@@ -493,7 +488,7 @@ impl<const D: usize> Cracks<D> {
                 let Some((kind, contact)) = kind_of(p, source(q as usize), q as usize) else {
                     continue;
                 };
-                let normal = lattice.rotation.column(a).into_owned();
+                let normal = cracks.axes[a];
                 let direction = match contact {
                     Some(d) => {
                         let d = d * d.dot(&normal).signum();
@@ -505,15 +500,14 @@ impl<const D: usize> Cracks<D> {
                     None => Vector::<D>::zeros(),
                 };
                 cracks.key.push((p * D + a) as u64);
-                cracks.kind.push(kind);
+                cracks.push_kind(kind);
                 cracks.sides.push([p as u32, q]);
-                cracks.normal.push(normal);
-                cracks.direction.push(direction);
-                cracks.plane_offset.push(0.0);
-                cracks.crack.push(0);
+                if direction != Vector::<D>::zeros() {
+                    directions.push((cracks.sides.len() - 1, direction));
+                }
             }
         }
-        let faces = cracks.kind.len();
+        let faces = cracks.sides.len();
         // The band (see `band`): its reach is that of the bonds, in lattice steps.
         let reach = (0..g.real)
             .flat_map(|i| g.bonds.row(i).map(move |k| (i, k)))
@@ -536,24 +530,17 @@ impl<const D: usize> Cracks<D> {
             if let Some(kind) = embedded_of(p) {
                 any_embedded = true;
                 cracks.key.push((g.real * D + p) as u64);
-                cracks.kind.push(kind);
+                cracks.push_kind(kind);
                 cracks.sides.push([p as u32, p as u32]);
-                cracks.normal.push(Vector::<D>::zeros());
-                cracks.direction.push(Vector::<D>::zeros());
-                cracks.plane_offset.push(0.0);
-                cracks.crack.push(0);
             }
         }
-        let entities = cracks.kind.len();
+        let entities = cracks.sides.len();
         cracks.embedded = (0..entities).map(|e| e >= faces).collect();
-        cracks.opening = vec![0.0; entities];
-        cracks.opening_old = vec![0.0; entities];
-        cracks.damage_opening = vec![0.0; entities];
-        cracks.damage_opening_old = vec![0.0; entities];
-        cracks.increment = vec![0.0; entities];
-        cracks.traction = vec![f64::NAN; entities];
+        cracks.openings = Openings::new(entities);
+        for (f, d) in directions {
+            cracks.openings.get_mut(f).direction = d;
+        }
         cracks.cut = vec![false; entities];
-        cracks.cut_time = vec![f64::NAN; entities];
         cracks.evaluated = vec![false; entities];
         cracks.neared = vec![false; entities];
         if entities == 0 {
@@ -589,11 +576,11 @@ impl<const D: usize> Cracks<D> {
             .range
             .extend(std::iter::repeat_n((0, 0), entities - faces));
         let contact: Vec<usize> = (0..faces)
-            .filter(|&f| cracks.kind[f].cut_from_start())
+            .filter(|&f| cracks.kind(f).cut_from_start())
             .collect();
         for &f in &contact {
-            if cracks.kind[f] == FaceKind::Notch {
-                cracks.cut_time[f] = 0.0;
+            if cracks.kind(f) == FaceKind::Notch {
+                cracks.openings.get_mut(f).cut_time = 0.0;
             }
         }
         cracks.build_crossings(g, &contact);
@@ -672,7 +659,7 @@ impl<const D: usize> Cracks<D> {
             let [p, q] = self.sides[f];
             let centre = (x0[p as usize] + x0[q as usize]) * 0.5;
             out.extend(centre.iter());
-            out.push(self.cut_time[f]);
+            out.push(self.openings.get(f).cut_time);
         }
         out
     }
@@ -696,6 +683,13 @@ impl<const D: usize> Cracks<D> {
                 (f, finder.find(g, sides[f][0] as usize, axis))
             })
             .collect();
+        // Grown by an eighth rather than doubled: between two releases the list may grow on
+        // many steps, and a doubled vector held up to twice what it used at the run's peak.
+        let need: usize = found.iter().map(|(_, list)| list.len()).sum();
+        let len = self.crossings.len();
+        if self.crossings.capacity() < len + need {
+            self.crossings.reserve_exact(need.max(len / 8));
+        }
         for (f, list) in found {
             if let Some(r) = self.ranks.as_mut() {
                 r.boundary[f] = list.iter().any(|x| r.is_shared(x.owner() as usize));
@@ -725,10 +719,10 @@ impl<const D: usize> Cracks<D> {
         let faces: Vec<usize> = (0..self.len())
             .filter(|&f| !self.embedded[f] && !self.is_built(f))
             .filter(|&f| {
-                self.opening[f] != 0.0
+                self.openings.get(f).opening != 0.0
                     || self.cut[f]
                     || self.evaluated[f]
-                    || self.direction[f] != Vector::<D>::zeros()
+                    || self.openings.get(f).direction != Vector::<D>::zeros()
             })
             .collect();
         let g = Self::geometry(state.particles, state.halo, state.topology);
@@ -806,7 +800,7 @@ impl<const D: usize> Cracks<D> {
 
     /// Number of faces (this rank's, over several ranks).
     pub fn len(&self) -> usize {
-        self.kind.len()
+        self.sides.len()
     }
 
     /// What the Newton iterations of the clusters whose first face this rank owns did since
@@ -818,7 +812,7 @@ impl<const D: usize> Cracks<D> {
     /// Whether there are no faces (on any rank: a rank without faces of its own still takes
     /// part in the return map of the others).
     pub fn is_empty(&self) -> bool {
-        self.kind.is_empty() && self.ranks.is_none()
+        self.sides.is_empty() && self.ranks.is_none()
     }
 
     /// The crossings of face `f` (found before they are read: a face is read only once it
@@ -847,13 +841,13 @@ impl<const D: usize> Cracks<D> {
     /// Whether face `f` is cut (carries no tension): a contact or notch face, or a cut
     /// cohesive face.
     pub fn is_cut(&self, f: usize) -> bool {
-        self.cut[f] || self.kind[f].cut_from_start()
+        self.cut[f] || self.kind(f).cut_from_start()
     }
 
     /// Damage of face `f` in [0, 1]: `omega/D_c` of a cohesive face, 1 once cut (0 for contact,
     /// 1 for a notch).
     pub fn damage(&self, f: usize) -> f64 {
-        match self.kind[f] {
+        match self.kind(f) {
             FaceKind::Contact => 0.0,
             FaceKind::Notch => 1.0,
             FaceKind::Cohesive {
@@ -862,7 +856,7 @@ impl<const D: usize> Cracks<D> {
                 if self.cut[f] {
                     1.0
                 } else if critical_opening > 0.0 {
-                    (self.damage_opening[f] / critical_opening).min(1.0)
+                    (self.openings.get(f).damage_opening / critical_opening).min(1.0)
                 } else {
                     0.0
                 }
@@ -870,13 +864,77 @@ impl<const D: usize> Cracks<D> {
         }
     }
 
-    /// Keeps the openings of the start of the step, and how much each face opened in the last.
+    /// Keeps the openings of the start of the step, and how much each face opened in the last
+    /// (a face at rest stays at rest).
     pub fn begin_step(&mut self) {
-        for f in 0..self.len() {
-            self.increment[f] = (self.opening[f] - self.opening_old[f]).max(0.0);
+        for s in self.openings.held_mut() {
+            s.increment = (s.opening - s.opening_old).max(0.0);
+            s.opening_old = s.opening;
+            s.damage_opening_old = s.damage_opening;
         }
-        self.opening_old.clone_from(&self.opening);
-        self.damage_opening_old.clone_from(&self.damage_opening);
+    }
+
+    /// The kind of face `f`.
+    #[inline]
+    pub fn kind(&self, f: usize) -> FaceKind {
+        self.kinds[self.kind_index[f] as usize]
+    }
+
+    /// Adds the kind of the next face.
+    fn push_kind(&mut self, kind: FaceKind) {
+        let at = match self.kinds.iter().position(|k| *k == kind) {
+            Some(at) => at,
+            None => {
+                self.kinds.push(kind);
+                self.kinds.len() - 1
+            }
+        };
+        let at = u16::try_from(at).expect("at most 65,536 kinds of faces in a case");
+        self.kind_index.push(at);
+    }
+
+    /// The normal `N_f` of face `f`, from its lower to its upper cell, in the case's frame: its
+    /// lattice axis (an embedded crack's is its direction, zero until it starts).
+    #[inline]
+    pub fn normal(&self, f: usize) -> Vector<D> {
+        if self.embedded[f] {
+            self.openings.get(f).direction
+        } else {
+            self.axes[(self.key[f] % D as u64) as usize]
+        }
+    }
+
+    /// The opening `delta_f` of face `f` (m).
+    pub fn opening(&self, f: usize) -> f64 {
+        self.openings.get(f).opening
+    }
+
+    /// The opening direction `n_f` of face `f` (zero while a cohesive face has not started to
+    /// open).
+    pub fn direction(&self, f: usize) -> Vector<D> {
+        self.openings.get(f).direction
+    }
+
+    /// The time face `f` was cut (s), NaN while intact.
+    pub fn cut_time(&self, f: usize) -> f64 {
+        self.openings.get(f).cut_time
+    }
+
+    /// The opening of every face (m), in face order.
+    pub fn all_openings(&self) -> Vec<f64> {
+        self.openings.dense(|s| s.opening)
+    }
+
+    /// The cut time of every face (s, NaN while intact), in face order.
+    pub fn all_cut_times(&self) -> Vec<f64> {
+        self.openings.dense(|s| s.cut_time)
+    }
+
+    /// The faces whose opening state is held, and the bytes it takes: `(held, bytes)`.
+    pub fn held_openings(&self) -> (usize, usize) {
+        let (a, b) = Openings::<D>::BYTES;
+        let held = self.openings.held();
+        (held, a * self.len() + b * held)
     }
 
     /// The cut flags of the slots from the faces.

@@ -21,8 +21,8 @@ impl<const D: usize> Cracks<D> {
         self.owned_faces()
             .filter(|&f| {
                 !self.embedded[f]
-                    && !self.kind[f].cut_from_start()
-                    && (self.normal[f][0] - 1.0).abs() <= 1e-9
+                    && !self.kind(f).cut_from_start()
+                    && (self.normal(f)[0] - 1.0).abs() <= 1e-9
             })
             .map(|f| (f, layer[self.sides[f][0] as usize] as usize))
     }
@@ -99,7 +99,7 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
                     let e = mine.entry(k).or_insert((true, f64::INFINITY));
                     e.0 &= self.cut[f];
                     if self.cut[f] {
-                        e.1 = e.1.min(self.cut_time[f]);
+                        e.1 = e.1.min(self.openings.get(f).cut_time);
                     }
                 }
                 let words: Vec<f64> = mine
@@ -113,7 +113,7 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
             None => {
                 for (f, k) in self.x_faces(layer) {
                     let t = if self.cut[f] {
-                        self.cut_time[f]
+                        self.openings.get(f).cut_time
                     } else {
                         f64::INFINITY
                     };
@@ -151,15 +151,24 @@ impl<const D: usize> OpeningModel<D> for Cracks<D> {
         v.array(SLOT_NEIGHBOURS, &mut neighbours)?;
         let [opening, opening_old, damage_opening, traction, cut, cut_time, direction, plane_offset, crack, evaluated] =
             FACE_ARRAYS;
-        v.array(opening, &mut self.opening)?;
-        v.array(opening_old, &mut self.opening_old)?;
-        v.array(damage_opening, &mut self.damage_opening)?;
-        v.array(traction, &mut self.traction)?;
+        // The opening state as one dense array per quantity (a face at rest is held again only
+        // where a checkpoint read gives it a value off its rest).
+        macro_rules! dense {
+            ($name:expr, $field:ident) => {{
+                let mut values = self.openings.dense(|s| s.$field);
+                v.array($name, &mut values)?;
+                self.openings.set_dense(&values, |s, x| s.$field = x);
+            }};
+        }
+        dense!(opening, opening);
+        dense!(opening_old, opening_old);
+        dense!(damage_opening, damage_opening);
+        dense!(traction, traction);
         v.array(cut, &mut self.cut)?;
-        v.array(cut_time, &mut self.cut_time)?;
-        v.array(direction, &mut self.direction)?;
-        v.array(plane_offset, &mut self.plane_offset)?;
-        v.array(crack, &mut self.crack)?;
+        dense!(cut_time, cut_time);
+        dense!(direction, direction);
+        dense!(plane_offset, plane_offset);
+        dense!(crack, crack);
         v.array(evaluated, &mut self.evaluated)?;
         v.array(SLOT_START, &mut self.jumps.start)?;
         v.array(SLOT_INDEX, &mut self.jumps.index)?;

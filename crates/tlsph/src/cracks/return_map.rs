@@ -38,7 +38,7 @@ impl<const D: usize> Cracks<D> {
             let force = host.pair_force(self.bond_of(x), x.owner() as usize);
             g += self.coef_of(x) * n.component_mul(&x.mirror::<D>()).dot(&force);
         }
-        let projected = self.area * n.dot(&self.normal[f]);
+        let projected = self.area * n.dot(&self.normal(f));
         (0.5 * g / projected, projected)
     }
 
@@ -48,7 +48,7 @@ impl<const D: usize> Cracks<D> {
     /// its particles, `w_k = c_kf M_kf n_f` (ghosts by their own index, whose stress is their
     /// source's). The weights do not change within a step, and a particle is read once.
     fn traction_weights(&self, f: usize, host: &StepHost<'_, D>) -> Vec<(u32, Tensor<D>)> {
-        let n = self.direction[f];
+        let n = self.openings.get(f).direction;
         let mut out: Vec<(u32, Tensor<D>)> = Vec::with_capacity(2 * self.crossings(f).len());
         let mut add = |p: usize, w: Tensor<D>| match out.iter_mut().find(|e| e.0 as usize == p) {
             Some(e) => e.1 += w,
@@ -111,7 +111,7 @@ impl<const D: usize> Cracks<D> {
         // faces' owners.
         for f in dormant {
             if plane_of(self.key[f as usize]).is_none() {
-                self.direction[f as usize] = Vector::<D>::zeros();
+                self.openings.get_mut(f as usize).direction = Vector::<D>::zeros();
             }
         }
         let local: Vec<Option<u32>> = records
@@ -133,11 +133,11 @@ impl<const D: usize> Cracks<D> {
             let Some(f) = f.map(|f| f as usize) else {
                 continue;
             };
-            self.direction[f] = r.direction;
-            self.traction[f] = r.traction;
+            self.openings.get_mut(f).direction = r.direction;
+            self.openings.get_mut(f).traction = r.traction;
             if let Some(plane) = plane_of(r.key).filter(|_| r.candidate) {
-                self.plane_offset[f] = plane.offset;
-                self.crack[f] = plane.crack;
+                self.openings.get_mut(f).plane_offset = plane.offset;
+                self.openings.get_mut(f).crack = plane.crack;
                 self.ensure_slots(f);
             }
         }
@@ -265,7 +265,7 @@ impl<const D: usize> Cracks<D> {
             .collect();
         for (f, &w) in local.iter().zip(&damage) {
             if let Some(f) = f {
-                self.damage_opening[*f as usize] = w;
+                self.openings.get_mut(*f as usize).damage_opening = w;
             }
         }
         self.cut_where(&mut records, &local, &damage, time, |w, dc| {
@@ -281,7 +281,8 @@ impl<const D: usize> Cracks<D> {
         let rates: Vec<f64> = held
             .iter()
             .map(|&f| {
-                let d = self.opening[f as usize] - self.opening_old[f as usize];
+                let d = self.openings.get(f as usize).opening
+                    - self.openings.get(f as usize).opening_old;
                 if d != 0.0 {
                     d / dt
                 } else {
@@ -361,8 +362,8 @@ impl<const D: usize> Cracks<D> {
             let Some((n, t, directed)) = found else {
                 continue;
             };
-            let d = self.opening[f];
-            let dormant = self.direction[f] == Vector::<D>::zeros();
+            let d = self.openings.get(f).opening;
+            let dormant = self.openings.get(f).direction == Vector::<D>::zeros();
             let (t, embedded) = if self.embedded[f] {
                 match self.examine_embedded(f, host) {
                     Some(found) => found,
@@ -370,17 +371,18 @@ impl<const D: usize> Cracks<D> {
                 }
             } else {
                 if directed {
-                    self.direction[f] = n;
+                    self.openings.get_mut(f).direction = n;
                 }
                 (t, false)
             };
-            let limit = match self.kind[f] {
+            let limit = match self.kind(f) {
                 FaceKind::Cohesive {
                     spall_strength,
                     critical_opening,
                 } if !self.cut[f] => {
                     if critical_opening > 0.0 {
-                        spall_strength * (1.0 - self.damage_opening[f] / critical_opening)
+                        spall_strength
+                            * (1.0 - self.openings.get(f).damage_opening / critical_opening)
                     } else {
                         spall_strength
                     }
@@ -394,17 +396,18 @@ impl<const D: usize> Cracks<D> {
                 && d == 0.0
                 && !self.cut[f]
                 && !self.embedded[f]
-                && matches!(self.kind[f], FaceKind::Cohesive { .. });
+                && matches!(self.kind(f), FaceKind::Cohesive { .. });
             // The work of this step starts from the trial traction (a candidate's once the band
             // takes it, `resolve`).
-            let from_trial = !embedded && !self.evaluated[f] && d == self.opening_old[f];
+            let from_trial =
+                !embedded && !self.evaluated[f] && d == self.openings.get(f).opening_old;
             if from_trial && !fresh {
-                self.traction[f] = t;
+                self.openings.get_mut(f).traction = t;
             }
             let traction = if from_trial && fresh {
                 t
             } else {
-                self.traction[f]
+                self.openings.get(f).traction
             };
             if fresh && dormant {
                 dormant_candidates.push(f as u32);
@@ -414,13 +417,13 @@ impl<const D: usize> Cracks<D> {
                 law: self.law(f, 1.0),
                 opening: d,
                 traction,
-                direction: self.direction[f],
+                direction: self.openings.get(f).direction,
                 boundary: self.ranks.as_ref().is_some_and(|r| r.boundary[f]),
                 candidate: fresh,
                 comb: !(self.embedded[f] || self.is_cut(f)),
                 excess: t - limit,
                 centre: self.band.centre(f),
-                normal: self.normal[f],
+                normal: self.normal(f),
             });
         }
         (records, dormant_candidates)
@@ -446,7 +449,7 @@ impl<const D: usize> Cracks<D> {
         host: &StepHost<'_, D>,
     ) -> Option<(Vector<D>, f64, bool)> {
         let (t, _) = self.traction_along(f, &n, host);
-        match self.kind[f] {
+        match self.kind(f) {
             FaceKind::Cohesive { spall_strength, .. } if directed => {
                 (t > spall_strength).then_some((n, t, true))
             }
@@ -462,14 +465,14 @@ impl<const D: usize> Cracks<D> {
     /// a step exactly where this is `Some` (docs/cracks.md, "The crossings built when a face
     /// nears its strength").
     fn trial_direction(&self, f: usize, host: &StepHost<'_, D>) -> Option<(Vector<D>, bool)> {
-        if self.opening[f] == 0.0 && !self.reaches_threshold(f, host) {
+        if self.openings.get(f).opening == 0.0 && !self.reaches_threshold(f, host) {
             return None;
         }
-        let n = self.direction[f];
+        let n = self.openings.get(f).direction;
         if n != Vector::<D>::zeros() {
             return Some((n, false));
         }
-        let FaceKind::Cohesive { spall_strength, .. } = self.kind[f] else {
+        let FaceKind::Cohesive { spall_strength, .. } = self.kind(f) else {
             return None;
         };
         let [p, q] = self.sides[f];
@@ -478,8 +481,8 @@ impl<const D: usize> Cracks<D> {
         if s1 < spall_strength {
             return None;
         }
-        let m = m * m.dot(&self.normal[f]).signum();
-        if m.dot(&self.normal[f]) < MIN_PROJECTION {
+        let m = m * m.dot(&self.normal(f)).signum();
+        if m.dot(&self.normal(f)) < MIN_PROJECTION {
             return None;
         }
         Some((m, true))
@@ -493,9 +496,9 @@ impl<const D: usize> Cracks<D> {
     fn reaches_threshold(&self, f: usize, host: &StepHost<'_, D>) -> bool {
         let [p, q] = self.sides[f];
         let b = bound(&host.stress(p as usize)).max(bound(&host.stress(q as usize)));
-        let threshold = match self.kind[f] {
+        let threshold = match self.kind(f) {
             FaceKind::Cohesive { spall_strength, .. } if !self.cut[f] => {
-                if self.direction[f] == Vector::<D>::zeros() {
+                if self.openings.get(f).direction == Vector::<D>::zeros() {
                     spall_strength
                 } else {
                     0.9 * spall_strength
@@ -510,15 +513,15 @@ impl<const D: usize> Cracks<D> {
     /// where it stays shut, else its traction and whether it started to open now (its
     /// crossings found and its direction set).
     fn examine_embedded(&mut self, f: usize, host: &StepHost<'_, D>) -> Option<(f64, bool)> {
-        let d = self.opening[f];
+        let d = self.openings.get(f).opening;
         if d == 0.0 && !self.reaches_threshold(f, host) {
             return None;
         }
-        if self.direction[f] != Vector::<D>::zeros() {
-            let n = self.direction[f];
+        if self.openings.get(f).direction != Vector::<D>::zeros() {
+            let n = self.openings.get(f).direction;
             return Some((self.traction_along(f, &n, host).0, false));
         }
-        let FaceKind::Cohesive { spall_strength, .. } = self.kind[f] else {
+        let FaceKind::Cohesive { spall_strength, .. } = self.kind(f) else {
             return None;
         };
         let [p, q] = self.sides[f];
@@ -528,23 +531,19 @@ impl<const D: usize> Cracks<D> {
             return None;
         }
         self.embed(f, n, host.bonds());
-        self.direction[f] = n;
-        self.traction[f] = self.traction_along(f, &n, host).0;
-        Some((self.traction[f], true))
+        self.openings.get_mut(f).direction = n;
+        self.openings.get_mut(f).traction = self.traction_along(f, &n, host).0;
+        Some((self.openings.get(f).traction, true))
     }
 
-    /// The opening of every face in the last step for the comb's share (`Band::shares`): 0 for
+    /// The opening of face `g` in the last step for the comb's share (`Band::shares`): 0 for
     /// the embedded cracks and the cut and contact faces.
-    fn comb_increments(&self) -> Vec<f64> {
-        (0..self.len())
-            .map(|g| {
-                if self.embedded[g] || self.is_cut(g) {
-                    0.0
-                } else {
-                    self.increment[g]
-                }
-            })
-            .collect()
+    fn comb_increment(&self, g: usize) -> f64 {
+        if self.embedded[g] || self.is_cut(g) {
+            0.0
+        } else {
+            self.openings.get(g).increment
+        }
     }
 
     /// The comb's share `m_f` of the intact cohesive faces among `records` (all ranks'), from
@@ -555,13 +554,13 @@ impl<const D: usize> Cracks<D> {
         if !records.iter().any(|r| r.comb) {
             return;
         }
-        let increment = self.comb_increments();
         let mut mine = Vec::new();
         for f in self.owned_faces() {
-            if increment[f] > 0.0 {
+            let increment = self.comb_increment(f);
+            if increment > 0.0 {
                 mine.push(self.key[f] as f64);
                 mine.extend(self.band.centre(f).iter());
-                mine.push(increment[f]);
+                mine.push(increment);
             }
         }
         let opened = ranks::gather(self.ranks.as_ref(), mine);
@@ -609,10 +608,10 @@ impl<const D: usize> Cracks<D> {
     /// The law of face `f` in this step, standing for `share` lattice faces.
     fn law(&self, f: usize, share: f64) -> Law {
         Law {
-            kind: self.kind[f],
+            kind: self.kind(f),
             cut: self.cut[f],
-            opening_old: self.opening_old[f],
-            damage_old: self.damage_opening_old[f],
+            opening_old: self.openings.get(f).opening_old,
+            damage_old: self.openings.get(f).damage_opening_old,
             share,
             regularisation: self.regularisation,
         }
@@ -630,15 +629,15 @@ impl<const D: usize> Cracks<D> {
         let mut mine = Vec::new();
         for f in self.owned_faces() {
             if !self.embedded[f]
-                && matches!(self.kind[f], FaceKind::Cohesive { .. })
-                && (self.opening[f] > 0.0 || self.cut[f])
+                && matches!(self.kind(f), FaceKind::Cohesive { .. })
+                && (self.openings.get(f).opening > 0.0 || self.cut[f])
             {
                 mine.push(self.key[f] as f64);
                 mine.extend(self.band.centre(f).iter());
-                mine.extend(self.normal[f].iter());
-                mine.extend(self.direction[f].iter());
-                mine.push(self.plane_offset[f]);
-                mine.push(self.crack[f] as f64);
+                mine.extend(self.normal(f).iter());
+                mine.extend(self.openings.get(f).direction.iter());
+                mine.push(self.openings.get(f).plane_offset);
+                mine.push(self.openings.get(f).crack as f64);
             }
         }
         let words = 3 + 3 * D;
@@ -768,7 +767,7 @@ impl<const D: usize> Cracks<D> {
                 let mut stencil = Vec::new();
                 self.stencil(f, &mut stencil);
                 (
-                    self.area * self.direction[f].dot(&self.normal[f]),
+                    self.area * self.openings.get(f).direction.dot(&self.normal(f)),
                     self.traction_weights(f, host),
                     of_face,
                     stencil,
@@ -860,7 +859,10 @@ impl<const D: usize> Cracks<D> {
                 .collect(),
             owners: dense,
             group_cluster,
-            direction: active.iter().map(|&f| self.direction[f as usize]).collect(),
+            direction: active
+                .iter()
+                .map(|&f| self.openings.get(f as usize).direction)
+                .collect(),
             pattern,
             of_row,
             group_faces: grouped.iter().map(|e| e.1).collect(),
@@ -1066,9 +1068,9 @@ impl<const D: usize> Cracks<D> {
             let Some(f) = local[a].map(|f| f as usize) else {
                 continue;
             };
-            let dd = d[a] - self.opening[f];
+            let dd = d[a] - self.openings.get(f).opening;
             if dd != 0.0 {
-                self.opening[f] = d[a];
+                self.openings.get_mut(f).opening = d[a];
                 change[h] = dd;
                 for &i in &stencils[h] {
                     if particles.contains(&(i as usize)) {
@@ -1136,7 +1138,7 @@ impl<const D: usize> Cracks<D> {
         let Cracks {
             jumps,
             crossings,
-            direction,
+            openings,
             weights,
             ..
         } = self;
@@ -1146,7 +1148,7 @@ impl<const D: usize> Cracks<D> {
         let fill = |(slots, (entries, starts)): (&mut [Slot<D>], Range)| {
             for &h in &changed {
                 let d = change[h];
-                let n = direction[held[h] as usize];
+                let n = openings.get(held[h] as usize).direction;
                 for &[c, s] in &entries[starts[h] as usize..starts[h + 1] as usize] {
                     let x = crossings[c as usize];
                     let v = n.component_mul(&x.mirror::<D>()) * (weights.value(x.weight) * d);
@@ -1196,7 +1198,7 @@ impl<const D: usize> Cracks<D> {
                     r.law.cut = true;
                     if let Some(f) = local[a].map(|f| f as usize) {
                         self.cut[f] = true;
-                        self.cut_time[f] = time;
+                        self.openings.get_mut(f).cut_time = time;
                         newly_cut = true;
                     }
                 }
@@ -1222,14 +1224,17 @@ impl<const D: usize> Cracks<D> {
         let mut mine = Vec::new();
         for f in self.owned_faces() {
             if self.evaluated[f] {
-                let (t_new, projected) = self.traction_along(f, &self.direction[f], host);
-                let t_old = if self.traction[f].is_nan() {
+                let (t_new, projected) =
+                    self.traction_along(f, &self.openings.get(f).direction, host);
+                let t_old = if self.openings.get(f).traction.is_nan() {
                     t_new
                 } else {
-                    self.traction[f]
+                    self.openings.get(f).traction
                 };
-                let work =
-                    0.5 * (t_old + t_new) * projected * (self.opening[f] - self.opening_old[f]);
+                let work = 0.5
+                    * (t_old + t_new)
+                    * projected
+                    * (self.openings.get(f).opening - self.openings.get(f).opening_old);
                 let total: f64 = if work == 0.0 {
                     0.0
                 } else {
@@ -1245,14 +1250,14 @@ impl<const D: usize> Cracks<D> {
                 continue;
             };
             let (t_new, total) = (all[2 * a], all[2 * a + 1]);
-            let projected = self.area * self.direction[f].dot(&self.normal[f]);
-            let dd = self.opening[f] - self.opening_old[f];
-            let t_old = if self.traction[f].is_nan() {
+            let projected = self.area * self.openings.get(f).direction.dot(&self.normal(f));
+            let dd = self.openings.get(f).opening - self.openings.get(f).opening_old;
+            let t_old = if self.openings.get(f).traction.is_nan() {
                 t_new
             } else {
-                self.traction[f]
+                self.openings.get(f).traction
             };
-            self.traction[f] = t_new;
+            self.openings.get_mut(f).traction = t_new;
             let work = 0.5 * (t_old + t_new) * projected * dd;
             if work == 0.0 || !(total > 0.0) {
                 continue;

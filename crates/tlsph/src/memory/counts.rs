@@ -566,7 +566,7 @@ mod against_the_build {
         };
         let (faces, crossings, slots) = s.damage().faces().map_or((0, 0, 0), |c| {
             let cohesive: Vec<usize> = (0..c.len())
-                .filter(|&f| !c.embedded[f] && c.kind[f] != FaceKind::Contact)
+                .filter(|&f| !c.embedded[f] && c.kind(f) != FaceKind::Contact)
                 .collect();
             // The crossings of every cohesive face, as they are found when it nears its
             // strength.

@@ -20,8 +20,8 @@
 //! The larger of the two plus the fixed part of a run ([`FIXED_BYTES`]) is the estimate. What a
 //! run adds that the geometry cannot tell is not in it, only bounded: the crossings of the
 //! cohesive faces, found when a face first nears its strength (8 B each, about 145 per
-//! particle in 3D: [`Estimate::crossings_bytes`] if every face neared it; released again where
-//! a face falls back), the jump slots of the bonds that cross the faces that open (a slot of
+//! particle in 3D), and their opening state (100 B a face in 3D): [`Estimate::crossings_bytes`]
+//! if every face neared it; released again where a face falls back; the jump slots of the bonds that cross the faces that open (a slot of
 //! 56 B in 3D for each such bond, and a 4-byte slot index for every bond of its particle;
 //! `Counts::slots` bounds the bonds, about 3.4 kB per particle if every face opened) and the
 //! coupled return map of the faces that open at once; docs/performance.md measures how close
@@ -33,7 +33,7 @@ mod limit;
 pub use counts::{count, Counts};
 pub use limit::{available, parse_size, Available, Budget, Limit};
 
-use crate::cracks::{Crossing, FaceKind};
+use crate::cracks::{Crossing, FaceKind, FaceOpening};
 use crate::dim::{Tensor, Tensor3, Vector};
 use crate::material::PointState;
 use crate::planes::PlaneKind;
@@ -58,8 +58,8 @@ pub struct Estimate {
     pub crack_build_bytes: f64,
     /// The built state (B).
     pub state_bytes: f64,
-    /// The crossings of the cohesive faces if every face neared its strength (B): a run adds
-    /// the crossings of the faces that do, beyond the estimate.
+    /// The crossings and the opening state of the cohesive faces if every face neared its
+    /// strength (B): a run adds those of the faces that do, beyond the estimate.
     pub crossings_bytes: f64,
 }
 
@@ -79,10 +79,12 @@ struct Bytes {
     bond: f64,
     /// A directed bond of a ghost's row (found, then dropped from the rows).
     ghost_bond: f64,
-    /// A cell face: kind, sides, normal, direction, band centre, openings, damage openings,
-    /// last increment, share, traction, flags, cut time, crack plane and crack, crossing
-    /// range.
+    /// A cell face: its kind's index, sides, key, band centre, crossing range, flags and the
+    /// index of its opening state.
     face: f64,
+    /// The opening state of a face that has left its rest (direction, crack plane and crack,
+    /// openings, damage openings, increment, traction, cut time) and its face's number.
+    held_face: f64,
     /// A crossing in the simulation.
     crossing: f64,
     /// The lattice site of a particle slot while the faces are found.
@@ -145,7 +147,8 @@ impl Bytes {
             ghost: 4.0 + 2.0 * v,
             bond: 5.0,
             ghost_bond: 4.0,
-            face: size_of::<FaceKind>() as f64 + 8.0 + 3.0 * v + 11.0 * 8.0 + 4.0 + 8.0,
+            face: 2.0 + 8.0 + 8.0 + v + 8.0 + 4.0 + 4.0,
+            held_face: size_of::<FaceOpening<D>>() as f64 + 4.0,
             crossing: size_of::<Crossing>() as f64,
             site_build: 8.0 * D as f64,
             site_index: buckets_per_entry(n) * (size_of::<([i64; D], u32)>() as f64 + 1.0),
@@ -205,7 +208,7 @@ pub fn estimate<const D: usize>(setup: &Setup<D>) -> Estimate {
         bytes: FIXED_BYTES + (state_bytes + output_bytes).max(crack_build_bytes),
         crack_build_bytes,
         state_bytes,
-        crossings_bytes: c.crossings * b.crossing,
+        crossings_bytes: c.crossings * b.crossing + c.faces * b.held_face,
     }
 }
 
@@ -272,7 +275,8 @@ impl Estimate {
         let mut text = format!("about {} ({})", format_bytes(self.bytes), self.what());
         if self.crossings_bytes > 0.0 {
             text.push_str(&format!(
-                ", and up to {} more for the crossings of the faces that near their strength",
+                ", and up to {} more for the crossings and the opening state of the faces that \
+                 near their strength",
                 format_bytes(self.crossings_bytes)
             ));
         }

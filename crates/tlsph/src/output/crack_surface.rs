@@ -12,7 +12,7 @@
 //! `direction` (the opening direction `n_f`, 3 components) and `normal` (`N_f`, 3
 //! components). A snapshot before the first face opens has no cells.
 
-use super::vtk::{CellShape, Cells, PointField, PvdSeries};
+use super::vtk::{CellShape, Cells, PointField, PvdSeries, Values};
 use crate::cracks::Cracks;
 use crate::dim::{pad3, Vector};
 use crate::error::{Error, Result};
@@ -79,8 +79,8 @@ fn surface<const D: usize>(sim: &Simulation<D>) -> Option<Surface> {
         let axis = (0..D)
             .max_by(|&a, &b| {
                 let (da, db) = (
-                    rotation.column(a).dot(&c.normal[f]),
-                    rotation.column(b).dot(&c.normal[f]),
+                    rotation.column(a).dot(&c.normal(f)),
+                    rotation.column(b).dot(&c.normal(f)),
                 );
                 da.abs().total_cmp(&db.abs())
             })
@@ -105,11 +105,11 @@ fn surface<const D: usize>(sim: &Simulation<D>) -> Option<Surface> {
         }
         s.face.push(c.global_face(f) as f64);
         s.damage.push(d);
-        s.opening.push(c.opening[f]);
+        s.opening.push(c.opening(f));
         s.cut.push(f64::from(u8::from(c.is_cut(f))));
-        s.cut_time.push(c.cut_time[f]);
-        s.direction.extend(pad3(&c.direction[f]));
-        s.normal.extend(pad3(&c.normal[f]));
+        s.cut_time.push(c.cut_time(f));
+        s.direction.extend(pad3(&c.direction(f)));
+        s.normal.extend(pad3(&c.normal(f)));
     }
     Some(s)
 }
@@ -157,11 +157,13 @@ pub fn write_crack_surface<const D: usize>(
     let Some(series) = series else {
         return Ok(());
     };
-    let field = |name, components, data| PointField {
-        name,
-        components,
-        data,
-    };
+    fn field<'a>(name: &'a str, components: usize, data: &'a [f64]) -> PointField<'a> {
+        PointField {
+            name,
+            components,
+            data: Values::Held(data),
+        }
+    }
     let fields = [
         field("face", 1, &s.face[..]),
         field("damage", 1, &s.damage),

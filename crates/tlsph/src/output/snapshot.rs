@@ -3,18 +3,16 @@
 
 use super::files::{write_atomic, write_atomic_with};
 use super::table::{Column, Table};
-use super::vtk::{PointField, PvdSeries};
+use super::vtk::{PointField, PvdSeries, Values};
 use crate::cracks::Cracks;
-use crate::dim::{det, pad3};
+use crate::dim::{det, pad3, Vector};
 use crate::error::{Error, Result};
 use crate::simulation::Simulation;
 use std::path::Path;
 
 /// Adds a snapshot of the particles to a ParaView series.
 pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D>) -> Result<()> {
-    let (points, data) = snapshot_data(sim);
-    series
-        .add(sim.time(), &points, &data.fields())
+    with_snapshot(sim, |points, fields| series.add(sim.time(), points, fields))
         .map(|_| ())
         .map_err(|e| Error::io(series.pvd_path(), e))
 }
@@ -22,8 +20,10 @@ pub fn write_snapshot<const D: usize>(series: &mut PvdSeries, sim: &Simulation<D
 /// Writes this rank's piece of a particle snapshot of a run over several ranks, its owned
 /// particles, to `path` (`vtk::piece_file`).
 pub fn write_snapshot_piece<const D: usize>(path: &Path, sim: &Simulation<D>) -> Result<()> {
-    let (points, data) = snapshot_data(sim);
-    super::vtk::write_vtu(path, &points, &data.fields()).map_err(|e| Error::io(path, e))
+    with_snapshot(sim, |points, fields| {
+        super::vtk::write_vtu(path, points, fields)
+    })
+    .map_err(|e| Error::io(path, e))
 }
 
 /// The point fields of a particle snapshot: names and components, in file order.
@@ -38,58 +38,66 @@ pub const SNAPSHOT_FIELDS: [(&str, usize); 8] = [
     ("reference_position", 3),
 ];
 
-/// The values of [`SNAPSHOT_FIELDS`] of the owned particles, in that order.
-struct SnapshotData([Vec<f64>; 8]);
+/// What computes the components of one point of a snapshot's array.
+type PointValues<'a> = dyn Fn(usize, &mut [f64]) + Sync + 'a;
 
-impl SnapshotData {
-    fn fields(&self) -> Vec<PointField<'_>> {
-        SNAPSHOT_FIELDS
-            .iter()
-            .zip(&self.0)
-            .map(|(&(name, components), data)| PointField {
-                name,
-                components,
-                data,
-            })
-            .collect()
-    }
-}
-
-/// The points and fields of a snapshot of the owned particles.
-fn snapshot_data<const D: usize>(sim: &Simulation<D>) -> (Vec<[f64; 3]>, SnapshotData) {
+/// Calls `write` with the points and the [`SNAPSHOT_FIELDS`] of the owned particles, each
+/// computed from the state as it is written (only the particles' damage, which the damage
+/// model computes for all of them at once, is held).
+fn with_snapshot<const D: usize, R>(
+    sim: &Simulation<D>,
+    write: impl FnOnce(Values, &[PointField]) -> R,
+) -> R {
     let p = sim.particles();
     let n = sim.halo().owned();
-    let points: Vec<[f64; 3]> = p.motion.x[n.clone()].iter().map(pad3).collect();
-    let velocity: Vec<f64> = p.motion.v[n.clone()].iter().flat_map(pad3).collect();
-    let stress: Vec<f64> = p.thermo.stress[n.clone()]
+    let (first, count) = (n.start, n.len());
+    let materials = sim.model().materials();
+    let damage = sim.particle_damage();
+    fn vector<const D: usize>(
+        x: &[Vector<D>],
+        first: usize,
+    ) -> impl Fn(usize, &mut [f64]) + Sync + '_ {
+        move |k, out| out.copy_from_slice(&pad3(&x[first + k]))
+    }
+    let points = vector(&p.motion.x, first);
+    let velocity = vector(&p.motion.v, first);
+    let reference = vector(&p.reference.x0, first);
+    let stress = |k: usize, out: &mut [f64]| {
+        let s = &p.thermo.stress[first + k];
+        for (c, v) in out.iter_mut().enumerate() {
+            *v = s[(c / 3, c % 3)];
+        }
+    };
+    let pressure = |k: usize, out: &mut [f64]| out[0] = p.thermo.state[first + k].pressure;
+    let density = |k: usize, out: &mut [f64]| {
+        let i = first + k;
+        out[0] = materials[p.reference.material[i] as usize].density / det(&p.deformation.f[i]);
+    };
+    let plastic = |k: usize, out: &mut [f64]| out[0] = p.thermo.state[first + k].plastic_strain;
+    let damaged = |k: usize, out: &mut [f64]| out[0] = damage[first + k];
+    let body = |k: usize, out: &mut [f64]| out[0] = p.reference.body[first + k] as f64;
+    let each: [&PointValues<'_>; 8] = [
+        &velocity, &stress, &pressure, &density, &plastic, &damaged, &body, &reference,
+    ];
+    let fields: Vec<PointField> = SNAPSHOT_FIELDS
         .iter()
-        .flat_map(|s| (0..9).map(move |k| s[(k / 3, k % 3)]))
-        .collect();
-    let pressure: Vec<f64> = p.thermo.state[n.clone()]
-        .iter()
-        .map(|s| s.pressure)
-        .collect();
-    let density: Vec<f64> = n
-        .clone()
-        .map(|i| {
-            sim.model().materials()[p.reference.material[i] as usize].density
-                / det(&p.deformation.f[i])
+        .zip(each)
+        .map(|(&(name, components), each)| PointField {
+            name,
+            components,
+            data: Values::Computed {
+                points: count,
+                each,
+            },
         })
         .collect();
-    let plastic: Vec<f64> = p.thermo.state[n.clone()]
-        .iter()
-        .map(|s| s.plastic_strain)
-        .collect();
-    let damage = sim.particle_damage()[n.clone()].to_vec();
-    let body: Vec<f64> = p.reference.body[n.clone()]
-        .iter()
-        .map(|&b| b as f64)
-        .collect();
-    let reference: Vec<f64> = p.reference.x0[n].iter().flat_map(pad3).collect();
-    let data = SnapshotData([
-        velocity, stress, pressure, density, plastic, damage, body, reference,
-    ]);
-    (points, data)
+    write(
+        Values::Computed {
+            points: count,
+            each: &points,
+        },
+        &fields,
+    )
 }
 
 /// The plane table of `cracks.csv`: every lattice plane normal to x with damage
@@ -155,13 +163,13 @@ pub fn faces_table<const D: usize>(sim: &Simulation<D>, c: &Cracks<D>) -> Table 
             face.push(c.global_face(f) as i64);
             for a in 0..D {
                 vectors[a].push(centre[a]);
-                vectors[D + a].push(c.normal[f][a]);
-                vectors[2 * D + a].push(c.direction[f][a]);
+                vectors[D + a].push(c.normal(f)[a]);
+                vectors[2 * D + a].push(c.direction(f)[a]);
             }
-            opening.push(c.opening[f]);
+            opening.push(c.opening(f));
             damage.push(d);
             cut.push(i64::from(c.is_cut(f)));
-            cut_time.push(c.cut_time[f]);
+            cut_time.push(c.cut_time(f));
         }
     }
     let mut columns = vec![Column::Integer(face)];

@@ -143,7 +143,7 @@ pub fn record_turned<const D: usize>(mut p: PreparedCase<D>) -> Result<TurnedRec
             .filter(|&f| c.cut[f])
             .map(|f| {
                 let [a, b] = c.sides[f];
-                (0.5 * (x0[a as usize][0] + x0[b as usize][0]), c.cut_time[f])
+                (0.5 * (x0[a as usize][0] + x0[b as usize][0]), c.cut_time(f))
             })
             .collect()
     });

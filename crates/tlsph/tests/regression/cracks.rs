@@ -309,7 +309,7 @@ history_interval = 1.0e-8
     let (left, right) = (mean(0), mean(1));
     let e = s.kinetic_energy() + s.internal_energy();
     let opened = (0..s.damage().faces().expect("cell faces").len())
-        .filter(|&f| s.damage().faces().expect("cell faces").opening[f] > 0.0)
+        .filter(|&f| s.damage().faces().expect("cell faces").opening(f) > 0.0)
         .count();
     eprintln!(
         "halves: closest pair across the cut {:.3} dx; mean velocities after {:.1} / {:.1} m/s; \
@@ -458,12 +458,12 @@ fn the_free_edge_plate_cuts_like_1d_at_its_centre() {
         if c[0] > 0.0
             && c[0] < 5e-3
             && c[1].abs() < 4e-3
-            && s.damage().faces().expect("cell faces").normal[f][0] > 0.99
+            && s.damage().faces().expect("cell faces").normal(f)[0] > 0.99
         {
             let key = (c[0] / dx * 2.0).round() as i64;
             *rows.entry(key).or_default() += 1;
             let t = first_cut.entry(key).or_insert(f64::INFINITY);
-            *t = t.min(s.damage().faces().expect("cell faces").cut_time[f]);
+            *t = t.min(s.damage().faces().expect("cell faces").cut_time(f));
         }
     }
     // The plate's rows and 1D's planes in the order they were cut.
@@ -620,10 +620,10 @@ fn the_wide_quarter_disc_gauges_and_cuts_like_1d_at_its_centre() {
     let mut first = (f64::INFINITY, f64::NAN);
     let mut columns: std::collections::BTreeMap<(i64, i64), f64> = Default::default();
     let cut: Vec<_> = (0..faces.len())
-        .filter(|&f| faces.cut[f] && faces.normal[f][0] > 0.99)
+        .filter(|&f| faces.cut[f] && faces.normal(f)[0] > 0.99)
         .map(|f| {
             let [a, b] = faces.sides[f].map(|i| x0[i as usize]);
-            ((a + b) * 0.5, faces.cut_time[f])
+            ((a + b) * 0.5, faces.cut_time(f))
         })
         .filter(|(c, _)| c[0] > 0.0 && c[0] < 5e-3 && c[1].hypot(c[2]) < 4e-3)
         .collect();

@@ -80,7 +80,7 @@ fn run(notch: bool, degrees: f64) -> (Vec<[f64; 2]>, usize) {
     let faces = p.sim.damage().model::<Cracks<2>>().map_or(0, |c| {
         (0..c.len())
             .filter(|&f| {
-                c.kind[f] == kind
+                c.kind(f) == kind
                     && c.sides[f].iter().all(|&s| {
                         let x = p.sim.particles().reference.x0[s as usize][0];
                         x > 2.0e-3 && x < 3.0e-3
@@ -151,12 +151,12 @@ fn a_notch_is_cut_at_the_start_and_reported_so() {
     };
     let c = p.sim.damage().model::<Cracks<2>>().expect("faces");
     let notch: Vec<usize> = (0..c.len())
-        .filter(|&f| c.kind[f] == FaceKind::Notch)
+        .filter(|&f| c.kind(f) == FaceKind::Notch)
         .collect();
     assert_eq!(notch.len(), 5);
     for &f in &notch {
-        assert!(c.is_cut(f) && c.damage(f) == 1.0 && c.cut_time[f] == 0.0);
-        assert_eq!(c.direction[f], tlsph::dim::Vector::<2>::new(1.0, 0.0));
+        assert!(c.is_cut(f) && c.damage(f) == 1.0 && c.cut_time(f) == 0.0);
+        assert_eq!(c.direction(f), tlsph::dim::Vector::<2>::new(1.0, 0.0));
         let [p0, q0] = c.sides[f];
         let x = &p.sim.particles().reference.x0;
         assert!(x[p0 as usize][0] < 2.5e-3 && x[q0 as usize][0] > 2.5e-3);

@@ -250,8 +250,8 @@ fn cracks_on_one_and_two_threads_give_identical_bits() {
     assert_eq!(damage_a.to_bits(), damage_b.to_bits());
     same_particles(&a, &b);
     assert_eq!(
-        bits(&a.damage().faces().expect("cell faces").opening),
-        bits(&b.damage().faces().expect("cell faces").opening)
+        bits(&a.damage().faces().expect("cell faces").all_openings()),
+        bits(&b.damage().faces().expect("cell faces").all_openings())
     );
 }
 
@@ -332,8 +332,8 @@ fn a_crack_from_a_notch_on_one_and_two_threads_gives_identical_bits() {
         a.damage().faces().expect("cell faces"),
         b.damage().faces().expect("cell faces"),
     );
-    let grown = fa.cut_time.iter().filter(|t| **t > 0.0).count();
+    let grown = fa.all_cut_times().iter().filter(|t| **t > 0.0).count();
     assert!(grown >= 5, "{grown} faces cut beyond the notch");
-    assert_eq!(bits(&fa.opening), bits(&fb.opening));
-    assert_eq!(bits(&fa.cut_time), bits(&fb.cut_time));
+    assert_eq!(bits(&fa.all_openings()), bits(&fb.all_openings()));
+    assert_eq!(bits(&fa.all_cut_times()), bits(&fb.all_cut_times()));
 }

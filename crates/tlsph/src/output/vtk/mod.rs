@@ -62,6 +62,73 @@ pub struct Cells<'a> {
     pub connectivity: &'a [i64],
 }
 
+/// The values of a `Float64` array, point after point: held in memory, or computed as they are
+/// written (a particle snapshot computes each of its arrays from the state, so that no array of
+/// it is held whole).
+#[derive(Clone, Copy)]
+pub enum Values<'a> {
+    /// Point-major values, `points * components` long.
+    Held(&'a [f64]),
+    /// `points` points; `each(k, out)` writes the components of point `k` into `out` (as long
+    /// as the array's component count). It is called twice for every point (the file's
+    /// compressed sizes are measured before it is written), and must give the same values.
+    Computed {
+        /// The number of points.
+        points: usize,
+        /// The components of one point.
+        each: &'a (dyn Fn(usize, &mut [f64]) + Sync),
+    },
+}
+
+impl<'a> Values<'a> {
+    /// Points held in memory, three coordinates each.
+    pub fn points(points: &'a [[f64; 3]]) -> Self {
+        Values::Held(points.as_flattened())
+    }
+
+    /// The number of points of an array of `components` values a point (a held array of a
+    /// length that is not a multiple of it is `None`).
+    fn points_of(&self, components: usize) -> Option<usize> {
+        match *self {
+            Values::Held(d) => {
+                (components > 0 && d.len() % components == 0).then(|| d.len() / components)
+            }
+            Values::Computed { points, .. } => Some(points),
+        }
+    }
+
+    /// Writes the `components` values of every point, little-endian.
+    fn write_to<W: Write + ?Sized>(&self, components: usize, w: &mut W) -> io::Result<()> {
+        match *self {
+            Values::Held(d) => d.iter().try_for_each(|v| w.write_all(&v.to_le_bytes())),
+            Values::Computed { points, each } => {
+                let mut point = vec![0.0; components];
+                (0..points).try_for_each(|k| {
+                    each(k, &mut point);
+                    point.iter().try_for_each(|v| w.write_all(&v.to_le_bytes()))
+                })
+            }
+        }
+    }
+}
+
+impl std::fmt::Debug for Values<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Values::Held(d) => f.debug_tuple("Held").field(&d.len()).finish(),
+            Values::Computed { points, .. } => {
+                f.debug_struct("Computed").field("points", points).finish()
+            }
+        }
+    }
+}
+
+impl<'a> From<&'a [f64]> for Values<'a> {
+    fn from(data: &'a [f64]) -> Self {
+        Values::Held(data)
+    }
+}
+
 /// One per-point (or, in [`write_cells_vtu`], per-cell) array of a snapshot, written as a
 /// `Float64` `DataArray`.
 #[derive(Debug, Clone, Copy)]
@@ -71,14 +138,14 @@ pub struct PointField<'a> {
     /// Values per point: 1 for a scalar, 3 for a vector, 9 for a tensor
     /// (row-major). Any non-zero count is accepted.
     pub components: usize,
-    /// Point-major values, `n_points * components` long.
-    pub data: &'a [f64],
+    /// The values, point after point.
+    pub data: Values<'a>,
 }
 
 /// Contents of one block of the appended data.
 enum Payload<'a> {
-    /// `Float64` values.
-    F64(&'a [f64]),
+    /// `Float64` values, `components` a point.
+    F64(Values<'a>, usize),
     /// `Int64` values.
     I64(&'a [i64]),
     /// `Int64` values `start, start + step, ..., start + (count - 1) step`.
@@ -90,24 +157,17 @@ enum Payload<'a> {
 impl Payload<'_> {
     fn byte_len(&self) -> usize {
         match self {
-            Payload::F64(d) => d.len() * 8,
+            Payload::F64(d, c) => d.points_of(*c).unwrap_or(0) * c * 8,
             Payload::I64(d) => d.len() * 8,
             Payload::Range { count, .. } => count * 8,
             Payload::Fill { count, .. } => *count,
         }
     }
 
-    /// The values, little-endian.
-    fn bytes(&self) -> io::Result<Vec<u8>> {
-        let mut out = Vec::with_capacity(self.byte_len());
-        self.write_to(&mut out)?;
-        Ok(out)
-    }
-
     /// Writes the little-endian values.
-    fn write_to<W: Write>(&self, w: &mut W) -> io::Result<()> {
+    fn write_to<W: Write + ?Sized>(&self, w: &mut W) -> io::Result<()> {
         match *self {
-            Payload::F64(d) => d.iter().try_for_each(|v| w.write_all(&v.to_le_bytes())),
+            Payload::F64(d, components) => d.write_to(components, w),
             Payload::I64(d) => d.iter().try_for_each(|v| w.write_all(&v.to_le_bytes())),
             Payload::Range { start, step, count } => {
                 (0..count as i64).try_for_each(|k| w.write_all(&(start + k * step).to_le_bytes()))
@@ -190,12 +250,20 @@ fn validate(n: usize, fields: &[PointField], what: &str) -> io::Result<()> {
         if fields[..i].iter().any(|g| g.name == name) {
             return Err(invalid(format!("VTU {what} field '{name}' appears twice")));
         }
-        if n.checked_mul(f.components) != Some(f.data.len()) {
-            return Err(invalid(format!(
-                "VTU {what} field '{name}' has {} values, expected {n} {what}s x {} components",
-                f.data.len(),
-                f.components
-            )));
+        match f.data {
+            Values::Held(d) if n.checked_mul(f.components) != Some(d.len()) => {
+                return Err(invalid(format!(
+                    "VTU {what} field '{name}' has {} values, expected {n} {what}s x {} components",
+                    d.len(),
+                    f.components
+                )));
+            }
+            Values::Computed { points, .. } if points != n => {
+                return Err(invalid(format!(
+                    "VTU {what} field '{name}' has {points} {what}s, expected {n}"
+                )));
+            }
+            _ => {}
         }
     }
     Ok(())
@@ -220,10 +288,14 @@ struct Topology<'a> {
 /// # Errors
 ///
 /// Returns [`io::ErrorKind::InvalidInput`] naming the field if a field's
-/// length is not `points.len() * components`, its component count is 0, its
-/// name is empty or repeated; otherwise any I/O error from writing.
-pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: &[PointField]) -> io::Result<()> {
-    let n = points.len();
+/// length is not that of `points` (three coordinates each) times its components, its
+/// component count is 0, its name is empty or repeated; otherwise any I/O error from writing.
+pub fn write_vtu(path: &Path, points: Values, fields: &[PointField]) -> io::Result<()> {
+    let Some(n) = points.points_of(3) else {
+        return Err(invalid(
+            "VTU points are not a whole number of 3 coordinates".to_string(),
+        ));
+    };
     validate(n, fields, "point")?;
     let topology = Topology {
         cells: n,
@@ -242,7 +314,7 @@ pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: &[PointField]) -> io:
             count: n,
         },
     };
-    write_grid(path, points, topology, fields, &[])
+    write_grid(path, (n, points), topology, fields, &[])
 }
 
 /// Writes a surface (or a set of segments) as a VTK XML `UnstructuredGrid` (`.vtu`): `cells`
@@ -291,32 +363,38 @@ pub fn write_cells_vtu(
             count: n,
         },
     };
-    write_grid(path, points, topology, &[], fields)
+    write_grid(
+        path,
+        (points.len(), Values::points(points)),
+        topology,
+        &[],
+        fields,
+    )
 }
 
-/// Writes the `.vtu` of [`write_vtu`] and [`write_cells_vtu`] (fields already checked).
+/// Writes the `.vtu` of [`write_vtu`] and [`write_cells_vtu`] (fields already checked): the
+/// `n` points, the topology and the fields. Each array is compressed twice, once to measure
+/// the block the header's offsets need and once as it is written, so that no block is held
+/// whole in memory (the compressor is deterministic: the second pass checks the size).
 fn write_grid(
     path: &Path,
-    points: &[[f64; 3]],
+    (n, points): (usize, Values),
     topology: Topology,
     point_fields: &[PointField],
     cell_fields: &[PointField],
 ) -> io::Result<()> {
-    let n = points.len();
     let cells = topology.cells;
     // Arrays in document order: point data, cell data, points, cells.
     let mut arrays: Vec<Array> = point_fields
         .iter()
         .chain(cell_fields)
-        .map(|f| Array::new("Float64", f.name, Some(f.components), Payload::F64(f.data)))
+        .map(|f| {
+            let payload = Payload::F64(f.data, f.components);
+            Array::new("Float64", f.name, Some(f.components), payload)
+        })
         .collect();
     arrays.extend([
-        Array::new(
-            "Float64",
-            "Points",
-            Some(3),
-            Payload::F64(points.as_flattened()),
-        ),
+        Array::new("Float64", "Points", Some(3), Payload::F64(points, 3)),
         Array::new("Int64", "connectivity", None, topology.connectivity),
         Array::new("Int64", "offsets", None, topology.offsets),
         Array::new("UInt8", "types", None, topology.types),
@@ -324,7 +402,7 @@ fn write_grid(
 
     let blocks = arrays
         .iter()
-        .map(|a| compressed::block(&a.payload.bytes()?))
+        .map(|a| compressed::measure(a.payload.byte_len(), |w| a.payload.write_to(w)))
         .collect::<io::Result<Vec<_>>>()?;
     // The binary blocks are stored in the reverse of the tags' document
     // order. meshio converts raw offsets to base64 offsets one block at a
@@ -361,8 +439,8 @@ fn write_grid(
 
     write_atomically(path, |w| {
         w.write_all(xml.as_bytes())?;
-        for block in blocks.iter().rev() {
-            w.write_all(block)?;
+        for (array, block) in arrays.iter().zip(&blocks).rev() {
+            compressed::write(w, block, |z| array.payload.write_to(z))?;
         }
         // The newline before the closing tag is required by meshio, which
         // drops everything after the last newline of the appended block.
@@ -490,12 +568,7 @@ impl PvdSeries {
     /// [`io::ErrorKind::InvalidInput`] if `time` is not finite or a field is
     /// malformed (see [`write_vtu`]); otherwise any I/O error. On error the
     /// `.pvd` still describes the previous, complete snapshots.
-    pub fn add(
-        &mut self,
-        time: f64,
-        points: &[[f64; 3]],
-        fields: &[PointField],
-    ) -> io::Result<PathBuf> {
+    pub fn add(&mut self, time: f64, points: Values, fields: &[PointField]) -> io::Result<PathBuf> {
         self.push(time, |path| write_vtu(path, points, fields))
     }
 

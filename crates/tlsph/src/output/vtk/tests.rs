@@ -14,7 +14,7 @@ fn fld<'a>(name: &'a str, components: usize, data: &'a [f64]) -> PointField<'a> 
     PointField {
         name,
         components,
-        data,
+        data: Values::Held(data),
     }
 }
 
@@ -101,7 +101,7 @@ fn vtu_round_trips_header_framing_and_values() {
         fld("stress", 9, &stress),
         fld("a<b&\"c\"", 1, &[0.0; 3]),
     ];
-    write_vtu(&path, &points, &fields).unwrap();
+    write_vtu(&path, Values::points(&points), &fields).unwrap();
     assert!(!dir.join("snap.vtu.tmp").exists());
 
     let (header, offsets, arrays) = parse(&path);
@@ -125,7 +125,10 @@ fn vtu_round_trips_header_framing_and_values() {
     for f in &fields[..3] {
         let a = array(&arrays, f.name);
         assert_eq!((a.1.as_str(), a.2), ("Float64", f.components));
-        assert_eq!(words(&a.3), bits(f.data), "field {}", f.name);
+        let Values::Held(data) = f.data else {
+            unreachable!("the fields are held")
+        };
+        assert_eq!(words(&a.3), bits(data), "field {}", f.name);
     }
     let conn = array(&arrays, "connectivity");
     assert_eq!((conn.1.as_str(), words(&conn.3)), ("Int64", vec![0, 1, 2]));
@@ -143,7 +146,7 @@ fn vtu_round_trips_header_framing_and_values() {
 fn empty_point_set_is_well_formed() {
     let dir = scratch_dir("empty");
     let path = dir.join("empty.vtu");
-    write_vtu(&path, &[], &[fld("damage", 1, &[])]).unwrap();
+    write_vtu(&path, Values::points(&[]), &[fld("damage", 1, &[])]).unwrap();
     assert!(parse(&path).2.iter().all(|a| a.3.is_empty()));
     fs::remove_dir_all(&dir).unwrap();
 }
@@ -160,7 +163,7 @@ fn malformed_fields_are_invalid_input_naming_the_field() {
         (&[fld("", 1, &z[..2])], "empty name"),
     ];
     for (fields, name) in cases {
-        let err = write_vtu(&path, &[[0.0; 3]; 2], fields).unwrap_err();
+        let err = write_vtu(&path, Values::points(&[[0.0; 3]; 2]), fields).unwrap_err();
         assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
         assert!(err.to_string().contains(name), "{err}");
     }
@@ -252,7 +255,9 @@ fn series_is_valid_after_new_and_every_add() {
     let pts = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
     for (i, t) in [0.0, 1.234_567_890_123_456_7e-7].into_iter().enumerate() {
         let rho = [7800.0 + i as f64, 7801.0];
-        let written = series.add(t, &pts, &[fld("density", 1, &rho)]).unwrap();
+        let written = series
+            .add(t, Values::points(&pts), &[fld("density", 1, &rho)])
+            .unwrap();
         let expected = format!("snapshots/particles_{i:06}.vtu");
         assert_eq!(written, dir.join(&expected));
         let entries = pvd_entries(series.pvd_path());
@@ -261,9 +266,11 @@ fn series_is_valid_after_new_and_every_add() {
         assert_eq!(entries[i].1, expected);
         assert_eq!(words(&array(&parse(&written).2, "density").3), bits(&rho));
     }
-    let err = series.add(f64::NAN, &pts, &[]).unwrap_err();
+    let err = series.add(f64::NAN, Values::points(&pts), &[]).unwrap_err();
     assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
-    assert!(series.add(1.0, &pts, &[fld("damage", 1, &[0.0])]).is_err());
+    assert!(series
+        .add(1.0, Values::points(&pts), &[fld("damage", 1, &[0.0])])
+        .is_err());
     assert_eq!((series.len(), pvd_entries(series.pvd_path()).len()), (2, 2));
 
     let names: Vec<String> = [dir.clone(), dir.join("snapshots")]
