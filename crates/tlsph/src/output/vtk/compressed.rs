@@ -4,7 +4,7 @@
 //! compressed size of each block]`, followed by the zlib streams of its blocks. An array is one
 //! block here (its whole byte length), none where it is empty. A block is measured first
 //! ([`measure`], for the offsets of the file's header) and compressed again as it is written
-//! ([`write`]), so that neither the raw array nor its stream is held whole.
+//! ([`write()`]), so that neither the raw array nor its stream is held whole.
 //!
 //! Lossless: the arrays read back to the bit. A particle snapshot of the 1D canonical case
 //! shrinks to a fourth (the damage, body and cell arrays to almost nothing, the stress tensor of

@@ -297,3 +297,36 @@ fn series_rejects_unsafe_names() {
     assert_eq!(s.pvd_path(), dir.join("run.pvd"));
     fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Arrays computed point by point as they are written give the file of the same arrays held,
+/// to the byte (arrays of 45,000 values, whose compressed streams fill the compressor's output
+/// buffer several times); a computed array of another length is refused, naming it.
+#[test]
+fn computed_arrays_write_the_file_of_held_ones() {
+    let dir = scratch_dir("computed");
+    let n = 5000;
+    let points: Vec<[f64; 3]> = (0..n)
+        .map(|k| [k as f64 * 1e-3, (k as f64).sin(), 0.0])
+        .collect();
+    let stress: Vec<f64> = (0..9 * n).map(|k| (k as f64 * 0.37).cos() * 1e9).collect();
+    let (held, computed) = (dir.join("held.vtu"), dir.join("computed.vtu"));
+    write_vtu(&held, Values::points(&points), &[fld("stress", 9, &stress)]).unwrap();
+    let each_point = |k: usize, out: &mut [f64]| out.copy_from_slice(&points[k]);
+    let each_stress = |k: usize, out: &mut [f64]| out.copy_from_slice(&stress[9 * k..9 * k + 9]);
+    let field = |points| PointField {
+        name: "stress",
+        components: 9,
+        data: Values::Computed {
+            points,
+            each: &each_stress,
+        },
+    };
+    let at = Values::Computed {
+        points: n,
+        each: &each_point,
+    };
+    write_vtu(&computed, at, &[field(n)]).unwrap();
+    assert_eq!(fs::read(&held).unwrap(), fs::read(&computed).unwrap());
+    let err = write_vtu(&computed, at, &[field(n - 1)]).unwrap_err();
+    assert!(err.to_string().contains("'stress'"), "{err}");
+}
