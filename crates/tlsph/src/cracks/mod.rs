@@ -930,13 +930,6 @@ impl<const D: usize> Cracks<D> {
         self.openings.dense(|s| s.cut_time)
     }
 
-    /// The faces whose opening state is held, and the bytes it takes: `(held, bytes)`.
-    pub fn held_openings(&self) -> (usize, usize) {
-        let (a, b) = Openings::<D>::BYTES;
-        let held = self.openings.held();
-        (held, a * self.len() + b * held)
-    }
-
     /// The cut flags of the slots from the faces.
     pub(crate) fn refresh_cut_flags(&mut self) {
         for s in &mut self.jumps.slots {

@@ -140,16 +140,11 @@ impl<const D: usize> Openings<D> {
         self.held.iter_mut()
     }
 
-    /// The number of held states.
+    /// The number of held states (for the tests).
+    #[cfg(test)]
     pub fn held(&self) -> usize {
         self.held.len()
     }
-
-    /// The bytes a face and a held state take.
-    pub const BYTES: (usize, usize) = (
-        std::mem::size_of::<u32>(),
-        std::mem::size_of::<FaceOpening<D>>() + std::mem::size_of::<u32>(),
-    );
 
     /// Drops the states that are back at rest to the bit, the others kept in their order.
     pub fn release(&mut self) {

@@ -133,11 +133,12 @@ impl<const D: usize> Cracks<D> {
             let Some(f) = f.map(|f| f as usize) else {
                 continue;
             };
-            self.openings.get_mut(f).direction = r.direction;
-            self.openings.get_mut(f).traction = r.traction;
+            let state = self.openings.get_mut(f);
+            state.direction = r.direction;
+            state.traction = r.traction;
             if let Some(plane) = plane_of(r.key).filter(|_| r.candidate) {
-                self.openings.get_mut(f).plane_offset = plane.offset;
-                self.openings.get_mut(f).crack = plane.crack;
+                state.plane_offset = plane.offset;
+                state.crack = plane.crack;
                 self.ensure_slots(f);
             }
         }
