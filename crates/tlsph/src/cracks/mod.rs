@@ -43,8 +43,10 @@
 //! which the coupled Newton iteration of `return_map` converges to (projected Gauss-Seidel on
 //! the linearised coupling, Anderson-accelerated across iterations). The active faces fall
 //! into independent clusters, faces coupled through a particle of their stencils (`clusters`):
-//! each cluster is solved on its own, to its own tolerance, the clusters at once on the
-//! threads, each in face order, so that the result depends on no thread or rank count.
+//! each cluster is solved on its own, to its own tolerance (a face whose Newton correction is
+//! within it keeps its opening, and its particles are restressed only for the faces that
+//! move), the clusters at once on the threads, each in face order, so that the result depends
+//! on no thread or rank count.
 //!
 //! **One opening per band.** Two faces stacked along a crack's normal within the bonds' reach
 //! are crossed by nearly the same bonds, so the kinematics cannot tell their openings apart;

@@ -235,9 +235,16 @@ impl<const D: usize> Cracks<D> {
                     })
                 })
                 .collect();
+            // A face whose Newton correction is within the tolerance keeps its opening: its
+            // particles are restressed only where another face of theirs moves (docs/cracks.md,
+            // "A face within the tolerance keeps its opening"). A cluster is done when all of its
+            // faces are, so it ends on the openings its particles were last restressed at.
             for (&c, step) in live.iter().zip(steps) {
                 for (&a, v) in clusters.members[c as usize].iter().zip(step) {
-                    next[a as usize] = v;
+                    let a = a as usize;
+                    if (target[a] - current[a]).abs() > tol {
+                        next[a] = v;
+                    }
                 }
             }
             self.apply_openings(
