@@ -235,16 +235,9 @@ impl<const D: usize> Cracks<D> {
                     })
                 })
                 .collect();
-            // A face whose Newton correction is within the tolerance keeps its opening: its
-            // particles are restressed only where another face of theirs moves (docs/cracks.md,
-            // "A face within the tolerance keeps its opening"). A cluster is done when all of its
-            // faces are, so it ends on the openings its particles were last restressed at.
             for (&c, step) in live.iter().zip(steps) {
                 for (&a, v) in clusters.members[c as usize].iter().zip(step) {
-                    let a = a as usize;
-                    if (target[a] - current[a]).abs() > tol {
-                        next[a] = v;
-                    }
+                    next[a as usize] = v;
                 }
             }
             self.apply_openings(
@@ -1457,9 +1450,12 @@ struct ClusterSolve {
 
 impl ClusterSolve {
     /// The cluster's next openings from its current ones `x` and their Newton target `g`: the
-    /// target once the residual is within `tol` (and the cluster is done), else the Anderson
-    /// mixing's iterate (the plain step where it extrapolates too far), passed through the
-    /// law's acceleration `accelerated(k, mixed, target)` of each face `k`.
+    /// Anderson mixing's iterate (the plain step where it extrapolates too far), passed through
+    /// the law's acceleration `accelerated(k, mixed, target)` of each face `k`, except that a
+    /// face whose correction `|g_k - x_k|` is within `tol` keeps its opening, so that its
+    /// particles are restressed only where another face of theirs moves (docs/cracks.md, "A
+    /// face within the tolerance keeps its opening"). Once every face's is (the cluster is
+    /// done), the cluster ends on the openings its particles were last restressed at.
     fn step(
         &mut self,
         x: &[f64],
@@ -1474,7 +1470,7 @@ impl ClusterSolve {
             .fold(0.0f64, |m, (g, x)| m.max((g - x).abs()));
         if residual <= tol {
             self.done = true;
-            return g.to_vec();
+            return x.to_vec();
         }
         self.previous = residual;
         let mut next = self.mixing.next(x, g);
@@ -1489,7 +1485,11 @@ impl ClusterSolve {
             next.copy_from_slice(g);
         }
         for (k, v) in next.iter_mut().enumerate() {
-            *v = accelerated(k, *v, g[k]);
+            *v = if (g[k] - x[k]).abs() > tol {
+                accelerated(k, *v, g[k])
+            } else {
+                x[k]
+            };
         }
         next
     }
